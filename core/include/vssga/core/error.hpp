@@ -1,0 +1,30 @@
+#pragma once
+/// Error types shared by every module.
+///
+/// Convention: validation at a boundary throws `InputError`, whose message names the offending
+/// field or argument, what was expected and what was found. Internal invariants use `assert`.
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace vssga::core {
+
+/// Bad input from a user: a configuration field, a command-line argument, a file.
+/// `what()` reads "<field>: expected <expected>, found <found>".
+class InputError : public std::runtime_error {
+ public:
+  InputError(std::string_view field, std::string_view expected, std::string_view found);
+  /// A free-form message; prefer the three-part constructor.
+  explicit InputError(const std::string& message);
+
+  [[nodiscard]] const std::string& field() const noexcept { return field_; }
+
+ private:
+  std::string field_;
+};
+
+/// Formats a double the way error messages and reports print it: shortest round-trip form.
+[[nodiscard]] std::string format_number(double value);
+
+}  // namespace vssga::core

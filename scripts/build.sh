@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Configures and builds one preset (default: "default", the portable Release flavour).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+preset="${1:-default}"
+cmake --preset "$preset" >/dev/null
+cmake --build --preset "$preset" -j "$(nproc)"

@@ -1,0 +1,187 @@
+#include "vssga/sim/dynamics.hpp"
+
+namespace vssga::sim {
+namespace {
+
+/// R_j^T v: a parent-frame vector in the axes of frame j. R_j = Rz(theta) Rx(alpha).
+inline Vector3 to_child(const RobotModel& model, const JointTrig& trig, std::size_t j,
+                        const Vector3& v) {
+  const double c = trig.cos_theta[j];
+  const double s = trig.sin_theta[j];
+  const double ca = model.cos_alpha(j);
+  const double sa = model.sin_alpha(j);
+  const double x = c * v.x() + s * v.y();
+  const double y = c * v.y() - s * v.x();
+  return {x, ca * y + sa * v.z(), ca * v.z() - sa * y};
+}
+
+/// R_j v: a frame-j vector in the axes of frame j-1.
+inline Vector3 to_parent(const RobotModel& model, const JointTrig& trig, std::size_t j,
+                         const Vector3& v) {
+  const double c = trig.cos_theta[j];
+  const double s = trig.sin_theta[j];
+  const double ca = model.cos_alpha(j);
+  const double sa = model.sin_alpha(j);
+  const double y = ca * v.y() - sa * v.z();
+  const double z = sa * v.y() + ca * v.z();
+  return {c * v.x() - s * y, s * v.x() + c * y, z};
+}
+
+}  // namespace
+
+JointVector friction_torque(const RobotModel& model, const JointVector& qd, FrictionMode mode) {
+  JointVector tau = JointVector::Zero();
+  if (mode == FrictionMode::None) return tau;
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const auto i = static_cast<Eigen::Index>(j);
+    const JointActuator& act = model.actuator(j);
+    double value = act.viscous_nms * qd[i];
+    // Exactly zero velocity gets no Coulomb term: a deterministic choice at the discontinuity.
+    if (mode == FrictionMode::Full) {
+      if (qd[i] > 0) {
+        value += act.coulomb_positive_nm;
+      } else if (qd[i] < 0) {
+        value += act.coulomb_negative_nm;
+      }
+    }
+    tau[i] = value;
+  }
+  return tau;
+}
+
+JointVector rigid_body_torque(const RobotModel& model, const JointTrig& trig,
+                              const JointVector& qd, const JointVector& qdd, bool with_gravity) {
+  // Link-frame recursive Newton-Euler (Luh, Walker and Paul), as in Corke's rne_dh: quantities
+  // of link j in frame j; gravity enters as an upward acceleration of the base.
+  std::array<Vector3, kJointCount> force;   // m * COM acceleration
+  std::array<Vector3, kJointCount> moment;  // I wd + w x (I w), about the COM
+  Vector3 omega = Vector3::Zero();
+  Vector3 omega_dot = Vector3::Zero();
+  Vector3 accel = with_gravity ? Vector3(-model.gravity_mps2()) : Vector3(Vector3::Zero());
+
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const auto i = static_cast<Eigen::Index>(j);
+    const LinkParameters& link = model.link(j);
+    // Parent-frame angular velocity/acceleration after joint j: the joint axis is z_{j-1}.
+    Vector3 omega_parent = omega;
+    omega_parent.z() += qd[i];
+    const Vector3 omega_dot_parent =
+        omega_dot + Vector3(qd[i] * omega.y(), -qd[i] * omega.x(), qdd[i]);
+    omega = to_child(model, trig, j, omega_parent);
+    omega_dot = to_child(model, trig, j, omega_dot_parent);
+    const Vector3& p_star = model.origin_in_child(j);
+    accel = omega_dot.cross(p_star) + omega.cross(omega.cross(p_star)) +
+            to_child(model, trig, j, accel);
+    const Vector3 com_accel =
+        omega_dot.cross(link.com_m) + omega.cross(omega.cross(link.com_m)) + accel;
+    force[j] = link.mass_kg * com_accel;
+    const Vector3 inertia_omega = link.inertia_kgm2 * omega;
+    moment[j] = link.inertia_kgm2 * omega_dot + omega.cross(inertia_omega);
+  }
+
+  JointVector tau;
+  Vector3 f = Vector3::Zero();  // force of link j on link j+1, frame j+1 axes
+  Vector3 n = Vector3::Zero();  // moment of link j on link j+1 about the origin of frame j
+  for (std::size_t jj = kJointCount; jj-- > 0;) {
+    Vector3 f_child = Vector3::Zero();
+    Vector3 n_child = Vector3::Zero();
+    if (jj + 1 < kJointCount) {
+      f_child = to_parent(model, trig, jj + 1, f);
+      n_child = to_parent(model, trig, jj + 1, n);
+    }
+    const Vector3& p_star = model.origin_in_child(jj);
+    const Vector3 lever_com = p_star + model.link(jj).com_m;
+    f = f_child + force[jj];
+    n = n_child + p_star.cross(f_child) + lever_com.cross(force[jj]) + moment[jj];
+    // Joint axis z_{j-1} in frame-j axes is the third row of R_j: (0, sin alpha, cos alpha).
+    tau[static_cast<Eigen::Index>(jj)] =
+        model.sin_alpha(jj) * n.y() + model.cos_alpha(jj) * n.z();
+  }
+  return tau;
+}
+
+JointVector inverse_dynamics(const RobotModel& model, const JointVector& q, const JointVector& qd,
+                             const JointVector& qdd, const DynamicsOptions& options,
+                             DynamicsWorkspace& ws) {
+  compute_joint_trig(model, q, ws.trig);
+  JointVector tau = rigid_body_torque(model, ws.trig, qd, qdd, options.gravity);
+  if (options.motor_inertia) tau += model.armature_kgm2().cwiseProduct(qdd);
+  if (options.friction != FrictionMode::None) tau += friction_torque(model, qd, options.friction);
+  return tau;
+}
+
+void mass_matrix_from_frames(const RobotModel& model, const KinematicFrames& frames,
+                             bool with_armature, Matrix6& mass) {
+  // Composite rigid bodies in base-frame axes. For joint j, links j..5 move as one body about
+  // the axis (z_j, o_j) with unit angular acceleration from rest; the wrench this needs, taken
+  // about each earlier axis, is column j of M. Composite mass, first moment and inertia about
+  // the base origin accumulate from the tip.
+  double composite_mass = 0.0;
+  Vector3 first_moment = Vector3::Zero();           // sum m c
+  Matrix3 inertia_at_origin = Matrix3::Zero();      // sum I about the base origin
+  for (std::size_t jj = kJointCount; jj-- > 0;) {
+    const LinkParameters& link = model.link(jj);
+    const Matrix3& rotation = frames.rotation[jj + 1];
+    const Vector3 com = frames.origin[jj + 1] + rotation * link.com_m;
+    composite_mass += link.mass_kg;
+    first_moment += link.mass_kg * com;
+    inertia_at_origin.noalias() += rotation * link.inertia_kgm2 * rotation.transpose();
+    inertia_at_origin += link.mass_kg * (com.squaredNorm() * Matrix3::Identity() -
+                                         com * com.transpose());
+
+    const Vector3 axis = frames.rotation[jj].col(2);
+    const Vector3 point = frames.origin[jj];
+    const Vector3 origin_accel = point.cross(axis);  // base-origin point of the rotating body
+    const Vector3 f = composite_mass * origin_accel + axis.cross(first_moment);
+    const Vector3 n_origin = inertia_at_origin * axis + first_moment.cross(origin_accel);
+    const auto col = static_cast<Eigen::Index>(jj);
+    for (std::size_t ii = 0; ii <= jj; ++ii) {
+      const Vector3 n_about_axis = n_origin - frames.origin[ii].cross(f);
+      const double value = frames.rotation[ii].col(2).dot(n_about_axis);
+      const auto row = static_cast<Eigen::Index>(ii);
+      mass(row, col) = value;
+      mass(col, row) = value;
+    }
+  }
+  if (with_armature) mass.diagonal() += model.armature_kgm2();
+}
+
+Matrix6 mass_matrix(const RobotModel& model, const JointVector& q, bool with_armature,
+                    DynamicsWorkspace& ws) {
+  compute_joint_trig(model, q, ws.trig);
+  forward_kinematics(model, ws.trig, ws.frames);
+  mass_matrix_from_frames(model, ws.frames, with_armature, ws.mass);
+  return ws.mass;
+}
+
+JointVector gravity_torque(const RobotModel& model, const JointVector& q, DynamicsWorkspace& ws) {
+  compute_joint_trig(model, q, ws.trig);
+  return rigid_body_torque(model, ws.trig, JointVector::Zero(), JointVector::Zero(), true);
+}
+
+JointVector coriolis_torque(const RobotModel& model, const JointVector& q, const JointVector& qd,
+                            DynamicsWorkspace& ws) {
+  compute_joint_trig(model, q, ws.trig);
+  return rigid_body_torque(model, ws.trig, qd, JointVector::Zero(), false);
+}
+
+JointVector bias_torque(const RobotModel& model, const JointVector& q, const JointVector& qd,
+                        DynamicsWorkspace& ws) {
+  compute_joint_trig(model, q, ws.trig);
+  return rigid_body_torque(model, ws.trig, qd, JointVector::Zero(), true);
+}
+
+JointVector forward_dynamics(const RobotModel& model, const JointVector& q, const JointVector& qd,
+                             const JointVector& tau, const DynamicsOptions& options,
+                             DynamicsWorkspace& ws) {
+  compute_joint_trig(model, q, ws.trig);
+  forward_kinematics(model, ws.trig, ws.frames);
+  mass_matrix_from_frames(model, ws.frames, options.motor_inertia, ws.mass);
+  JointVector rhs = tau - rigid_body_torque(model, ws.trig, qd, JointVector::Zero(),
+                                            options.gravity);
+  if (options.friction != FrictionMode::None) rhs -= friction_torque(model, qd, options.friction);
+  ws.mass_factor.compute(ws.mass);
+  return ws.mass_factor.solve(rhs);
+}
+
+}  // namespace vssga::sim

@@ -1,0 +1,10 @@
+vssga_add_test_suite(test_sim
+  SOURCES
+    main.cpp
+    allocation_counter.cpp
+    test_reference_dynamics.cpp
+    test_robot_model.cpp
+    test_dynamics_properties.cpp
+    test_inverse_kinematics.cpp
+    test_no_allocation.cpp
+  LIBS vssga::sim nlohmann_json::nlohmann_json fmt::fmt)
