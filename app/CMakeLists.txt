@@ -1,5 +1,13 @@
-add_executable(vssga
-  src/main.cpp
+# The command-line tool. app_lib holds everything but main() so tests can drive the commands.
+add_library(vssga_app STATIC
+  src/cli_values.cpp
+  src/robot_source.cpp
+  src/command_dynamics.cpp
 )
-target_link_libraries(vssga PRIVATE vssga::sim vssga::ga vssga::core CLI11::CLI11
+add_library(vssga::app ALIAS vssga_app)
+target_include_directories(vssga_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(vssga_app PUBLIC vssga::sim vssga::ga vssga::core CLI11::CLI11
   nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt vssga::options)
+
+add_executable(vssga src/main.cpp)
+target_link_libraries(vssga PRIVATE vssga::app)

@@ -1,1 +1,40 @@
-int main() { return 0; }
+// vssga: gain tuning of a resolved acceleration controller by a variable-search-space GA.
+// main() parses the command line, runs one command, and turns every error into one line on
+// stderr and a non-zero exit status: 2 for bad input, 1 for a failure while running.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <exception>
+#include <iostream>
+
+#include "command_dynamics.hpp"
+#include "vssga/core/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"vssga: fine gain tuning of a model-based robot servo controller with a "
+               "variable-search-space genetic algorithm"};
+  app.set_version_flag("--version", std::string(VSSGA_VERSION_STRING) + " (" +
+                                        VSSGA_FLAVOUR_NAME + " build)");
+  app.require_subcommand(1);
+  vssga::app::register_dynamics_command(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "vssga: error: " << e.what() << "\n(run 'vssga --help' for usage)\n";
+    return 2;
+  } catch (const vssga::core::InputError& e) {
+    std::cerr << "vssga: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "vssga: error: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}
