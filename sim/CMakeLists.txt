@@ -5,6 +5,9 @@ add_library(vssga_sim STATIC
   src/kinematics.cpp
   src/dynamics.cpp
   src/inverse_kinematics.cpp
+  src/trajectory.cpp
+  src/controller.cpp
+  src/simulator.cpp
 )
 add_library(vssga::sim ALIAS vssga_sim)
 target_include_directories(vssga_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -7,4 +7,6 @@ vssga_add_test_suite(test_sim
     test_dynamics_properties.cpp
     test_inverse_kinematics.cpp
     test_no_allocation.cpp
+    test_trajectory.cpp
+    test_simulation.cpp
   LIBS vssga::sim nlohmann_json::nlohmann_json fmt::fmt)

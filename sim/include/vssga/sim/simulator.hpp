@@ -1,0 +1,110 @@
+#pragma once
+/// The closed-loop simulation of shared/method.md section 4 and the fitness Ev of section 5.
+///
+/// A servo loop at a fixed period holds the controller's torque over each period while the
+/// plant (its own RobotModel, with friction) is integrated by RK4 or semi-implicit Euler with
+/// optional sub-steps. The error is sampled every sample period. Divergence is an outcome,
+/// never an exception and never NaN.
+
+#include <cstddef>
+
+#include "vssga/sim/controller.hpp"
+#include "vssga/sim/inverse_kinematics.hpp"
+#include "vssga/sim/trajectory.hpp"
+
+namespace vssga::sim {
+
+enum class Integrator { Rk4, SemiImplicitEuler };
+/// What e(k) in Ev is: the position error (default) or the 6-vector with orientation.
+enum class ErrorMeasure { Position, Pose };
+enum class DivergenceReason { None, NonFiniteState, ErrorBound, SingularJacobian, JointLimit };
+
+[[nodiscard]] const char* to_string(DivergenceReason reason) noexcept;
+
+struct SimulationConfig {
+  double servo_period_s = 1e-3;  ///< control period; the torque is held over it
+  int substeps = 1;              ///< integrator steps per servo period
+  Integrator integrator = Integrator::Rk4;
+  FrictionMode plant_friction = FrictionMode::Full;
+  ArmConfiguration initial_configuration{};  ///< "run": right arm, elbow up, no flip
+  bool enforce_joint_limits = false;
+  double divergence_bound_m = 0.1;     ///< position error that ends a run as diverged
+  double max_condition_number = 1e8;   ///< of J (1-norm estimate); above it: diverged
+  double penalty = 1e3;                ///< Ev of a diverged run
+  ErrorMeasure error_measure = ErrorMeasure::Position;
+
+  /// Range checks with the field name, including that the servo period divides the sample
+  /// period of `trajectory`. Throws core::InputError.
+  void validate(const TrajectoryConfig& trajectory) const;
+};
+
+struct SimulationOutcome {
+  double ev = 0;                  ///< sqrt(sum_k ||e(k)||), or the penalty when diverged
+  double max_error_m = 0;         ///< largest sampled position error norm
+  double rms_error_m = 0;         ///< RMS of the sampled position error norms
+  bool diverged = false;
+  DivergenceReason reason = DivergenceReason::None;
+  double stop_time_s = 0;         ///< time reached (the total time unless diverged)
+  std::size_t steps = 0;          ///< servo steps run
+  int samples = 0;                ///< error samples taken
+  double max_joint_limit_excursion_rad = 0;  ///< largest excursion beyond a limit (mod 2 pi)
+};
+
+/// One recorded instant (t = 0 and every sample).
+struct TraceSample {
+  double t_s;
+  Vector3 desired_m;
+  Vector3 actual_m;
+  JointVector q, qd;
+  JointVector tau;  ///< the torque held over the period that ends at t_s (0 at t = 0)
+};
+
+/// Receives the full per-sample record when a caller asks for it (plots, CSV).
+class TraceSink {
+ public:
+  virtual ~TraceSink() = default;
+  virtual void record(const TraceSample& sample) = 0;
+};
+
+/// All mutable state of one simulation. Reuse one per thread.
+struct SimulationWorkspace {
+  ControllerWorkspace controller;
+  DynamicsWorkspace plant;
+};
+
+class Simulator {
+ public:
+  /// Validates everything and solves the initial state by IK. Refuses (core::InputError,
+  /// field "trajectory") a path that leaves the workspace, passes a singularity, or changes
+  /// configuration, naming the time and pose where it fails.
+  Simulator(RobotModel plant, RobotModel controller_model, TrajectoryConfig trajectory,
+            SimulationConfig config);
+
+  /// Runs one closed-loop simulation with `gains`. Allocates nothing (the trace sink aside);
+  /// thread-safe on distinct workspaces.
+  [[nodiscard]] SimulationOutcome run(const Gains& gains, SimulationWorkspace& ws,
+                                      TraceSink* trace = nullptr) const;
+
+  [[nodiscard]] const JointVector& initial_q() const noexcept { return initial_q_; }
+  [[nodiscard]] std::size_t servo_steps() const noexcept { return servo_steps_; }
+  [[nodiscard]] const SimulationConfig& config() const noexcept { return config_; }
+  [[nodiscard]] const CaseTrajectory& trajectory() const noexcept { return trajectory_; }
+  [[nodiscard]] const RobotModel& plant() const noexcept { return plant_; }
+
+ private:
+  void check_path() const;
+  [[nodiscard]] double joint_limit_excursion(const JointVector& q) const noexcept;
+  void integrate(JointVector& q, JointVector& qd, const JointVector& tau,
+                 DynamicsWorkspace& ws) const;
+
+  RobotModel plant_;
+  ResolvedAccelerationController controller_;
+  CaseTrajectory trajectory_;
+  SimulationConfig config_;
+  DynamicsOptions plant_options_;
+  JointVector initial_q_;
+  std::size_t servo_steps_ = 0;
+  std::size_t steps_per_sample_ = 0;
+};
+
+}  // namespace vssga::sim
