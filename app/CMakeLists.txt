@@ -3,6 +3,11 @@ add_library(vssga_app STATIC
   src/cli_values.cpp
   src/robot_source.cpp
   src/command_dynamics.cpp
+  src/command_simulate.cpp
+  src/simulation_setup.cpp
+  src/tracking_report.cpp
+  src/plots.cpp
+  src/output_directory.cpp
 )
 add_library(vssga::app ALIAS vssga_app)
 target_include_directories(vssga_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "command_dynamics.hpp"
+#include "command_simulate.hpp"
 #include "vssga/core/error.hpp"
 
 int main(int argc, char** argv) {
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
                                         VSSGA_FLAVOUR_NAME + " build)");
   app.require_subcommand(1);
   vssga::app::register_dynamics_command(app);
+  vssga::app::register_simulate_command(app);
 
   try {
     app.parse(argc, argv);

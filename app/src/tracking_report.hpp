@@ -1,0 +1,29 @@
+#pragma once
+/// The record of one simulation as files: trajectory CSV and tracking plots.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "vssga/sim/simulator.hpp"
+
+namespace vssga::app {
+
+/// Collects every sample of a run (t = 0 and each 10 ms).
+class TraceRecorder : public sim::TraceSink {
+ public:
+  void record(const sim::TraceSample& sample) override { samples_.push_back(sample); }
+  [[nodiscard]] const std::vector<sim::TraceSample>& samples() const noexcept { return samples_; }
+
+ private:
+  std::vector<sim::TraceSample> samples_;
+};
+
+/// Writes `<prefix>trajectory.csv` (t, desired xyz, actual xyz, error xyz, q, qd, tau) and the
+/// plots `<prefix>path` (desired vs actual in the case's plane) and `<prefix>error` (error norm
+/// against time), PNG and SVG, into `dir`.
+void write_tracking_report(const std::filesystem::path& dir, const std::string& prefix,
+                           const std::vector<sim::TraceSample>& samples, sim::PathPlane plane,
+                           const std::string& title);
+
+}  // namespace vssga::app
