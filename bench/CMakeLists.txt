@@ -15,3 +15,6 @@ if(orocos_kdl_FOUND)
   target_link_libraries(bench_dynamics PRIVATE ${orocos_kdl_LIBRARIES})
   message(STATUS "bench_dynamics: KDL comparison enabled")
 endif()
+vssga_add_benchmark(bench_engine SOURCES bench_engine.cpp LIBS vssga::ga)
+
+vssga_add_benchmark(bench_simulation SOURCES bench_simulation.cpp LIBS vssga::sim)
