@@ -6,7 +6,9 @@ function(vssga_add_test_suite name)
   target_compile_definitions(${name} PRIVATE
     VSSGA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     VSSGA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-  doctest_discover_tests(${name})
+  doctest_discover_tests(${name} TEST_PREFIX "${name}: ")
 endfunction()
 
 add_subdirectory(sim)
+add_subdirectory(core)
+add_subdirectory(ga)

@@ -1,0 +1,78 @@
+#pragma once
+/// Parallel evaluation of a batch of points on a fixed-size oneTBB arena.
+
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "vssga/core/evaluation_problem.hpp"
+
+namespace vssga::core {
+
+/// One item of a batch threw (or returned a non-finite cost).
+/// `what()` reads "evaluation of item <index> (x = [<values>]) failed: <cause>".
+class BatchEvaluationError : public std::runtime_error {
+ public:
+  BatchEvaluationError(std::size_t index, std::vector<double> point, std::string cause);
+
+  /// Index of the failing item in the batch (the lowest one seen when several failed).
+  [[nodiscard]] std::size_t index() const noexcept { return index_; }
+  /// The decision variables of the failing item.
+  [[nodiscard]] const std::vector<double>& point() const noexcept { return point_; }
+  /// The original exception's message.
+  [[nodiscard]] const std::string& cause() const noexcept { return cause_; }
+
+ private:
+  std::size_t index_;
+  std::vector<double> point_;
+  std::string cause_;
+};
+
+/// Threads available to this process (honours the CPU affinity mask); at least 1.
+[[nodiscard]] std::size_t default_thread_count();
+
+/// Evaluates batches of points of one problem on a private task arena of exactly `threads`
+/// threads (the calling thread included), with one workspace per arena slot made up front.
+///
+/// Determinism: item i's result is written to `out[i]` and depends only on point i, so the
+/// output is bit-identical for every thread count. No locks and no allocation per item.
+///
+/// Thread-safety: one `evaluate` call at a time per evaluator (the workspaces are its state);
+/// a concurrent second call throws `std::logic_error` instead of sharing them.
+/// Note: oneTBB caps the worker pool process-wide (by default at the hardware concurrency), so
+/// asking for more threads than cores is allowed but gives no more parallelism.
+class BatchEvaluator {
+ public:
+  /// Keeps a reference to `problem` (which must outlive the evaluator) and calls its
+  /// `make_workspace()` `threads` times.
+  /// Throws InputError ("threads") unless 1 <= threads <= 4096, std::invalid_argument when
+  /// the problem hands out a null workspace.
+  BatchEvaluator(const EvaluationProblem& problem, std::size_t threads);
+  ~BatchEvaluator();
+  BatchEvaluator(BatchEvaluator&&) noexcept;
+  BatchEvaluator& operator=(BatchEvaluator&&) noexcept;
+  BatchEvaluator(const BatchEvaluator&) = delete;
+  BatchEvaluator& operator=(const BatchEvaluator&) = delete;
+
+  /// Evaluates `out.size()` points stored row-major in `points` (point i occupies
+  /// `points[i * dimension, (i + 1) * dimension)`), writing result i to `out[i]`.
+  ///
+  /// Throws std::invalid_argument when `points.size() != out.size() * dimension()`.
+  /// When an item throws or returns a non-finite cost, the remaining items are skipped and
+  /// the call throws `BatchEvaluationError` for the lowest failing index seen; `out` is then
+  /// unspecified. The evaluator stays usable afterwards.
+  void evaluate(std::span<const double> points, std::span<EvaluationResult> out);
+
+  [[nodiscard]] std::size_t thread_count() const noexcept;
+  [[nodiscard]] std::size_t dimension() const noexcept;
+  [[nodiscard]] const EvaluationProblem& problem() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace vssga::core

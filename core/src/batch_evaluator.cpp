@@ -1,0 +1,176 @@
+#include "vssga/core/batch_evaluator.hpp"
+
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <utility>
+
+#include "vssga/core/error.hpp"
+
+namespace vssga::core {
+namespace {
+
+constexpr std::size_t kMaxThreads = 4096;
+constexpr std::size_t kNoFailure = std::numeric_limits<std::size_t>::max();
+
+std::string describe_failure(std::size_t index, const std::vector<double>& point,
+                             const std::string& cause) {
+  return fmt::format("evaluation of item {} (x = [{}]) failed: {}", index, fmt::join(point, ", "),
+                     cause);
+}
+
+/// The first failure of a batch, by lowest index. Touched only on the failure path, so the
+/// mutex costs nothing in a healthy batch.
+class FailureRecord {
+ public:
+  void record(std::size_t index, std::string message) {
+    const std::lock_guard lock(mutex_);
+    if (index < index_) {
+      index_ = index;
+      message_ = std::move(message);
+    }
+  }
+  [[nodiscard]] bool failed() const { return index_ != kNoFailure; }
+  [[nodiscard]] std::size_t index() const { return index_; }
+  [[nodiscard]] const std::string& message() const { return message_; }
+
+ private:
+  std::mutex mutex_;
+  std::size_t index_ = kNoFailure;
+  std::string message_;
+};
+
+}  // namespace
+
+BatchEvaluationError::BatchEvaluationError(std::size_t index, std::vector<double> point,
+                                           std::string cause)
+    : std::runtime_error(describe_failure(index, point, cause)),
+      index_(index),
+      point_(std::move(point)),
+      cause_(std::move(cause)) {}
+
+std::size_t default_thread_count() {
+  // tbb::info::default_concurrency honours the affinity mask (taskset, cgroups), unlike
+  // std::thread::hardware_concurrency, so a restricted process does not oversubscribe.
+  return static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency()));
+}
+
+struct BatchEvaluator::Impl {
+  Impl(const EvaluationProblem& p, std::size_t n)
+      : problem(&p), dimension(p.dimension()), threads(n), arena(static_cast<int>(n)) {}
+
+  const EvaluationProblem* problem;
+  std::size_t dimension;
+  std::size_t threads;
+  tbb::task_arena arena;
+  /// workspaces[s] belongs to arena slot s; a slot runs one task at a time (see isolate below).
+  std::vector<std::unique_ptr<EvaluationWorkspace>> workspaces;
+  std::atomic<bool> busy{false};
+};
+
+BatchEvaluator::BatchEvaluator(const EvaluationProblem& problem, std::size_t threads) {
+  if (threads < 1 || threads > kMaxThreads) {
+    throw InputError("threads", fmt::format("1 to {}", kMaxThreads), fmt::format("{}", threads));
+  }
+  impl_ = std::make_unique<Impl>(problem, threads);
+  impl_->workspaces.reserve(threads);
+  for (std::size_t s = 0; s < threads; ++s) {
+    auto ws = problem.make_workspace();
+    if (!ws) throw std::invalid_argument("BatchEvaluator: make_workspace() returned null");
+    impl_->workspaces.push_back(std::move(ws));
+  }
+  impl_->arena.initialize();  // fail here, not in the first batch, if threads are unavailable
+}
+
+BatchEvaluator::~BatchEvaluator() = default;
+BatchEvaluator::BatchEvaluator(BatchEvaluator&&) noexcept = default;
+BatchEvaluator& BatchEvaluator::operator=(BatchEvaluator&&) noexcept = default;
+
+std::size_t BatchEvaluator::thread_count() const noexcept {
+  return impl_->threads;
+}
+std::size_t BatchEvaluator::dimension() const noexcept {
+  return impl_->dimension;
+}
+const EvaluationProblem& BatchEvaluator::problem() const noexcept {
+  return *impl_->problem;
+}
+
+void BatchEvaluator::evaluate(std::span<const double> points, std::span<EvaluationResult> out) {
+  Impl& impl = *impl_;
+  const std::size_t count = out.size();
+  const std::size_t dim = impl.dimension;
+  if (points.size() != count * dim) {
+    throw std::invalid_argument(fmt::format(
+        "BatchEvaluator::evaluate: expected {} values ({} points of dimension {}), found {}",
+        count * dim, count, dim, points.size()));
+  }
+  if (count == 0) return;
+
+  bool expected = false;
+  if (!impl.busy.compare_exchange_strong(expected, true)) {
+    throw std::logic_error("BatchEvaluator::evaluate called concurrently on one evaluator");
+  }
+  struct BusyRelease {
+    std::atomic<bool>& flag;
+    ~BusyRelease() { flag.store(false); }
+  } release{impl.busy};
+
+  std::atomic<bool> stop{false};
+  FailureRecord failure;
+
+  const auto evaluate_item = [&](std::size_t i) {
+    // Catch everything here: an exception must never escape into TBB's scheduler half-way, and
+    // the caller wants the item index, which only this frame knows.
+    try {
+      const int slot = tbb::this_task_arena::current_thread_index();
+      if (slot < 0 || static_cast<std::size_t>(slot) >= impl.threads) {
+        throw std::logic_error(fmt::format("arena slot {} out of range", slot));
+      }
+      const EvaluationResult result =
+          impl.problem->evaluate(points.subspan(i * dim, dim), *impl.workspaces[slot]);
+      if (!std::isfinite(result.cost)) {
+        throw std::runtime_error(
+            fmt::format("the problem returned a non-finite cost ({})", result.cost));
+      }
+      out[i] = result;
+    } catch (const std::exception& e) {
+      failure.record(i, e.what());
+      stop.store(true, std::memory_order_relaxed);
+    } catch (...) {
+      failure.record(i, "unknown exception");
+      stop.store(true, std::memory_order_relaxed);
+    }
+  };
+
+  impl.arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, count, 1),
+        [&](const tbb::blocked_range<std::size_t>& range) {
+          for (std::size_t i = range.begin(); i != range.end(); ++i) {
+            if (stop.load(std::memory_order_relaxed)) return;
+            // Isolation: should the problem itself use TBB, a thread waiting inside it must not
+            // pick up another of our items, which would reuse this slot's workspace re-entrantly.
+            tbb::this_task_arena::isolate([&] { evaluate_item(i); });
+          }
+        },
+        tbb::simple_partitioner{});  // grain 1: items can be costly (a whole simulation)
+  });
+
+  if (failure.failed()) {
+    const std::size_t i = failure.index();
+    const auto point = points.subspan(i * dim, dim);
+    throw BatchEvaluationError(i, std::vector<double>(point.begin(), point.end()),
+                               failure.message());
+  }
+}
+
+}  // namespace vssga::core
