@@ -8,11 +8,19 @@ add_library(vssga_app STATIC
   src/tracking_report.cpp
   src/plots.cpp
   src/output_directory.cpp
+  src/gain_tuning_problem.cpp
+  src/tune_config.cpp
+  src/checkpoint.cpp
+  src/tune_outputs.cpp
+  src/tune_runner.cpp
+  src/command_tune.cpp
+  src/command_verify.cpp
 )
 add_library(vssga::app ALIAS vssga_app)
 target_include_directories(vssga_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(vssga_app PUBLIC vssga::sim vssga::ga vssga::core CLI11::CLI11
-  nlohmann_json::nlohmann_json spdlog::spdlog fmt::fmt vssga::options)
+  nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus spdlog::spdlog fmt::fmt vssga::options)
 
 add_executable(vssga src/main.cpp)
 target_link_libraries(vssga PRIVATE vssga::app)
+target_compile_definitions(vssga_app PRIVATE VSSGA_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden")

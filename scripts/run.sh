@@ -5,4 +5,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/bootstrap.sh
 scripts/build.sh default
-exec build/default/app/vssga dynamics --pose qn "$@"
+exec build/default/app/vssga tune "$@"

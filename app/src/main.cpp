@@ -9,6 +9,7 @@
 
 #include "command_dynamics.hpp"
 #include "command_simulate.hpp"
+#include "command_tune.hpp"
 #include "vssga/core/error.hpp"
 
 int main(int argc, char** argv) {
@@ -19,6 +20,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   vssga::app::register_dynamics_command(app);
   vssga::app::register_simulate_command(app);
+  vssga::app::register_tune_command(app);
+  vssga::app::register_verify_command(app);
 
   try {
     app.parse(argc, argv);
@@ -28,6 +31,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command's own status (130: stopped with a checkpoint)
   } catch (const CLI::ParseError& e) {
     std::cerr << "vssga: error: " << e.what() << "\n(run 'vssga --help' for usage)\n";
     return 2;

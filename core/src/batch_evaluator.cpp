@@ -4,6 +4,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
+#include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -65,11 +66,19 @@ std::size_t default_thread_count() {
 
 struct BatchEvaluator::Impl {
   Impl(const EvaluationProblem& p, std::size_t n)
-      : problem(&p), dimension(p.dimension()), threads(n), arena(static_cast<int>(n)) {}
+      : problem(&p),
+        dimension(p.dimension()),
+        threads(n),
+        // Raise TBB's process-wide worker limit when more threads than cores are asked for
+        // (e.g. a 4-thread determinism check on 2 cores); it never lowers the default.
+        parallelism(tbb::global_control::max_allowed_parallelism,
+                    std::max<std::size_t>(n, default_thread_count())),
+        arena(static_cast<int>(n)) {}
 
   const EvaluationProblem* problem;
   std::size_t dimension;
   std::size_t threads;
+  tbb::global_control parallelism;
   tbb::task_arena arena;
   /// workspaces[s] belongs to arena slot s; a slot runs one task at a time (see isolate below).
   std::vector<std::unique_ptr<EvaluationWorkspace>> workspaces;

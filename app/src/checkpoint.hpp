@@ -1,0 +1,22 @@
+#pragma once
+/// A GA run's complete state on disk: written atomically after every generation, checksummed,
+/// tagged with the program version and the configuration hash, so that a resume continues
+/// bit for bit and a foreign, truncated or corrupted file is refused, never silently used.
+
+#include <filesystem>
+#include <string>
+
+#include "vssga/ga/ga_state.hpp"
+
+namespace vssga::app {
+
+/// Writes `state` to `path` (temporary name, then rename).
+void write_checkpoint(const std::filesystem::path& path, const ga::GaState& state,
+                      const std::string& config_hash);
+
+/// Reads a checkpoint written by write_checkpoint. Throws core::InputError naming the file for
+/// a bad checksum, another version or another configuration hash, or malformed content.
+[[nodiscard]] ga::GaState read_checkpoint(const std::filesystem::path& path,
+                                          const std::string& config_hash);
+
+}  // namespace vssga::app

@@ -1,0 +1,106 @@
+#include "command_tune.hpp"
+
+#include <fmt/chrono.h>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+#include "output_directory.hpp"
+#include "robot_source.hpp"
+#include "tune_runner.hpp"
+#include "vssga/core/error.hpp"
+
+namespace vssga::app {
+namespace {
+
+struct TuneArguments {
+  std::string config_file, out, resume;
+  std::vector<int> cases;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::int64_t> generations, population;
+  std::size_t threads = 0;
+  bool no_vss = false, print_config = false, quiet = false, force = false;
+  std::optional<int> stop_after;
+};
+
+std::string default_run_directory() {
+  const auto now = std::chrono::system_clock::now();
+  return fmt::format("runs/{:%Y%m%d-%H%M%S}", fmt::localtime(std::chrono::system_clock::to_time_t(now)));
+}
+
+int run_tune(const TuneArguments& args) {
+  TuneRunOptions options;
+  options.threads = args.threads;
+  options.quiet = args.quiet;
+  options.stop_after_generation = args.stop_after;
+  if (args.quiet) spdlog::set_level(spdlog::level::warn);
+  install_stop_handlers();
+
+  if (!args.resume.empty()) {
+    const std::filesystem::path dir(args.resume);
+    const auto config_path = dir / "config.toml";
+    if (!std::filesystem::exists(config_path)) {
+      throw core::InputError("--resume", "a run directory with config.toml",
+                             fmt::format("\"{}\"", args.resume));
+    }
+    const TuneConfig config =
+        parse_tune_config(read_text_file(config_path.string(), "--resume"), config_path.string());
+    return run_tuning(config, dir, options);
+  }
+
+  TuneConfig config;
+  if (!args.config_file.empty()) {
+    config = parse_tune_config(read_text_file(args.config_file, "--config"), args.config_file);
+  }
+  if (!args.cases.empty()) config.cases = args.cases;
+  if (args.seed) config.seed = *args.seed;
+  if (args.generations) config.generations = *args.generations;
+  if (args.population) config.population = *args.population;
+  if (args.no_vss) config.vss = false;
+  config.validate();
+  if (args.print_config) {
+    std::cout << to_toml(config);
+    return 0;
+  }
+  const std::string out = args.out.empty() ? default_run_directory() : args.out;
+  const auto dir = prepare_output_directory(out, "--out", args.force);
+  spdlog::info("vssga tune: cases {}, seed {}, population {}, generations {}, VSS {}, output {}",
+               fmt::join(config.cases, ","), config.seed, config.population, config.generations,
+               config.vss ? "on" : "off", dir.string());
+  const int status = run_tuning(config, dir, options);
+  if (status == 0 && !args.quiet) {
+    std::cout << read_text_file((dir / "summary.md").string(), "summary");
+  }
+  return status;
+}
+
+}  // namespace
+
+void register_tune_command(CLI::App& app) {
+  auto args = std::make_shared<TuneArguments>();
+  CLI::App* cmd = app.add_subcommand(
+      "tune", "Tune the 12 gains with the VSS-GA (default: the method's experiment, cases 1-4)");
+  cmd->add_option("--config", args->config_file, "TOML configuration (see --print-config)");
+  cmd->add_flag("--print-config", args->print_config, "print the effective configuration as TOML");
+  cmd->add_option("--case", args->cases, "case 1-4 (repeatable)");
+  cmd->add_option("--seed", args->seed, "master seed");
+  cmd->add_option("--generations", args->generations, "generations after the initial one");
+  cmd->add_option("--population", args->population, "individuals per generation");
+  cmd->add_option("--threads", args->threads, "worker threads (0: all cores); results do not depend on it");
+  cmd->add_flag("--no-vss", args->no_vss, "the same GA without the variable search space");
+  cmd->add_option("--out", args->out, "output directory (default runs/<date>-<time>)");
+  cmd->add_flag("--force", args->force, "write into an existing output directory");
+  cmd->add_option("--resume", args->resume, "continue the run in this directory");
+  cmd->add_flag("--quiet", args->quiet, "no progress lines");
+  cmd->add_option("--stop-after-generation", args->stop_after,
+                  "testing: stop as on Ctrl-C after this generation")->group("");
+  cmd->callback([args] {
+    const int status = run_tune(*args);
+    if (status != 0) throw CLI::RuntimeError(status);
+  });
+}
+
+}  // namespace vssga::app

@@ -1,0 +1,351 @@
+#include "tune_config.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <toml++/toml.h>
+
+#include "simulation_setup.hpp"
+#include "vssga/core/error.hpp"
+#include "vssga/sim/inverse_kinematics.hpp"
+
+namespace vssga::app {
+namespace {
+
+using core::InputError;
+
+/// One TOML key bound to a field: how to read it and how to print it.
+struct Field {
+  std::string section, key;
+  std::function<void(const toml::node&, const std::string&)> read;
+  std::function<std::string()> write;
+};
+
+std::string type_of(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    default: return "a date/time";
+  }
+}
+
+double read_double(const toml::node& node, const std::string& name) {
+  if (const auto v = node.as_floating_point()) return v->get();
+  if (const auto v = node.as_integer()) return static_cast<double>(v->get());
+  throw InputError(name, "a number", type_of(node));
+}
+
+std::int64_t read_integer(const toml::node& node, const std::string& name) {
+  if (const auto v = node.as_integer()) return v->get();
+  throw InputError(name, "an integer", type_of(node));
+}
+
+std::string number_text(double value) {
+  std::string text = fmt::format("{}", value);
+  if (text.find_first_of(".eEn") == std::string::npos) text += ".0";  // keep it a TOML float
+  return text;
+}
+
+std::vector<Field> fields(TuneConfig& c) {
+  std::vector<Field> out;
+  const auto add_double = [&](const char* section, const char* key, double& field) {
+    out.push_back({section, key,
+                   [&field](const toml::node& n, const std::string& name) {
+                     field = read_double(n, name);
+                   },
+                   [&field] { return number_text(field); }});
+  };
+  const auto add_integer = [&](const char* section, const char* key, std::int64_t& field) {
+    out.push_back({section, key,
+                   [&field](const toml::node& n, const std::string& name) {
+                     field = read_integer(n, name);
+                   },
+                   [&field] { return std::to_string(field); }});
+  };
+  const auto add_bool = [&](const char* section, const char* key, bool& field) {
+    out.push_back({section, key,
+                   [&field](const toml::node& n, const std::string& name) {
+                     const auto v = n.as_boolean();
+                     if (!v) throw InputError(name, "true or false", type_of(n));
+                     field = v->get();
+                   },
+                   [&field] { return std::string(field ? "true" : "false"); }});
+  };
+  const auto add_string = [&](const char* section, const char* key, std::string& field) {
+    out.push_back({section, key,
+                   [&field](const toml::node& n, const std::string& name) {
+                     const auto v = n.as_string();
+                     if (!v) throw InputError(name, "a string", type_of(n));
+                     field = v->get();
+                   },
+                   [&field] { return fmt::format("\"{}\"", field); }});
+  };
+  out.push_back({"run", "cases",
+                 [&c](const toml::node& n, const std::string& name) {
+                   const auto* array = n.as_array();
+                   if (!array) throw InputError(name, "an array of case numbers", type_of(n));
+                   c.cases.clear();
+                   for (const toml::node& item : *array) {
+                     c.cases.push_back(static_cast<int>(read_integer(item, name)));
+                   }
+                 },
+                 [&c] { return fmt::format("[{}]", fmt::join(c.cases, ", ")); }});
+  out.push_back({"run", "seed",
+                 [&c](const toml::node& n, const std::string& name) {
+                   const std::int64_t v = read_integer(n, name);
+                   if (v < 0) throw InputError(name, "a seed >= 0", std::to_string(v));
+                   c.seed = static_cast<std::uint64_t>(v);
+                 },
+                 [&c] { return std::to_string(c.seed); }});
+  add_integer("ga", "population", c.population);
+  add_integer("ga", "generations", c.generations);
+  add_integer("ga", "elites", c.elites);
+  add_integer("ga", "tournament_size", c.tournament_size);
+  add_double("ga", "crossover_probability", c.crossover_probability);
+  add_double("ga", "swap_probability", c.swap_probability);
+  add_double("ga", "mutation_probability", c.mutation_probability);
+  add_double("gains", "kv_min", c.kv_min);
+  add_double("gains", "kv_max", c.kv_max);
+  add_double("gains", "kp_min", c.kp_min);
+  add_double("gains", "kp_max", c.kp_max);
+  add_integer("gains", "kv_bits", c.kv_bits);
+  add_integer("gains", "kp_bits", c.kp_bits);
+  add_double("gains", "manual_kv", c.manual_kv);
+  add_double("gains", "manual_kp", c.manual_kp);
+  add_double("gains", "initial_kv_half_width", c.initial_kv_half_width);
+  add_double("gains", "initial_kp_half_width", c.initial_kp_half_width);
+  add_bool("vss", "enabled", c.vss);
+  add_integer("vss", "window_generations", c.window_generations);
+  add_integer("vss", "narrowed_generations", c.narrowed_generations);
+  add_double("vss", "kv_half_width", c.vss_kv_half_width);
+  add_double("vss", "kp_half_width", c.vss_kp_half_width);
+  add_double("vss", "relative_tolerance", c.relative_tolerance);
+  add_double("simulation", "servo_period_s", c.servo_period_s);
+  add_integer("simulation", "substeps", c.substeps);
+  add_string("simulation", "integrator", c.integrator);
+  add_string("simulation", "friction", c.friction);
+  add_string("simulation", "error", c.error);
+  add_double("simulation", "divergence_bound_m", c.divergence_bound_m);
+  add_double("simulation", "max_condition_number", c.max_condition_number);
+  add_double("simulation", "penalty", c.penalty);
+  add_bool("simulation", "enforce_joint_limits", c.enforce_joint_limits);
+  add_string("simulation", "initial_configuration", c.initial_configuration);
+  add_double("trajectory", "total_time_s", c.total_time_s);
+  add_double("trajectory", "ramp_time_s", c.ramp_time_s);
+  add_double("trajectory", "sample_period_s", c.sample_period_s);
+  add_double("trajectory", "amplitude_m", c.amplitude_m);
+  add_string("trajectory", "phase_reference", c.phase_reference);
+  add_double("model_error", "mass_scale", c.mass_scale);
+  add_double("model_error", "inertia_scale", c.inertia_scale);
+  add_double("model_error", "payload_kg", c.payload_kg);
+  return out;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1] ? 1 : 0)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string nearest(const std::string& name, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::size_t best_distance = SIZE_MAX;
+  for (const std::string& c : candidates) {
+    const std::size_t d = edit_distance(name, c);
+    if (d < best_distance) {
+      best_distance = d;
+      best = c;
+    }
+  }
+  return best;
+}
+
+void require(bool ok, const std::string& field, const std::string& expected, const std::string& found) {
+  if (!ok) throw InputError(field, expected, found);
+}
+
+}  // namespace
+
+void TuneConfig::validate() const {
+  require(!cases.empty(), "run.cases", "at least one case", "an empty list");
+  for (const int c : cases) {
+    require(c >= 1 && c <= 4, "run.cases", "case numbers 1, 2, 3 or 4", std::to_string(c));
+  }
+  const auto bits_ok = [](std::int64_t b) { return b >= 1 && b <= 32; };
+  require(bits_ok(kv_bits), "gains.kv_bits", "1..32 bits", std::to_string(kv_bits));
+  require(bits_ok(kp_bits), "gains.kp_bits", "1..32 bits", std::to_string(kp_bits));
+  require(kv_min > 0 && std::isfinite(kv_max) && kv_min < kv_max, "gains.kv_min",
+          "0 < kv_min < kv_max", fmt::format("[{}, {}]", kv_min, kv_max));
+  require(kp_min > 0 && std::isfinite(kp_max) && kp_min < kp_max, "gains.kp_min",
+          "0 < kp_min < kp_max", fmt::format("[{}, {}]", kp_min, kp_max));
+  require(population >= 2 && population <= 1'000'000, "ga.population", "2..1000000",
+          std::to_string(population));
+  require(generations >= 1 && generations <= 10'000'000, "ga.generations", "1..10000000",
+          std::to_string(generations));
+  require(elites >= 0 && elites + 1 < population, "ga.elites",
+          fmt::format("0 <= elites < population - 1 = {}", population - 1), std::to_string(elites));
+  require(window_generations >= 1, "vss.window_generations", "an integer >= 1",
+          std::to_string(window_generations));
+  require(narrowed_generations >= 1, "vss.narrowed_generations", "an integer >= 1",
+          std::to_string(narrowed_generations));
+  require(substeps >= 1 && substeps <= 1000, "simulation.substeps", "1..1000", std::to_string(substeps));
+  (void)parse_integrator(integrator, "simulation.integrator");
+  (void)parse_friction(friction, "simulation.friction");
+  (void)parse_error_measure(error, "simulation.error");
+  (void)sim::parse_arm_configuration(initial_configuration, "simulation.initial_configuration");
+  require(phase_reference == "start" || phase_reference == "origin", "trajectory.phase_reference",
+          "start or origin", fmt::format("\"{}\"", phase_reference));
+  // The GA and simulator validate the rest with their own field names.
+  make_ga_config(*this).validate("ga.");
+  make_simulation_config(*this).validate(make_trajectory_config(*this, cases.front()));
+}
+
+TuneConfig parse_tune_config(const std::string& toml_text, const std::string& source) {
+  toml::table table;
+  try {
+    table = toml::parse(toml_text, source);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}", source, e.source().begin.line, e.source().begin.column),
+                     "valid TOML", std::string(e.description()));
+  }
+  TuneConfig config;
+  std::vector<Field> known = fields(config);
+  std::vector<std::string> sections;
+  for (const Field& f : known) {
+    if (std::find(sections.begin(), sections.end(), f.section) == sections.end()) {
+      sections.push_back(f.section);
+    }
+  }
+  for (const auto& [section_key, section_node] : table) {
+    const std::string section(section_key.str());
+    if (std::find(sections.begin(), sections.end(), section) == sections.end()) {
+      throw InputError(section, fmt::format("a known section (did you mean [{}]?)",
+                                            nearest(section, sections)),
+                       "an unknown section");
+    }
+    const toml::table* entries = section_node.as_table();
+    if (entries == nullptr) throw InputError(section, "a table", type_of(section_node));
+    for (const auto& [key_name, value] : *entries) {
+      const std::string key(key_name.str());
+      const std::string name = section + "." + key;
+      const auto it = std::find_if(known.begin(), known.end(), [&](const Field& f) {
+        return f.section == section && f.key == key;
+      });
+      if (it == known.end()) {
+        std::vector<std::string> keys;
+        for (const Field& f : known) {
+          if (f.section == section) keys.push_back(f.key);
+        }
+        throw InputError(name, fmt::format("a known key (did you mean {}.{}?)", section,
+                                           nearest(key, keys)),
+                         "an unknown key");
+      }
+      it->read(value, name);
+    }
+  }
+  config.validate();
+  return config;
+}
+
+std::string to_toml(const TuneConfig& config) {
+  TuneConfig copy = config;
+  std::string out = "# vssga tune configuration (every field; defaults are the method's)\n";
+  std::string current;
+  for (const Field& f : fields(copy)) {
+    if (f.section != current) {
+      out += fmt::format("{}[{}]\n", current.empty() ? "" : "\n", f.section);
+      current = f.section;
+    }
+    out += fmt::format("{} = {}\n", f.key, f.write());
+  }
+  return out;
+}
+
+std::string config_hash(const TuneConfig& config) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  for (const unsigned char c : to_toml(config)) {
+    hash ^= c;
+    hash *= 0x100000001b3ull;
+  }
+  return fmt::format("{:016x}", hash);
+}
+
+ga::GaConfig make_ga_config(const TuneConfig& c) {
+  ga::GaConfig g;
+  g.population = static_cast<std::size_t>(std::max<std::int64_t>(c.population, 0));
+  g.elites = static_cast<std::size_t>(std::max<std::int64_t>(c.elites, 0));
+  g.tournament_size = static_cast<std::size_t>(std::max<std::int64_t>(c.tournament_size, 0));
+  g.crossover_probability = c.crossover_probability;
+  g.swap_probability = c.swap_probability;
+  g.mutation_probability = c.mutation_probability;
+  g.generations = static_cast<int>(std::clamp<std::int64_t>(c.generations, -1, INT32_MAX));
+  g.seed = c.seed;
+  std::vector<ga::Interval> intervals;
+  std::vector<int> bits;
+  for (int i = 0; i < 6; ++i) {
+    intervals.push_back({c.kv_min, c.kv_max});
+    bits.push_back(static_cast<int>(c.kv_bits));
+  }
+  for (int i = 0; i < 6; ++i) {
+    intervals.push_back({c.kp_min, c.kp_max});
+    bits.push_back(static_cast<int>(c.kp_bits));
+  }
+  g.space = ga::SearchSpace(intervals, bits);
+  g.initial_center.assign(6, c.manual_kv);
+  g.initial_center.resize(12, c.manual_kp);
+  g.initial_half_widths.assign(6, c.initial_kv_half_width);
+  g.initial_half_widths.resize(12, c.initial_kp_half_width);
+  g.stagnation.enabled = c.vss;
+  g.stagnation.window_generations = static_cast<int>(c.window_generations);
+  g.stagnation.narrowed_generations = static_cast<int>(c.narrowed_generations);
+  g.stagnation.half_widths.assign(6, c.vss_kv_half_width);
+  g.stagnation.half_widths.resize(12, c.vss_kp_half_width);
+  g.stagnation.relative_tolerance = c.relative_tolerance;
+  return g;
+}
+
+sim::SimulationConfig make_simulation_config(const TuneConfig& c) {
+  sim::SimulationConfig s;
+  s.servo_period_s = c.servo_period_s;
+  s.substeps = static_cast<int>(std::clamp<std::int64_t>(c.substeps, -1, 100000));
+  s.integrator = parse_integrator(c.integrator, "simulation.integrator");
+  s.plant_friction = parse_friction(c.friction, "simulation.friction");
+  s.error_measure = parse_error_measure(c.error, "simulation.error");
+  s.divergence_bound_m = c.divergence_bound_m;
+  s.max_condition_number = c.max_condition_number;
+  s.penalty = c.penalty;
+  s.enforce_joint_limits = c.enforce_joint_limits;
+  s.initial_configuration =
+      sim::parse_arm_configuration(c.initial_configuration, "simulation.initial_configuration");
+  return s;
+}
+
+sim::TrajectoryConfig make_trajectory_config(const TuneConfig& c, int case_number) {
+  sim::TrajectoryConfig t = sim::case_trajectory(case_number);
+  t.total_time_s = c.total_time_s;
+  t.ramp_time_s = c.ramp_time_s;
+  t.sample_period_s = c.sample_period_s;
+  t.amplitude_m = c.amplitude_m;
+  t.phase_reference =
+      c.phase_reference == "origin" ? sim::PhaseReference::Origin : sim::PhaseReference::Start;
+  return t;
+}
+
+}  // namespace vssga::app

@@ -1,0 +1,33 @@
+#pragma once
+/// Helpers of the app tests: scratch directories, small tuning runs, file comparison.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tune_config.hpp"
+
+namespace vssga::test {
+
+/// A fresh empty directory under the system temp dir, removed when the object dies.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name);
+  ~ScratchDir();
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// Population 20, 15 generations, case 1 on a 1 s trajectory: a whole run in about a second.
+[[nodiscard]] app::TuneConfig small_config();
+
+/// Every regular file under `dir`, as paths relative to it, sorted.
+[[nodiscard]] std::vector<std::string> files_under(const std::filesystem::path& dir);
+
+[[nodiscard]] std::string file_text(const std::filesystem::path& path);
+
+}  // namespace vssga::test

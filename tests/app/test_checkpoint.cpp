@@ -1,0 +1,63 @@
+// Checkpoints: exact round trip; another configuration, a truncated or corrupted file refused.
+#include <doctest/doctest.h>
+
+#include <fstream>
+
+#include "app_test_support.hpp"
+#include "checkpoint.hpp"
+#include "tune_runner.hpp"
+#include "vssga/core/error.hpp"
+
+namespace {
+
+using namespace vssga;
+
+std::filesystem::path interrupted_run(const test::ScratchDir& scratch) {
+  app::TuneRunOptions options;
+  options.quiet = true;
+  options.threads = 2;
+  options.stop_after_generation = 3;
+  REQUIRE(app::run_tuning(test::small_config(), scratch.path(), options) == 130);
+  return scratch.path() / "case1" / "checkpoint.vck";
+}
+
+}  // namespace
+
+TEST_CASE("checkpoint: read(write(state)) is the same state, bit for bit") {
+  test::ScratchDir scratch("checkpoint-roundtrip");
+  const auto path = interrupted_run(scratch);
+  const std::string hash = app::config_hash(test::small_config());
+  const ga::GaState state = app::read_checkpoint(path, hash);
+  CHECK(state.next_generation == 4);
+  const auto copy = scratch.path() / "copy.vck";
+  app::write_checkpoint(copy, state, hash);
+  CHECK(app::read_checkpoint(copy, hash) == state);
+  CHECK(test::file_text(copy) == test::file_text(path));
+}
+
+TEST_CASE("checkpoint: one of another configuration is refused") {
+  test::ScratchDir scratch("checkpoint-config");
+  const auto path = interrupted_run(scratch);
+  CHECK_THROWS_WITH_AS((void)app::read_checkpoint(path, "0000000000000000"),
+                       doctest::Contains("expected a checkpoint of this configuration"),
+                       core::InputError);
+}
+
+TEST_CASE("checkpoint: a truncated or corrupted file is detected") {
+  test::ScratchDir scratch("checkpoint-corrupt");
+  const auto path = interrupted_run(scratch);
+  const std::string hash = app::config_hash(test::small_config());
+  const std::string text = test::file_text(path);
+  {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << text.substr(0, text.size() / 2);
+  }
+  CHECK_THROWS_WITH_AS((void)app::read_checkpoint(path, hash),
+                       doctest::Contains("the file is truncated or corrupted"), core::InputError);
+  std::string flipped = text;
+  flipped[text.size() - 10] = flipped[text.size() - 10] == '1' ? '2' : '1';
+  {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << flipped;
+  }
+  CHECK_THROWS_WITH_AS((void)app::read_checkpoint(path, hash),
+                       doctest::Contains("the file is truncated or corrupted"), core::InputError);
+}

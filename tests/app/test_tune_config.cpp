@@ -1,0 +1,86 @@
+// The tune configuration: every field range-checked with a clear error; TOML round trip.
+#include <doctest/doctest.h>
+
+#include "tune_config.hpp"
+#include "vssga/core/error.hpp"
+
+namespace {
+
+using namespace vssga;
+
+std::string error_of(const std::string& toml) {
+  try {
+    (void)app::parse_tune_config(toml, "test.toml");
+  } catch (const core::InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+}  // namespace
+
+TEST_CASE("tune config: the defaults are the method's and survive a TOML round trip") {
+  const app::TuneConfig defaults;
+  CHECK(defaults.population == 100);
+  CHECK(defaults.generations == 200);
+  CHECK(defaults.elites == 6);
+  CHECK(defaults.crossover_probability == 0.875);
+  CHECK(defaults.mutation_probability == 0.01);
+  const std::string text = app::to_toml(defaults);
+  const app::TuneConfig parsed = app::parse_tune_config(text, "round-trip");
+  CHECK(app::to_toml(parsed) == text);
+  CHECK(app::config_hash(parsed) == app::config_hash(defaults));
+}
+
+TEST_CASE("tune config: a changed field changes the hash") {
+  app::TuneConfig config;
+  const std::string before = app::config_hash(config);
+  config.seed = 2;
+  CHECK(app::config_hash(config) != before);
+}
+
+TEST_CASE("tune config: an unknown key is refused with the nearest valid key") {
+  CHECK(error_of("[ga]\npopulaton = 10\n") ==
+        "ga.populaton: expected a known key (did you mean ga.population?), found an unknown key");
+  CHECK(error_of("[simulaton]\n") ==
+        "simulaton: expected a known section (did you mean [simulation]?), found an unknown "
+        "section");
+}
+
+TEST_CASE("tune config: population <= elites + 1 is refused") {
+  CHECK(error_of("[ga]\npopulation = 7\n") ==
+        "ga.elites: expected 0 <= elites < population - 1 = 6, found 6");
+}
+
+TEST_CASE("tune config: a probability outside [0, 1] is refused") {
+  CHECK(error_of("[ga]\nmutation_probability = 1.5\n").starts_with("ga.mutation_probability: expected"));
+  CHECK(error_of("[ga]\ncrossover_probability = -0.1\n").starts_with("ga.crossover_probability: expected"));
+}
+
+TEST_CASE("tune config: bits outside 1..32 are refused") {
+  CHECK(error_of("[gains]\nkp_bits = 0\n") == "gains.kp_bits: expected 1..32 bits, found 0");
+  CHECK(error_of("[gains]\nkv_bits = 33\n") == "gains.kv_bits: expected 1..32 bits, found 33");
+}
+
+TEST_CASE("tune config: an empty search interval is refused") {
+  CHECK(error_of("[gains]\nkp_min = 5000\nkp_max = 5000\n") ==
+        "gains.kp_min: expected 0 < kp_min < kp_max, found [5000, 5000]");
+}
+
+TEST_CASE("tune config: generations < 1 and huge values are refused") {
+  CHECK(error_of("[ga]\ngenerations = 0\n") == "ga.generations: expected 1..10000000, found 0");
+  CHECK(error_of("[ga]\npopulation = 1000000000\n") ==
+        "ga.population: expected 2..1000000, found 1000000000");
+}
+
+TEST_CASE("tune config: wrong types and malformed TOML are named") {
+  CHECK(error_of("[ga]\npopulation = \"many\"\n") ==
+        "ga.population: expected an integer, found a string");
+  CHECK(error_of("[ga\n").starts_with("test.toml:1:"));
+  CHECK(error_of("[simulation]\nintegrator = \"rk5\"\n") ==
+        "simulation.integrator: expected rk4 or euler, found \"rk5\"");
+  CHECK(error_of("[simulation]\nservo_period_s = 0.003\n") ==
+        "simulation.servo_period_s: expected a period that divides the sample period 0.01 s, "
+        "found 0.003");
+  CHECK(error_of("[run]\ncases = [5]\n") == "run.cases: expected case numbers 1, 2, 3 or 4, found 5");
+}
