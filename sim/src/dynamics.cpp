@@ -110,28 +110,42 @@ JointVector inverse_dynamics(const RobotModel& model, const JointVector& q, cons
   return tau;
 }
 
-void mass_matrix_from_frames(const RobotModel& model, const KinematicFrames& frames,
-                             bool with_armature, Matrix6& mass) {
+namespace {
+
+/// Per-link inertial quantities in base-frame axes for one state, shared by M(q) and the
+/// base-frame Newton-Euler pass of forward dynamics.
+struct LinksInBase {
+  std::array<Vector3, kJointCount> com;      ///< COM position [m]
+  std::array<Matrix3, kJointCount> inertia;  ///< inertia about the COM [kg m^2]
+};
+
+void links_in_base(const RobotModel& model, const KinematicFrames& frames, LinksInBase& links) {
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const Matrix3& rotation = frames.rotation[j + 1];
+    links.com[j] = frames.origin[j + 1] + rotation * model.link(j).com_m;
+    links.inertia[j].noalias() = rotation * model.link(j).inertia_kgm2 * rotation.transpose();
+  }
+}
+
+void mass_matrix_from_links(const RobotModel& model, const KinematicFrames& frames,
+                            const LinksInBase& links, bool with_armature, Matrix6& mass) {
   // Composite rigid bodies in base-frame axes. For joint j, links j..5 move as one body about
   // the axis (z_j, o_j) with unit angular acceleration from rest; the wrench this needs, taken
   // about each earlier axis, is column j of M. Composite mass, first moment and inertia about
   // the base origin accumulate from the tip.
   double composite_mass = 0.0;
-  Vector3 first_moment = Vector3::Zero();           // sum m c
-  Matrix3 inertia_at_origin = Matrix3::Zero();      // sum I about the base origin
+  Vector3 first_moment = Vector3::Zero();       // sum m c
+  Matrix3 inertia_at_origin = Matrix3::Zero();  // sum I about the base origin
   for (std::size_t jj = kJointCount; jj-- > 0;) {
-    const LinkParameters& link = model.link(jj);
-    const Matrix3& rotation = frames.rotation[jj + 1];
-    const Vector3 com = frames.origin[jj + 1] + rotation * link.com_m;
-    composite_mass += link.mass_kg;
-    first_moment += link.mass_kg * com;
-    inertia_at_origin.noalias() += rotation * link.inertia_kgm2 * rotation.transpose();
-    inertia_at_origin += link.mass_kg * (com.squaredNorm() * Matrix3::Identity() -
-                                         com * com.transpose());
+    const double m = model.link(jj).mass_kg;
+    const Vector3& com = links.com[jj];
+    composite_mass += m;
+    first_moment += m * com;
+    inertia_at_origin += links.inertia[jj];
+    inertia_at_origin += m * (com.squaredNorm() * Matrix3::Identity() - com * com.transpose());
 
     const Vector3 axis = frames.rotation[jj].col(2);
-    const Vector3 point = frames.origin[jj];
-    const Vector3 origin_accel = point.cross(axis);  // base-origin point of the rotating body
+    const Vector3 origin_accel = frames.origin[jj].cross(axis);  // of the base-origin point
     const Vector3 f = composite_mass * origin_accel + axis.cross(first_moment);
     const Vector3 n_origin = inertia_at_origin * axis + first_moment.cross(origin_accel);
     const auto col = static_cast<Eigen::Index>(jj);
@@ -144,6 +158,48 @@ void mass_matrix_from_frames(const RobotModel& model, const KinematicFrames& fra
     }
   }
   if (with_armature) mass.diagonal() += model.armature_kgm2();
+}
+
+/// C(q, qd) qd (+ g(q)) by Newton-Euler in base-frame axes, reusing the frames and base-frame
+/// inertias that M(q) needed anyway: no frame-to-frame rotations. qdd = 0.
+JointVector bias_in_base(const RobotModel& model, const KinematicFrames& frames,
+                         const LinksInBase& links, const JointVector& qd, bool with_gravity) {
+  std::array<Vector3, kJointCount> force;
+  std::array<Vector3, kJointCount> moment;  // about the COM
+  Vector3 omega = Vector3::Zero();
+  Vector3 omega_dot = Vector3::Zero();
+  // Acceleration of the origin of frame j (a point of both link j-1 and link j).
+  Vector3 accel = with_gravity ? Vector3(-model.gravity_mps2()) : Vector3(Vector3::Zero());
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const Vector3 axis_rate = frames.rotation[j].col(2) * qd[static_cast<Eigen::Index>(j)];
+    omega_dot += omega.cross(axis_rate);
+    omega += axis_rate;
+    const Vector3 to_com = links.com[j] - frames.origin[j];
+    const Vector3 com_accel = accel + omega_dot.cross(to_com) + omega.cross(omega.cross(to_com));
+    force[j] = model.link(j).mass_kg * com_accel;
+    moment[j] = links.inertia[j] * omega_dot + omega.cross(links.inertia[j] * omega);
+    const Vector3 lever = frames.origin[j + 1] - frames.origin[j];
+    accel += omega_dot.cross(lever) + omega.cross(omega.cross(lever));
+  }
+  JointVector tau;
+  Vector3 f = Vector3::Zero();  // force on link j+1 from link j
+  Vector3 n = Vector3::Zero();  // its moment about the origin of frame j+1
+  for (std::size_t jj = kJointCount; jj-- > 0;) {
+    const Vector3& o = frames.origin[jj];
+    n += (frames.origin[jj + 1] - o).cross(f) + (links.com[jj] - o).cross(force[jj]) + moment[jj];
+    f += force[jj];
+    tau[static_cast<Eigen::Index>(jj)] = frames.rotation[jj].col(2).dot(n);
+  }
+  return tau;
+}
+
+}  // namespace
+
+void mass_matrix_from_frames(const RobotModel& model, const KinematicFrames& frames,
+                             bool with_armature, Matrix6& mass) {
+  LinksInBase links;
+  links_in_base(model, frames, links);
+  mass_matrix_from_links(model, frames, links, with_armature, mass);
 }
 
 Matrix6 mass_matrix(const RobotModel& model, const JointVector& q, bool with_armature,
@@ -176,9 +232,10 @@ JointVector forward_dynamics(const RobotModel& model, const JointVector& q, cons
                              DynamicsWorkspace& ws) {
   compute_joint_trig(model, q, ws.trig);
   forward_kinematics(model, ws.trig, ws.frames);
-  mass_matrix_from_frames(model, ws.frames, options.motor_inertia, ws.mass);
-  JointVector rhs = tau - rigid_body_torque(model, ws.trig, qd, JointVector::Zero(),
-                                            options.gravity);
+  LinksInBase links;
+  links_in_base(model, ws.frames, links);
+  mass_matrix_from_links(model, ws.frames, links, options.motor_inertia, ws.mass);
+  JointVector rhs = tau - bias_in_base(model, ws.frames, links, qd, options.gravity);
   if (options.friction != FrictionMode::None) rhs -= friction_torque(model, qd, options.friction);
   ws.mass_factor.compute(ws.mass);
   return ws.mass_factor.solve(rhs);
