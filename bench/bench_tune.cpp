@@ -1,0 +1,44 @@
+// One GA generation of 100 individuals on the real problem (case 1, default settings: 5 s
+// trajectory, 1 ms RK4 servo loop), with the batch evaluator on 1 and 2 threads. Every
+// iteration steps the same generation from the same state, so it does the same work.
+// Run: build/default/bench/bench_tune --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <memory>
+
+#include "gain_tuning_problem.hpp"
+#include "tune_config.hpp"
+#include "vssga/core/batch_evaluator.hpp"
+#include "vssga/ga/genetic_algorithm.hpp"
+#include "vssga/sim/puma560.hpp"
+
+namespace {
+
+using namespace vssga;
+
+void BM_TuneGeneration(benchmark::State& st) {
+  const app::TuneConfig config;  // the method's defaults
+  auto simulator = std::make_shared<const sim::Simulator>(
+      sim::puma560(), sim::puma560(), app::make_trajectory_config(config, 1),
+      app::make_simulation_config(config));
+  const app::GainTuningProblem problem(simulator);
+  core::BatchEvaluator evaluator(problem, static_cast<std::size_t>(st.range(0)));
+  const ga::GeneticAlgorithm algorithm(app::make_ga_config(config), problem, evaluator);
+  const ga::GaState initial = algorithm.initialize();
+  std::size_t evaluations = 0;
+  for (auto _ : st) {
+    st.PauseTiming();
+    ga::GaState state = initial;
+    st.ResumeTiming();
+    algorithm.step(state);
+    evaluations += state.history.back().evaluations;
+    benchmark::DoNotOptimize(state.best.result.cost);
+  }
+  st.SetItemsProcessed(static_cast<std::int64_t>(evaluations));  // evaluations per second
+}
+BENCHMARK(BM_TuneGeneration)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()
+    ->Unit(benchmark::kMillisecond)->MinTime(5.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
