@@ -88,6 +88,21 @@ std::vector<Field> fields(TuneConfig& c) {
                    },
                    [&field] { return fmt::format("\"{}\"", field); }});
   };
+  const auto add_point = [&](const char* section, const char* key, std::array<double, 3>& field) {
+    out.push_back({section, key,
+                   [&field](const toml::node& n, const std::string& name) {
+                     const auto* array = n.as_array();
+                     if (!array || array->size() != 3) {
+                       throw InputError(name, "an array of 3 numbers (x, y, z) [m]",
+                                        array ? fmt::format("{} items", array->size()) : type_of(n));
+                     }
+                     for (std::size_t i = 0; i < 3; ++i) field[i] = read_double(*array->get(i), name);
+                   },
+                   [&field] {
+                     return fmt::format("[{}, {}, {}]", number_text(field[0]), number_text(field[1]),
+                                        number_text(field[2]));
+                   }});
+  };
   out.push_back({"run", "cases",
                  [&c](const toml::node& n, const std::string& name) {
                    const auto* array = n.as_array();
@@ -138,6 +153,8 @@ std::vector<Field> fields(TuneConfig& c) {
   add_double("simulation", "penalty", c.penalty);
   add_bool("simulation", "enforce_joint_limits", c.enforce_joint_limits);
   add_string("simulation", "initial_configuration", c.initial_configuration);
+  add_point("trajectory", "start_m", c.start_m);
+  add_point("trajectory", "end_m", c.end_m);
   add_double("trajectory", "total_time_s", c.total_time_s);
   add_double("trajectory", "ramp_time_s", c.ramp_time_s);
   add_double("trajectory", "sample_period_s", c.sample_period_s);
@@ -339,6 +356,8 @@ sim::SimulationConfig make_simulation_config(const TuneConfig& c) {
 
 sim::TrajectoryConfig make_trajectory_config(const TuneConfig& c, int case_number) {
   sim::TrajectoryConfig t = sim::case_trajectory(case_number);
+  t.start_m = sim::Vector3(c.start_m[0], c.start_m[1], c.start_m[2]);
+  t.end_m = sim::Vector3(c.end_m[0], c.end_m[1], c.end_m[2]);
   t.total_time_s = c.total_time_s;
   t.ramp_time_s = c.ramp_time_s;
   t.sample_period_s = c.sample_period_s;

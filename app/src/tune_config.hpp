@@ -3,6 +3,7 @@
 /// default (Table 1), read from and written to TOML. The thread count is not part of it:
 /// results do not depend on it.
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -47,6 +48,8 @@ struct TuneConfig {
   bool enforce_joint_limits = false;
   std::string initial_configuration = "run";
   // [trajectory] (the case sets plane and wave number)
+  std::array<double, 3> start_m{0.28, -0.15, 0.0};
+  std::array<double, 3> end_m{0.78, -0.15, 0.0};
   double total_time_s = 5.0;
   double ramp_time_s = 1.0;
   double sample_period_s = 0.01;
