@@ -52,6 +52,18 @@ void run_simulate(const SimulateArguments& args) {
   std::filesystem::path out_dir;
   if (!args.out.empty()) out_dir = prepare_output_directory(args.out, "--out", true);
 
+  // Settings errors name the flag the user typed, not the configuration field behind it.
+  try {
+    config.validate(trajectory);
+  } catch (const core::InputError& e) {
+    const std::string field = e.field();
+    const std::string flag = field == "simulation.servo_period_s" ? "--servo-period"
+                             : field == "simulation.substeps"     ? "--substeps"
+                                                                  : field;
+    std::string message = e.what();
+    if (message.starts_with(field)) message.replace(0, field.size(), flag);
+    throw core::InputError(message);
+  }
   const sim::Simulator simulator(plant, plant, trajectory, config);
   sim::SimulationWorkspace ws;
   TraceRecorder recorder;

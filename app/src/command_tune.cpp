@@ -83,17 +83,27 @@ void register_tune_command(CLI::App& app) {
   auto args = std::make_shared<TuneArguments>();
   CLI::App* cmd = app.add_subcommand(
       "tune", "Tune the 12 gains with the VSS-GA (default: the method's experiment, cases 1-4)");
-  cmd->add_option("--config", args->config_file, "TOML configuration (see --print-config)");
-  cmd->add_flag("--print-config", args->print_config, "print the effective configuration as TOML");
-  cmd->add_option("--case", args->cases, "case 1-4 (repeatable)");
-  cmd->add_option("--seed", args->seed, "master seed");
-  cmd->add_option("--generations", args->generations, "generations after the initial one");
-  cmd->add_option("--population", args->population, "individuals per generation");
-  cmd->add_option("--threads", args->threads, "worker threads (0: all cores); results do not depend on it");
-  cmd->add_flag("--no-vss", args->no_vss, "the same GA without the variable search space");
-  cmd->add_option("--out", args->out, "output directory (default runs/<date>-<time>)");
-  cmd->add_flag("--force", args->force, "write into an existing output directory");
-  cmd->add_option("--resume", args->resume, "continue the run in this directory");
+  std::vector<CLI::Option*> settings;
+  settings.push_back(cmd->add_option("--config", args->config_file, "TOML configuration (see --print-config)"));
+  settings.push_back(cmd->add_flag("--print-config", args->print_config, "print the effective configuration as TOML"));
+  // Ranges checked by CLI11 before anything runs: a negative value must not wrap around into
+  // an unsigned one (--seed -1), and the flag is named rather than the config field.
+  settings.push_back(cmd->add_option("--case", args->cases, "case 1-4 (repeatable)")
+                         ->check(CLI::Range(1, 4)));
+  settings.push_back(cmd->add_option("--seed", args->seed, "master seed")
+                         ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX})));
+  settings.push_back(cmd->add_option("--generations", args->generations, "generations after the initial one")
+                         ->check(CLI::Range(std::int64_t{1}, std::int64_t{10'000'000})));
+  settings.push_back(cmd->add_option("--population", args->population, "individuals per generation")
+                         ->check(CLI::Range(std::int64_t{2}, std::int64_t{1'000'000})));
+  cmd->add_option("--threads", args->threads, "worker threads (0: all cores); results do not depend on it")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{1024}));
+  settings.push_back(cmd->add_flag("--no-vss", args->no_vss, "the same GA without the variable search space"));
+  settings.push_back(cmd->add_option("--out", args->out, "output directory (default runs/<date>-<time>)"));
+  settings.push_back(cmd->add_flag("--force", args->force, "write into an existing output directory"));
+  auto* resume = cmd->add_option("--resume", args->resume,
+                                 "continue the run in this directory (its config.toml decides everything)");
+  for (CLI::Option* option : settings) resume->excludes(option);
   cmd->add_flag("--quiet", args->quiet, "no progress lines");
   cmd->add_option("--stop-after-generation", args->stop_after,
                   "testing: stop as on Ctrl-C after this generation")->group("");
