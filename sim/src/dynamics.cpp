@@ -8,23 +8,45 @@ inline Vector3 to_child(const RobotModel& model, const JointTrig& trig, std::siz
                         const Vector3& v) {
   const double c = trig.cos_theta[j];
   const double s = trig.sin_theta[j];
-  const double ca = model.cos_alpha(j);
-  const double sa = model.sin_alpha(j);
   const double x = c * v.x() + s * v.y();
   const double y = c * v.y() - s * v.x();
+  // The right-angle twists give the same values as the general formula with their exact
+  // cos/sin (0, +-1), without the multiplications.
+  switch (model.twist(j)) {
+    case TwistKind::Zero: return {x, y, v.z()};
+    case TwistKind::PlusHalfPi: return {x, v.z(), -y};
+    case TwistKind::MinusHalfPi: return {x, -v.z(), y};
+    case TwistKind::General: break;
+  }
+  const double ca = model.cos_alpha(j);
+  const double sa = model.sin_alpha(j);
   return {x, ca * y + sa * v.z(), ca * v.z() - sa * y};
 }
 
 /// R_j v: a frame-j vector in the axes of frame j-1.
 inline Vector3 to_parent(const RobotModel& model, const JointTrig& trig, std::size_t j,
                          const Vector3& v) {
+  double y, z;
+  switch (model.twist(j)) {
+    case TwistKind::Zero: y = v.y(); z = v.z(); break;
+    case TwistKind::PlusHalfPi: y = -v.z(); z = v.y(); break;
+    case TwistKind::MinusHalfPi: y = v.z(); z = -v.y(); break;
+    default: {
+      const double ca = model.cos_alpha(j);
+      const double sa = model.sin_alpha(j);
+      y = ca * v.y() - sa * v.z();
+      z = sa * v.y() + ca * v.z();
+    }
+  }
   const double c = trig.cos_theta[j];
   const double s = trig.sin_theta[j];
-  const double ca = model.cos_alpha(j);
-  const double sa = model.sin_alpha(j);
-  const double y = ca * v.y() - sa * v.z();
-  const double z = sa * v.y() + ca * v.z();
   return {c * v.x() - s * y, s * v.x() + c * y, z};
+}
+
+/// I_j v in frame-j axes, skipping the zero products of inertia where there are none.
+inline Vector3 link_inertia_times(const RobotModel& model, std::size_t j, const Vector3& v) {
+  if (model.inertia_is_diagonal(j)) return model.inertia_diagonal(j).cwiseProduct(v);
+  return model.link(j).inertia_kgm2 * v;
 }
 
 }  // namespace
@@ -75,8 +97,8 @@ JointVector rigid_body_torque(const RobotModel& model, const JointTrig& trig,
     const Vector3 com_accel =
         omega_dot.cross(link.com_m) + omega.cross(omega.cross(link.com_m)) + accel;
     force[j] = link.mass_kg * com_accel;
-    const Vector3 inertia_omega = link.inertia_kgm2 * omega;
-    moment[j] = link.inertia_kgm2 * omega_dot + omega.cross(inertia_omega);
+    moment[j] = link_inertia_times(model, j, omega_dot) +
+                omega.cross(link_inertia_times(model, j, omega));
   }
 
   JointVector tau;
@@ -133,6 +155,11 @@ void mass_matrix_from_links(const RobotModel& model, const KinematicFrames& fram
   // the axis (z_j, o_j) with unit angular acceleration from rest; the wrench this needs, taken
   // about each earlier axis, is column j of M. Composite mass, first moment and inertia about
   // the base origin accumulate from the tip.
+  // Entry (i, j) is z_i . (n_origin - o_i x f) = z_i . n_origin - (z_i x o_i) . f.
+  std::array<Vector3, kJointCount> axis_moment;  // z_i x o_i
+  for (std::size_t i = 0; i < kJointCount; ++i) {
+    axis_moment[i] = frames.rotation[i].col(2).cross(frames.origin[i]);
+  }
   double composite_mass = 0.0;
   Vector3 first_moment = Vector3::Zero();       // sum m c
   Matrix3 inertia_at_origin = Matrix3::Zero();  // sum I about the base origin
@@ -145,13 +172,12 @@ void mass_matrix_from_links(const RobotModel& model, const KinematicFrames& fram
     inertia_at_origin += m * (com.squaredNorm() * Matrix3::Identity() - com * com.transpose());
 
     const Vector3 axis = frames.rotation[jj].col(2);
-    const Vector3 origin_accel = frames.origin[jj].cross(axis);  // of the base-origin point
+    const Vector3 origin_accel = -axis_moment[jj];  // o x z: the base-origin point's acceleration
     const Vector3 f = composite_mass * origin_accel + axis.cross(first_moment);
     const Vector3 n_origin = inertia_at_origin * axis + first_moment.cross(origin_accel);
     const auto col = static_cast<Eigen::Index>(jj);
     for (std::size_t ii = 0; ii <= jj; ++ii) {
-      const Vector3 n_about_axis = n_origin - frames.origin[ii].cross(f);
-      const double value = frames.rotation[ii].col(2).dot(n_about_axis);
+      const double value = frames.rotation[ii].col(2).dot(n_origin) - axis_moment[ii].dot(f);
       const auto row = static_cast<Eigen::Index>(ii);
       mass(row, col) = value;
       mass(col, row) = value;

@@ -21,14 +21,32 @@ void forward_kinematics(const RobotModel& model, const JointTrig& trig, Kinemati
     const Matrix3& parent = frames.rotation[j];
     const double c = trig.cos_theta[j];
     const double s = trig.sin_theta[j];
-    const double ca = model.cos_alpha(j);
-    const double sa = model.sin_alpha(j);
     const Vector3 x = c * parent.col(0) + s * parent.col(1);
     const Vector3 y_rotated = c * parent.col(1) - s * parent.col(0);
     Matrix3& child = frames.rotation[j + 1];
     child.col(0) = x;
-    child.col(1) = ca * y_rotated + sa * parent.col(2);
-    child.col(2) = ca * parent.col(2) - sa * y_rotated;
+    // The right-angle twists are the general case with exact cos/sin alpha in {0, +-1}.
+    switch (model.twist(j)) {
+      case TwistKind::Zero:
+        child.col(1) = y_rotated;
+        child.col(2) = parent.col(2);
+        break;
+      case TwistKind::PlusHalfPi:
+        child.col(1) = parent.col(2);
+        child.col(2) = -y_rotated;
+        break;
+      case TwistKind::MinusHalfPi:
+        child.col(1) = -parent.col(2);
+        child.col(2) = y_rotated;
+        break;
+      case TwistKind::General: {
+        const double ca = model.cos_alpha(j);
+        const double sa = model.sin_alpha(j);
+        child.col(1) = ca * y_rotated + sa * parent.col(2);
+        child.col(2) = ca * parent.col(2) - sa * y_rotated;
+        break;
+      }
+    }
     const LinkParameters& link = model.link(j);
     frames.origin[j + 1] = frames.origin[j] + link.a_m * x + link.d_m * parent.col(2);
   }

@@ -106,8 +106,28 @@ RobotModel::RobotModel(std::string name, std::array<LinkParameters, kJointCount>
     const double g_abs = std::abs(p.gear_ratio);
     actuators_[j] = {p.motor_inertia_kgm2 * g2, p.viscous_friction_nms * g2,
                      g_abs * p.coulomb_positive_nm, g_abs * p.coulomb_negative_nm};
-    cos_alpha_[j] = std::cos(p.alpha_rad);
-    sin_alpha_[j] = std::sin(p.alpha_rad);
+    constexpr double kHalfPi = 1.5707963267948966;
+    if (p.alpha_rad == 0.0) {
+      twist_[j] = TwistKind::Zero;
+      cos_alpha_[j] = 1.0;
+      sin_alpha_[j] = 0.0;
+    } else if (p.alpha_rad == kHalfPi) {
+      twist_[j] = TwistKind::PlusHalfPi;
+      cos_alpha_[j] = 0.0;
+      sin_alpha_[j] = 1.0;
+    } else if (p.alpha_rad == -kHalfPi) {
+      twist_[j] = TwistKind::MinusHalfPi;
+      cos_alpha_[j] = 0.0;
+      sin_alpha_[j] = -1.0;
+    } else {
+      twist_[j] = TwistKind::General;
+      cos_alpha_[j] = std::cos(p.alpha_rad);
+      sin_alpha_[j] = std::sin(p.alpha_rad);
+    }
+    const Matrix3& inertia = p.inertia_kgm2;
+    diagonal_inertia_[j] = inertia(0, 1) == 0 && inertia(0, 2) == 0 && inertia(1, 2) == 0 &&
+                           inertia(1, 0) == 0 && inertia(2, 0) == 0 && inertia(2, 1) == 0;
+    inertia_diagonal_[j] = inertia.diagonal();
     p_star_[j] = Vector3(p.a_m, p.d_m * sin_alpha_[j], p.d_m * cos_alpha_[j]);
   }
 }

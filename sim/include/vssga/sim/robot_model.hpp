@@ -40,6 +40,10 @@ struct JointActuator {
   double coulomb_negative_nm;  ///< |G| Tc- [N m]
 };
 
+/// The twist alpha of a link, classified once so the kernels can skip multiplications by the
+/// exact 0 and +-1 of the common right-angle twists.
+enum class TwistKind { Zero, PlusHalfPi, MinusHalfPi, General };
+
 /// Immutable robot description. Construction validates every parameter (throws
 /// core::InputError naming the field) and precomputes constant per-link quantities, so the
 /// kinematics and dynamics kernels do no validation and no trigonometry of constants.
@@ -61,9 +65,14 @@ class RobotModel {
   [[nodiscard]] const Matrix4& tool() const noexcept { return tool_; }
   [[nodiscard]] bool has_tool() const noexcept { return has_tool_; }
 
-  /// cos(alpha_j), sin(alpha_j), precomputed.
+  /// cos(alpha_j), sin(alpha_j), precomputed; exactly 0 and +-1 for the right-angle twists
+  /// (std::cos(pi/2) is 6e-17, not 0), so every kernel sees the same exact rotation.
   [[nodiscard]] double cos_alpha(std::size_t j) const { return cos_alpha_[j]; }
   [[nodiscard]] double sin_alpha(std::size_t j) const { return sin_alpha_[j]; }
+  [[nodiscard]] TwistKind twist(std::size_t j) const { return twist_[j]; }
+  /// True when link j's inertia tensor has no products of inertia (so I v = diag(I) .* v).
+  [[nodiscard]] bool inertia_is_diagonal(std::size_t j) const { return diagonal_inertia_[j]; }
+  [[nodiscard]] const Vector3& inertia_diagonal(std::size_t j) const { return inertia_diagonal_[j]; }
   /// Origin of frame j relative to frame j-1, in frame-j axes: (a, d sin alpha, d cos alpha).
   [[nodiscard]] const Vector3& origin_in_child(std::size_t j) const { return p_star_[j]; }
 
@@ -84,6 +93,9 @@ class RobotModel {
   std::array<JointActuator, kJointCount> actuators_{};
   std::array<double, kJointCount> cos_alpha_{};
   std::array<double, kJointCount> sin_alpha_{};
+  std::array<TwistKind, kJointCount> twist_{};
+  std::array<bool, kJointCount> diagonal_inertia_{};
+  std::array<Vector3, kJointCount> inertia_diagonal_{};
   std::array<Vector3, kJointCount> p_star_{};
   Vector3 gravity_mps2_;
   Matrix4 tool_;
