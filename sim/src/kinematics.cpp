@@ -2,14 +2,15 @@
 
 #include <cmath>
 
+#include "vssga/sim/sin_cos.hpp"
+
 namespace vssga::sim {
 
 void compute_joint_trig(const RobotModel& model, const JointVector& q, JointTrig& trig) {
   for (std::size_t j = 0; j < kJointCount; ++j) {
-    const double theta = q[static_cast<Eigen::Index>(j)] + model.link(j).offset_rad;
-    // GCC fuses this pair into one sincos call.
-    trig.cos_theta[j] = std::cos(theta);
-    trig.sin_theta[j] = std::sin(theta);
+    const SinCos sc = sin_cos(q[static_cast<Eigen::Index>(j)] + model.link(j).offset_rad);
+    trig.cos_theta[j] = sc.cos;
+    trig.sin_theta[j] = sc.sin;
   }
 }
 

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "vssga/core/error.hpp"
+#include "vssga/sim/sin_cos.hpp"
 
 namespace vssga::sim {
 
@@ -59,6 +60,12 @@ void TrajectoryConfig::validate() const {
                      core::format_number(sample_period_s));
   }
   const double ratio = total_time_s / sample_period_s;
+  // sample_count() is an int and the path check solves IK at every sample: bound the count.
+  if (!(ratio <= kMaxSamples)) {
+    throw InputError("trajectory.sample_period_s",
+                     fmt::format("at most {} samples (total_time_s / sample_period_s)", kMaxSamples),
+                     fmt::format("{} ({:.3g} samples)", core::format_number(sample_period_s), ratio));
+  }
   if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
     throw InputError("trajectory.sample_period_s",
                      fmt::format("a divisor of total_time_s = {} s", total_time_s),
@@ -113,8 +120,9 @@ DesiredMotion CaseTrajectory::at(double t_s) const noexcept {
                        : x.position;
   const double k = config_.wave_number_rad_per_m;
   const double a = config_.amplitude_m;
-  const double s = std::sin(k * u);
-  const double c = std::cos(k * u);
+  const SinCos phase = sin_cos(k * u);
+  const double s = phase.sin;
+  const double c = phase.cos;
   // Chain rule through x(t): d/dt A sin(k u) = A k cos(k u) xd, and so on.
   const double lateral = a * s;
   const double lateral_rate = a * k * c * x.velocity;
