@@ -34,6 +34,53 @@ endif()
 target_compile_definitions(vssga_options INTERFACE VSSGA_FLAVOUR_NAME="${VSSGA_FLAVOUR}"
   VSSGA_VERSION_STRING="${PROJECT_VERSION}")
 
+# Sanitizers (presets asan-ubsan and tsan; docs/RELIABILITY.md). Applied to every target, the
+# tests included, so a report points into our code wherever it comes from. Errors abort
+# (-fno-sanitize-recover): a sanitizer finding always fails the test that provoked it.
+set(VSSGA_SANITIZE "" CACHE STRING
+  "Sanitizers, comma-separated: empty (none), 'address,undefined' or 'thread'")
+if(VSSGA_SANITIZE)
+  string(REPLACE "," ";" _vssga_sanitizers "${VSSGA_SANITIZE}")
+  foreach(_s IN LISTS _vssga_sanitizers)
+    if(NOT _s MATCHES "^(address|undefined|thread)$")
+      message(FATAL_ERROR "VSSGA_SANITIZE: unknown sanitizer '${_s}' (address, undefined, thread)")
+    endif()
+  endforeach()
+  if("thread" IN_LIST _vssga_sanitizers AND "address" IN_LIST _vssga_sanitizers)
+    message(FATAL_ERROR "VSSGA_SANITIZE: thread and address cannot be combined")
+  endif()
+  set(_vssga_sanitize_flags -fsanitize=${VSSGA_SANITIZE} -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  if("undefined" IN_LIST _vssga_sanitizers)
+    # GCC leaves these out of 'undefined'; a double -> integer conversion out of range is UB.
+    # (Division by zero in floating point is IEEE arithmetic here, not a bug: not enabled.)
+    list(APPEND _vssga_sanitize_flags -fsanitize=float-cast-overflow)
+  endif()
+  add_compile_options(${_vssga_sanitize_flags})
+  add_link_options(${_vssga_sanitize_flags})
+  # Runtime options (exit code 66, halt on error, TSan suppressions) are compiled into every
+  # executable: tests/sanitizer_defaults.cpp, added below and in tests/CMakeLists.txt.
+  set(VSSGA_SANITIZER_DEFAULTS ${PROJECT_SOURCE_DIR}/tests/sanitizer_defaults.cpp)
+  target_compile_definitions(vssga_options INTERFACE
+    VSSGA_TSAN_SUPPRESSIONS="${PROJECT_SOURCE_DIR}/tests/tsan.supp")
+  message(STATUS "vssga: sanitizers ${VSSGA_SANITIZE}")
+endif()
+
+# libFuzzer targets (tests/fuzz, clang only): the libraries get coverage instrumentation and
+# AddressSanitizer + UndefinedBehaviorSanitizer, the targets link libFuzzer's main.
+option(VSSGA_FUZZ "Build the libFuzzer targets of tests/fuzz (clang)" OFF)
+if(VSSGA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "VSSGA_FUZZ needs clang (e.g. cmake --preset fuzz); found ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  if(VSSGA_SANITIZE)
+    message(FATAL_ERROR "VSSGA_FUZZ brings its own sanitizers; leave VSSGA_SANITIZE empty")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)
 find_package(fmt REQUIRED)
@@ -46,12 +93,19 @@ add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(ga)
 add_subdirectory(app)
+if(VSSGA_SANITIZE)
+  target_sources(vssga PRIVATE ${VSSGA_SANITIZER_DEFAULTS})
+endif()
 
 if(VSSGA_BUILD_TESTS)
   find_package(doctest REQUIRED)
   include(CTest)
   include(doctest)
   add_subdirectory(tests)
+endif()
+
+if(VSSGA_FUZZ AND NOT VSSGA_BUILD_TESTS)
+  add_subdirectory(tests/fuzz)  # otherwise tests/CMakeLists.txt adds it (with its replay suite)
 endif()
 
 if(VSSGA_BUILD_BENCH)

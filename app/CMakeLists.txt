@@ -24,3 +24,26 @@ target_link_libraries(vssga_app PUBLIC vssga::sim vssga::ga vssga::core CLI11::C
 add_executable(vssga src/main.cpp)
 target_link_libraries(vssga PRIVATE vssga::app)
 target_compile_definitions(vssga_app PRIVATE VSSGA_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden")
+
+# vssga sweep / report (issue 5): sweep files, runner, statistics and report.
+target_sources(vssga_app PRIVATE
+  src/sweep_spec.cpp
+  src/sweep_runner.cpp
+  src/command_sweep.cpp
+  src/sweep_report.cpp
+  src/mann_whitney.cpp
+  src/quantiles.cpp
+)
+
+# MPI sweeps (mpirun -np N vssga sweep ...): built when MPI (Debian's OpenMPI) is found.
+find_package(MPI QUIET COMPONENTS CXX)
+option(VSSGA_MPI "Build the MPI sweep driver (needs MPI, e.g. libopenmpi-dev)" ${MPI_CXX_FOUND})
+if(VSSGA_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  target_sources(vssga_app PRIVATE src/sweep_mpi.cpp)
+  target_link_libraries(vssga_app PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(vssga_app PUBLIC VSSGA_HAVE_MPI=1)
+  message(STATUS "vssga: MPI sweeps enabled (${MPI_CXX_LIBRARIES})")
+else()
+  message(STATUS "vssga: MPI sweeps disabled (VSSGA_MPI=OFF or no MPI found)")
+endif()

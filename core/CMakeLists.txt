@@ -1,6 +1,7 @@
 add_library(vssga_core STATIC
   src/atomic_file.cpp
   src/batch_evaluator.cpp
+  src/contained_problem.cpp
   src/error.cpp
   src/rng_streams.cpp
   src/statistics.cpp

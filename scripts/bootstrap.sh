@@ -10,6 +10,8 @@ packages=(
   doctest-dev libbenchmark-dev
   liborocos-kdl-dev   # optional: KDL comparison benchmarks
   gnuplot-nox         # plots (PNG and SVG)
+  libopenmpi-dev openmpi-bin   # MPI sweeps (mpirun -np N vssga sweep ...)
+  clang libclang-rt-14-dev     # libFuzzer targets (preset fuzz, scripts/fuzz.sh)
 )
 
 missing=()

@@ -1,15 +1,27 @@
 # One doctest executable per module; each links only the module it tests.
+# TSAN marks a suite that exercises our own concurrency: the tsan test preset runs only those
+# (label "tsan"; why: docs/RELIABILITY.md).
 function(vssga_add_test_suite name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "TSAN" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} doctest::doctest vssga::options)
   target_compile_definitions(${name} PRIVATE
     VSSGA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     VSSGA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-  doctest_discover_tests(${name} TEST_PREFIX "${name}: ")
+  if(VSSGA_SANITIZE)
+    target_sources(${name} PRIVATE ${VSSGA_SANITIZER_DEFAULTS})
+  endif()
+  # One label at most: doctest_discover_tests flattens list-valued properties.
+  set(_properties)
+  if(ARG_TSAN)
+    set(_properties PROPERTIES LABELS tsan)
+  endif()
+  doctest_discover_tests(${name} TEST_PREFIX "${name}: " ${_properties})
 endfunction()
 
 add_subdirectory(sim)
 add_subdirectory(core)
 add_subdirectory(ga)
 add_subdirectory(app)
+add_subdirectory(cli)
+add_subdirectory(fuzz)

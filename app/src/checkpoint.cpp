@@ -3,7 +3,10 @@
 #include <fmt/format.h>
 
 #include <bit>
+#include <charconv>
+#include <cstdint>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "robot_source.hpp"
 #include "vssga/core/atomic_file.hpp"
@@ -17,8 +20,35 @@ constexpr const char* kFormat = "vssga-checkpoint-1";
 
 // Doubles travel as the hex of their bit patterns: exact, and NaN-proof.
 std::string bits_of(double v) { return fmt::format("{:016x}", std::bit_cast<std::uint64_t>(v)); }
-double double_of(const json& j) {
-  return std::bit_cast<double>(static_cast<std::uint64_t>(std::stoull(j.get<std::string>(), nullptr, 16)));
+
+/// 16 hex digits exactly (what bits_of writes); anything else is refused.
+std::uint64_t word_of(const json& j) {
+  const std::string& text = j.get_ref<const std::string&>();
+  std::uint64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value, 16);
+  if (text.size() != 16 || error != std::errc() || end != text.data() + text.size()) {
+    throw std::invalid_argument(fmt::format("expected 16 hex digits, found \"{}\"", text));
+  }
+  return value;
+}
+double double_of(const json& j) { return std::bit_cast<double>(word_of(j)); }
+
+// Integers are read only from JSON integers within range: nlohmann's get<int>() of a float
+// (or of 1e300) is a cast with undefined behaviour.
+int int_of(const json& j) {
+  if (!j.is_number_integer()) throw std::invalid_argument(fmt::format("expected an integer, found {}", j.type_name()));
+  const std::int64_t v = j.get<std::int64_t>();
+  if (v < INT32_MIN || v > INT32_MAX) throw std::invalid_argument(fmt::format("integer {} out of range", v));
+  return static_cast<int>(v);
+}
+std::size_t count_of(const json& j) {
+  if (!j.is_number_unsigned()) throw std::invalid_argument(fmt::format("expected a count, found {}", j.type_name()));
+  return j.get<std::size_t>();
+}
+const json& array_at(const json& j, const char* key) {
+  const json& a = j.at(key);
+  if (!a.is_array()) throw std::invalid_argument(fmt::format("\"{}\": expected an array, found {}", key, a.type_name()));
+  return a;
 }
 json doubles(std::span<const double> values) {
   json out = json::array();
@@ -26,6 +56,7 @@ json doubles(std::span<const double> values) {
   return out;
 }
 std::vector<double> doubles_of(const json& j) {
+  if (!j.is_array()) throw std::invalid_argument(fmt::format("expected an array, found {}", j.type_name()));
   std::vector<double> out;
   for (const json& v : j) out.push_back(double_of(v));
   return out;
@@ -40,18 +71,29 @@ json space_to_json(const ga::SearchSpace& space) {
   return {{"lo", lo}, {"hi", hi}, {"bits", std::vector<int>(space.bits().begin(), space.bits().end())}};
 }
 ga::SearchSpace space_of(const json& j) {
+  const json& lo = array_at(j, "lo");
+  const json& hi = array_at(j, "hi");
+  const json& bits_json = array_at(j, "bits");
+  if (lo.size() != hi.size()) throw std::invalid_argument("space: lo and hi differ in length");
   std::vector<ga::Interval> intervals;
-  for (std::size_t i = 0; i < j.at("lo").size(); ++i) {
-    intervals.push_back({double_of(j.at("lo")[i]), double_of(j.at("hi")[i])});
-  }
-  return ga::SearchSpace(intervals, j.at("bits").get<std::vector<int>>());
+  for (std::size_t i = 0; i < lo.size(); ++i) intervals.push_back({double_of(lo.at(i)), double_of(hi.at(i))});
+  std::vector<int> bits;
+  for (const json& b : bits_json) bits.push_back(int_of(b));
+  return ga::SearchSpace(intervals, bits);
 }
 
 json result_to_json(const core::EvaluationResult& r) { return {bits_of(r.cost), r.penalized}; }
-core::EvaluationResult result_of(const json& j) { return {double_of(j.at(0)), j.at(1).get<bool>()}; }
+core::EvaluationResult result_of(const json& j) {
+  if (!j.is_array() || j.size() != 2) throw std::invalid_argument("a result is [cost, penalized]");
+  return {double_of(j.at(0)), j.at(1).get<bool>()};
+}
 
 int state_number(ga::VssState s) { return s == ga::VssState::Normal ? 0 : 1; }
-ga::VssState state_of(const json& j) { return j.get<int>() == 0 ? ga::VssState::Normal : ga::VssState::Narrowed; }
+ga::VssState state_of(const json& j) {
+  const int v = int_of(j);
+  if (v != 0 && v != 1) throw std::invalid_argument(fmt::format("VSS state {} (expected 0 or 1)", v));
+  return v == 0 ? ga::VssState::Normal : ga::VssState::Narrowed;
+}
 
 json state_to_json(const ga::GaState& s) {
   json population = json::array();
@@ -101,28 +143,31 @@ json state_to_json(const ga::GaState& s) {
 
 ga::GaState state_of_json(const json& j) {
   ga::GaState s;
-  s.next_generation = j.at("next_generation").get<int>();
-  for (const json& ind : j.at("population")) {
+  if (!j.is_object()) throw std::invalid_argument("the state is not a JSON object");
+  s.next_generation = int_of(j.at("next_generation"));
+  for (const json& ind : array_at(j, "population")) {
     s.population.push_back({ga::Genome::from_string(ind.at("genome").get<std::string>()),
                             doubles_of(ind.at("x")), result_of(ind.at("result"))});
   }
   s.space = space_of(j.at("space"));
   const json& st = j.at("stagnation");
-  s.stagnation = {state_of(st.at("state")), st.at("stagnant_generations").get<int>(),
-                  st.at("narrowed_generations").get<int>(), double_of(st.at("reference_best_cost"))};
+  s.stagnation = {state_of(st.at("state")), int_of(st.at("stagnant_generations")),
+                  int_of(st.at("narrowed_generations")), double_of(st.at("reference_best_cost"))};
   s.best = {doubles_of(j.at("best").at("x")), result_of(j.at("best").at("result")),
-            j.at("best").at("generation").get<int>()};
-  for (const json& entry : j.at("cache")) {
+            int_of(j.at("best").at("generation"))};
+  for (const json& entry : array_at(j, "cache")) {
+    if (!entry.is_array() || entry.size() != 2) throw std::invalid_argument("a cache entry is [key, result]");
     ga::CacheKey key;
-    for (const json& w : entry.at(0)) key.push_back(std::stoull(w.get<std::string>(), nullptr, 16));
+    if (!entry.at(0).is_array()) throw std::invalid_argument("a cache key is an array");
+    for (const json& w : entry.at(0)) key.push_back(word_of(w));
     s.cache.emplace(std::move(key), result_of(entry.at(1)));
   }
-  s.evaluations = j.at("evaluations").get<std::size_t>();
-  s.cache_hits = j.at("cache_hits").get<std::size_t>();
-  s.penalized = j.at("penalized").get<std::size_t>();
-  for (const json& r : j.at("history")) {
+  s.evaluations = count_of(j.at("evaluations"));
+  s.cache_hits = count_of(j.at("cache_hits"));
+  s.penalized = count_of(j.at("penalized"));
+  for (const json& r : array_at(j, "history")) {
     ga::GenerationRecord g;
-    g.generation = r.at("generation").get<int>();
+    g.generation = int_of(r.at("generation"));
     g.best_cost = double_of(r.at("best_cost"));
     g.best_x = doubles_of(r.at("best_x"));
     g.pop_best = double_of(r.at("pop_best"));
@@ -131,20 +176,20 @@ ga::GaState state_of_json(const json& j) {
     g.pop_worst = double_of(r.at("pop_worst"));
     g.vss_state = state_of(r.at("vss_state"));
     g.space = space_of(r.at("space"));
-    g.evaluations = r.at("evaluations").get<std::size_t>();
-    g.cache_hits = r.at("cache_hits").get<std::size_t>();
-    g.penalized = r.at("penalized").get<std::size_t>();
+    g.evaluations = count_of(r.at("evaluations"));
+    g.cache_hits = count_of(r.at("cache_hits"));
+    g.penalized = count_of(r.at("penalized"));
     g.wall_time_s = double_of(r.at("wall_time_s"));
     s.history.push_back(std::move(g));
   }
-  for (const json& t : j.at("transitions")) {
-    s.transitions.push_back({t.at("generation").get<int>(), state_of(t.at("from")),
+  for (const json& t : array_at(j, "transitions")) {
+    s.transitions.push_back({int_of(t.at("generation")), state_of(t.at("from")),
                              state_of(t.at("to")), space_of(t.at("space_after"))});
   }
   return s;
 }
 
-std::string checksum(const std::string& text) {
+std::string checksum(std::string_view text) {
   std::uint64_t hash = 0xcbf29ce484222325ull;
   for (const unsigned char c : text) {
     hash ^= c;
@@ -155,41 +200,51 @@ std::string checksum(const std::string& text) {
 
 }  // namespace
 
-void write_checkpoint(const std::filesystem::path& path, const ga::GaState& state,
-                      const std::string& config_hash) {
-  const std::string body = state_to_json(state).dump();
+std::string checkpoint_file_text(std::string_view state_json, const std::string& config_hash) {
   const json header = {{"format", kFormat}, {"version", VSSGA_VERSION_STRING},
-                       {"config_hash", config_hash}, {"checksum", checksum(body)}};
+                       {"config_hash", config_hash}, {"checksum", checksum(state_json)}};
   // Line 1: the header; line 2: the state, whose checksum the header holds.
-  core::write_file_atomically(path, header.dump() + "\n" + body + "\n");
+  return fmt::format("{}\n{}\n", header.dump(), state_json);
 }
 
-ga::GaState read_checkpoint(const std::filesystem::path& path, const std::string& config_hash) {
-  const std::string name = fmt::format("checkpoint {}", path.string());
-  const std::string text = read_text_file(path.string(), "--resume");
+void write_checkpoint(const std::filesystem::path& path, const ga::GaState& state,
+                      const std::string& config_hash) {
+  core::write_file_atomically(path, checkpoint_file_text(state_to_json(state).dump(), config_hash));
+}
+
+ga::GaState parse_checkpoint(std::string_view text, const std::string& name,
+                             const std::string& config_hash) {
   const std::size_t newline = text.find('\n');
-  if (newline == std::string::npos) throw core::InputError(name, "a header line and a state line", "one line (truncated?)");
-  std::string body = text.substr(newline + 1);
-  if (!body.empty() && body.back() == '\n') body.pop_back();
+  if (newline == std::string_view::npos) {
+    throw core::InputError(name, "a header line and a state line", "one line (truncated?)");
+  }
+  std::string_view body = text.substr(newline + 1);
+  if (!body.empty() && body.back() == '\n') body.remove_suffix(1);
   json header;
   try {
     header = json::parse(text.substr(0, newline));
   } catch (const json::exception& e) {
     throw core::InputError(name, "a JSON header", e.what());
   }
-  if (header.value("format", "") != kFormat) {
-    throw core::InputError(name, fmt::format("format {}", kFormat), header.value("format", "none"));
+  // Missing or mistyped header fields read as "none" (json::value() would throw on them).
+  const auto field = [&header](const char* key) -> std::string {
+    if (!header.is_object()) return "none";
+    const auto it = header.find(key);
+    return it != header.end() && it->is_string() ? it->get<std::string>() : "none";
+  };
+  if (field("format") != kFormat) {
+    throw core::InputError(name, fmt::format("format {}", kFormat), field("format"));
   }
-  if (header.value("version", "") != VSSGA_VERSION_STRING) {
+  if (field("version") != VSSGA_VERSION_STRING) {
     throw core::InputError(name, fmt::format("a checkpoint of version {}", VSSGA_VERSION_STRING),
-                           header.value("version", "none"));
+                           field("version"));
   }
-  if (header.value("config_hash", "") != config_hash) {
+  if (field("config_hash") != config_hash) {
     throw core::InputError(name, fmt::format("a checkpoint of this configuration (hash {})", config_hash),
-                           fmt::format("hash {}", header.value("config_hash", "none")));
+                           fmt::format("hash {}", field("config_hash")));
   }
-  if (header.value("checksum", "") != checksum(body)) {
-    throw core::InputError(name, fmt::format("checksum {}", header.value("checksum", "none")),
+  if (field("checksum") != checksum(body)) {
+    throw core::InputError(name, fmt::format("checksum {}", field("checksum")),
                            fmt::format("{} (the file is truncated or corrupted)", checksum(body)));
   }
   try {
@@ -197,6 +252,11 @@ ga::GaState read_checkpoint(const std::filesystem::path& path, const std::string
   } catch (const std::exception& e) {
     throw core::InputError(name, "a complete GA state", e.what());
   }
+}
+
+ga::GaState read_checkpoint(const std::filesystem::path& path, const std::string& config_hash) {
+  return parse_checkpoint(read_text_file(path.string(), "--resume"),
+                          fmt::format("checkpoint {}", path.string()), config_hash);
 }
 
 }  // namespace vssga::app

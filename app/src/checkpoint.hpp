@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "vssga/ga/ga_state.hpp"
 
@@ -16,7 +17,18 @@ void write_checkpoint(const std::filesystem::path& path, const ga::GaState& stat
 
 /// Reads a checkpoint written by write_checkpoint. Throws core::InputError naming the file for
 /// a bad checksum, another version or another configuration hash, or malformed content.
+/// The state is parsed, not checked against a GA configuration: see
+/// ga::GeneticAlgorithm::check_compatible.
 [[nodiscard]] ga::GaState read_checkpoint(const std::filesystem::path& path,
                                           const std::string& config_hash);
+
+/// read_checkpoint on text already in memory; `name` is the field of the errors.
+[[nodiscard]] ga::GaState parse_checkpoint(std::string_view text, const std::string& name,
+                                           const std::string& config_hash);
+
+/// The file text of a checkpoint whose state line is `state_json` (header with format,
+/// version, configuration hash and the state's checksum). For tools and fuzzing.
+[[nodiscard]] std::string checkpoint_file_text(std::string_view state_json,
+                                               const std::string& config_hash);
 
 }  // namespace vssga::app

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -71,6 +74,18 @@ void run_dynamics(const DynamicsArguments& args) {
   sim::geometric_jacobian(ws.frames, jacobian);
   out["jacobian"] = to_json(jacobian);
   out["jdot_qd"] = to_json(sim::jacobian_dot_times_qd(ws.frames, qd));
+  // Finite inputs can still overflow (|qd| = 1e200 squares to inf); JSON has no inf and
+  // would print null. Refuse the state instead of printing a result that is not one.
+  const std::function<bool(const nlohmann::json&)> finite = [&](const nlohmann::json& j) {
+    if (j.is_array()) return std::all_of(j.begin(), j.end(), finite);
+    return !j.is_number_float() || std::isfinite(j.get<double>());
+  };
+  for (const auto& [key, value] : out.items()) {
+    if (!finite(value)) {
+      throw core::InputError("--q/--qd/--qdd", "a state whose dynamics are finite in double precision",
+                             fmt::format("a non-finite {} (the values overflow)", key));
+    }
+  }
   std::cout << out.dump(2) << '\n';
 }
 

@@ -49,9 +49,6 @@ void run_simulate(const SimulateArguments& args) {
   const sim::TrajectoryConfig trajectory = sim::case_trajectory(args.case_number);
   const sim::RobotModel plant = load_robot(args.robot);
 
-  std::filesystem::path out_dir;
-  if (!args.out.empty()) out_dir = prepare_output_directory(args.out, "--out", true);
-
   // Settings errors name the flag the user typed, not the configuration field behind it.
   try {
     config.validate(trajectory);
@@ -65,6 +62,9 @@ void run_simulate(const SimulateArguments& args) {
     throw core::InputError(message);
   }
   const sim::Simulator simulator(plant, plant, trajectory, config);
+  // Created only once everything is known to be valid: a refused run leaves nothing behind.
+  std::filesystem::path out_dir;
+  if (!args.out.empty()) out_dir = prepare_output_directory(args.out, "--out", true);
   sim::SimulationWorkspace ws;
   TraceRecorder recorder;
   const sim::SimulationOutcome outcome =

@@ -47,13 +47,15 @@ int run_tune(const TuneArguments& args) {
                              fmt::format("\"{}\"", args.resume));
     }
     const TuneConfig config =
-        parse_tune_config(read_text_file(config_path.string(), "--resume"), config_path.string());
+        parse_tune_config(read_text_file(config_path.string(), "--resume", kMaxInputFileBytes),
+                          config_path.string());
     return run_tuning(config, dir, options);
   }
 
   TuneConfig config;
   if (!args.config_file.empty()) {
-    config = parse_tune_config(read_text_file(args.config_file, "--config"), args.config_file);
+    config = parse_tune_config(read_text_file(args.config_file, "--config", kMaxInputFileBytes),
+                               args.config_file);
   }
   if (!args.cases.empty()) config.cases = args.cases;
   if (args.seed) config.seed = *args.seed;

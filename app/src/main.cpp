@@ -4,15 +4,20 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <csignal>
 #include <exception>
 #include <iostream>
 
 #include "command_dynamics.hpp"
 #include "command_simulate.hpp"
+#include "command_sweep.hpp"
 #include "command_tune.hpp"
 #include "vssga/core/error.hpp"
 
 int main(int argc, char** argv) {
+  // Past a file-size limit (ulimit -f) a write fails with EFBIG, which the atomic writers
+  // report with the file's name, instead of the default SIGXFSZ killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"vssga: fine gain tuning of a model-based robot servo controller with a "
                "variable-search-space genetic algorithm"};
   app.set_version_flag("--version", std::string(VSSGA_VERSION_STRING) + " (" +
@@ -22,8 +27,23 @@ int main(int argc, char** argv) {
   vssga::app::register_simulate_command(app);
   vssga::app::register_tune_command(app);
   vssga::app::register_verify_command(app);
+  vssga::app::register_sweep_command(app);
+  vssga::app::register_report_command(app);
 
   try {
+    // CLI11 reports a mistyped command as "A subcommand is required": name it instead.
+    if (argc > 1 && argv[1][0] != '-') {
+      std::string names;
+      bool known = false;
+      for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+        if (command->get_name().empty()) continue;  // an option group
+        known = known || command->check_name(argv[1]);
+        names += (names.empty() ? "" : ", ") + command->get_name();
+      }
+      if (!known) {
+        throw vssga::core::InputError(argv[1], fmt::format("a command ({})", names), "an unknown command");
+      }
+    }
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);

@@ -1,7 +1,11 @@
 #include "output_directory.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <system_error>
 
@@ -31,6 +35,29 @@ std::filesystem::path prepare_output_directory(const std::string& path,
                            fmt::format("\"{}\" (permission denied)", path));
   }
   return dir;
+}
+
+DirectoryLock::DirectoryLock(const std::filesystem::path& dir, const std::string& argument) {
+  const std::filesystem::path path = dir / ".vssga.lock";
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd_ < 0) {
+    throw core::InputError(argument, "a directory where vssga can create its lock file",
+                           fmt::format("\"{}\" ({})", path.string(),
+                                       std::system_category().message(errno)));
+  }
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    if (error == ENOLCK || error == EOPNOTSUPP || error == ENOSYS) return;  // no locks here
+    ::close(fd_);
+    fd_ = -1;
+    throw core::InputError(argument, "a run directory that no other vssga process is using",
+                           fmt::format("\"{}\" is locked by a running vssga ({})", dir.string(),
+                                       std::system_category().message(error)));
+  }
+}
+
+DirectoryLock::~DirectoryLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing releases the lock
 }
 
 }  // namespace vssga::app

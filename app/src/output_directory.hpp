@@ -12,4 +12,21 @@ namespace vssga::app {
 std::filesystem::path prepare_output_directory(const std::string& path,
                                                const std::string& argument, bool allow_existing);
 
+/// An exclusive advisory lock (flock) on "<dir>/.vssga.lock", held for the object's lifetime,
+/// so that two processes never run in one directory at once (they would remove each other's
+/// temporary files and race on the checkpoint). The kernel drops the lock when the process
+/// dies, kill -9 included, so a stale lock file never blocks a resume; the file stays.
+/// Throws core::InputError naming `argument` when another process holds the lock. Where the
+/// file system has no locks (ENOLCK, EOPNOTSUPP) the run goes on unlocked.
+class DirectoryLock {
+ public:
+  DirectoryLock(const std::filesystem::path& dir, const std::string& argument);
+  ~DirectoryLock();
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace vssga::app

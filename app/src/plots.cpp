@@ -2,8 +2,14 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <fcntl.h>
+#include <pthread.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <system_error>
 
@@ -17,6 +23,65 @@ std::string gnuplot_quote(const std::filesystem::path& path) {
   }
   return out + "'";
 }
+
+namespace {
+
+/// Feeds `script` to a gnuplot child; true when it exits with status 0.
+///
+/// fork/exec rather than popen, for two reasons. The child gets PR_SET_PDEATHSIG: should vssga
+/// be killed (kill -9) mid-plot, gnuplot dies with it instead of finishing a temporary file in
+/// the run directory after a resume has cleaned it. And SIGPIPE is blocked in this thread
+/// while writing: a missing or crashing gnuplot gives EPIPE, not the death of vssga.
+/// Only async-signal-safe calls between fork and exec (the process has TBB threads).
+bool run_gnuplot(const std::string& script) {
+  sigset_t pipe_signal, previous;
+  sigemptyset(&pipe_signal);
+  sigaddset(&pipe_signal, SIGPIPE);
+  pthread_sigmask(SIG_BLOCK, &pipe_signal, &previous);
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) {
+    pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+    return false;
+  }
+  const pid_t parent = ::getpid();
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);  // the parent died before prctl took effect
+    ::dup2(fds[0], STDIN_FILENO);
+    ::dup2(STDOUT_FILENO, STDERR_FILENO);  // as "gnuplot 2>&1": its complaints on our stdout
+    pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+    ::execlp("gnuplot", "gnuplot", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(fds[0]);
+  bool ok = child > 0;
+  const char* data = script.data();
+  std::size_t left = script.size();
+  while (ok && left > 0) {
+    const ssize_t written = ::write(fds[1], data, left);
+    if (written < 0 && errno == EINTR) continue;
+    ok = written > 0;
+    if (ok) {
+      data += written;
+      left -= static_cast<std::size_t>(written);
+    }
+  }
+  ::close(fds[1]);
+  if (child > 0) {
+    int status = 0;
+    while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+    }
+    ok = ok && WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  }
+  const timespec no_wait{0, 0};
+  while (sigtimedwait(&pipe_signal, nullptr, &no_wait) > 0) {
+  }
+  pthread_sigmask(SIG_SETMASK, &previous, nullptr);
+  return ok;
+}
+
+}  // namespace
 
 bool render_plot(const std::filesystem::path& dir, const std::string& name,
                  const std::string& plot_commands) {
@@ -33,12 +98,7 @@ bool render_plot(const std::filesystem::path& dir, const std::string& name,
     const std::string script =
         fmt::format("set terminal {}\nset output {}\n{}\nunset output\n", format.terminal,
                     gnuplot_quote(temporary), plot_commands);
-    FILE* pipe = ::popen("gnuplot 2>&1", "w");
-    bool ok = pipe != nullptr;
-    if (ok) {
-      ok = std::fwrite(script.data(), 1, script.size(), pipe) == script.size();
-      ok = (::pclose(pipe) == 0) && ok;
-    }
+    bool ok = run_gnuplot(script);
     std::error_code ec;
     if (ok && std::filesystem::exists(temporary, ec)) {
       std::filesystem::rename(temporary, target, ec);

@@ -12,6 +12,7 @@
 #include "simulation_setup.hpp"
 #include "vssga/core/error.hpp"
 #include "vssga/sim/inverse_kinematics.hpp"
+#include "vssga/sim/puma560.hpp"
 
 namespace vssga::app {
 namespace {
@@ -109,7 +110,12 @@ std::vector<Field> fields(TuneConfig& c) {
                    if (!array) throw InputError(name, "an array of case numbers", type_of(n));
                    c.cases.clear();
                    for (const toml::node& item : *array) {
-                     c.cases.push_back(static_cast<int>(read_integer(item, name)));
+                     // Range-check before narrowing: 4294967297 must not become case 1.
+                     const std::int64_t v = read_integer(item, name);
+                     if (v < 1 || v > 4) {
+                       throw InputError(name, "case numbers 1, 2, 3 or 4", std::to_string(v));
+                     }
+                     c.cases.push_back(static_cast<int>(v));
                    }
                  },
                  [&c] { return fmt::format("[{}]", fmt::join(c.cases, ", ")); }});
@@ -202,25 +208,61 @@ void require(bool ok, const std::string& field, const std::string& expected, con
 
 void TuneConfig::validate() const {
   require(!cases.empty(), "run.cases", "at least one case", "an empty list");
-  for (const int c : cases) {
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const int c = cases[i];
     require(c >= 1 && c <= 4, "run.cases", "case numbers 1, 2, 3 or 4", std::to_string(c));
+    require(std::find(cases.begin(), cases.begin() + static_cast<std::ptrdiff_t>(i), c) ==
+                cases.begin() + static_cast<std::ptrdiff_t>(i),
+            "run.cases", "distinct case numbers", fmt::format("case {} twice", c));
   }
+  // The configuration is stored as TOML, whose integers are signed 64-bit.
+  require(seed <= static_cast<std::uint64_t>(INT64_MAX), "run.seed",
+          fmt::format("a seed in 0..{}", INT64_MAX), std::to_string(seed));
   const auto bits_ok = [](std::int64_t b) { return b >= 1 && b <= 32; };
   require(bits_ok(kv_bits), "gains.kv_bits", "1..32 bits", std::to_string(kv_bits));
   require(bits_ok(kp_bits), "gains.kp_bits", "1..32 bits", std::to_string(kp_bits));
-  require(kv_min > 0 && std::isfinite(kv_max) && kv_min < kv_max, "gains.kv_min",
-          "0 < kv_min < kv_max", fmt::format("[{}, {}]", kv_min, kv_max));
-  require(kp_min > 0 && std::isfinite(kp_max) && kp_min < kp_max, "gains.kp_min",
-          "0 < kp_min < kp_max", fmt::format("[{}, {}]", kp_min, kp_max));
+  require(kv_min > 0 && std::isfinite(kv_min), "gains.kv_min", "a finite gain > 0",
+          core::format_number(kv_min));
+  require(kv_max > kv_min && std::isfinite(kv_max), "gains.kv_max",
+          fmt::format("a finite gain > kv_min = {}", kv_min), core::format_number(kv_max));
+  require(kp_min > 0 && std::isfinite(kp_min), "gains.kp_min", "a finite gain > 0",
+          core::format_number(kp_min));
+  require(kp_max > kp_min && std::isfinite(kp_max), "gains.kp_max",
+          fmt::format("a finite gain > kp_min = {}", kp_min), core::format_number(kp_max));
+  require(manual_kv >= kv_min && manual_kv <= kv_max, "gains.manual_kv",
+          fmt::format("a gain in [kv_min, kv_max] = [{}, {}]", kv_min, kv_max),
+          core::format_number(manual_kv));
+  require(manual_kp >= kp_min && manual_kp <= kp_max, "gains.manual_kp",
+          fmt::format("a gain in [kp_min, kp_max] = [{}, {}]", kp_min, kp_max),
+          core::format_number(manual_kp));
+  const auto half_width = [](double h, const char* field, bool zero_allowed) {
+    require(std::isfinite(h) && (zero_allowed ? h >= 0 : h > 0), field,
+            zero_allowed ? "a finite half-width >= 0" : "a finite half-width > 0",
+            core::format_number(h));
+  };
+  half_width(initial_kv_half_width, "gains.initial_kv_half_width", true);
+  half_width(initial_kp_half_width, "gains.initial_kp_half_width", true);
+  half_width(vss_kv_half_width, "vss.kv_half_width", false);
+  half_width(vss_kp_half_width, "vss.kp_half_width", false);
+  require(relative_tolerance >= 0 && relative_tolerance < 1, "vss.relative_tolerance",
+          "a value in [0, 1)", core::format_number(relative_tolerance));
   require(population >= 2 && population <= 1'000'000, "ga.population", "2..1000000",
           std::to_string(population));
   require(generations >= 1 && generations <= 10'000'000, "ga.generations", "1..10000000",
           std::to_string(generations));
+  // Bounded memory: the evaluation cache and the checkpoint grow with the evaluations of a
+  // case (about 4 KiB each at the peak of a checkpoint write, docs/RELIABILITY.md).
+  require(population * (generations + 1) <= kMaxEvaluations, "ga.population * (ga.generations + 1)",
+          fmt::format("at most {} evaluations per case (memory: about 4 KiB each)", kMaxEvaluations),
+          fmt::format("{} * {} = {}", population, generations + 1, population * (generations + 1)));
   require(elites >= 0 && elites + 1 < population, "ga.elites",
           fmt::format("0 <= elites < population - 1 = {}", population - 1), std::to_string(elites));
-  require(window_generations >= 1, "vss.window_generations", "an integer >= 1",
-          std::to_string(window_generations));
-  require(narrowed_generations >= 1, "vss.narrowed_generations", "an integer >= 1",
+  require(tournament_size >= 1 && tournament_size <= population, "ga.tournament_size",
+          fmt::format("1..population = 1..{}", population), std::to_string(tournament_size));
+  require(window_generations >= 1 && window_generations <= 10'000'000, "vss.window_generations",
+          "an integer in 1..10000000", std::to_string(window_generations));
+  require(narrowed_generations >= 1 && narrowed_generations <= 10'000'000,
+          "vss.narrowed_generations", "an integer in 1..10000000",
           std::to_string(narrowed_generations));
   require(substeps >= 1 && substeps <= 1000, "simulation.substeps", "1..1000", std::to_string(substeps));
   (void)parse_integrator(integrator, "simulation.integrator");
@@ -231,7 +273,22 @@ void TuneConfig::validate() const {
           "start or origin", fmt::format("\"{}\"", phase_reference));
   // The GA and simulator validate the rest with their own field names.
   make_ga_config(*this).validate("ga.");
-  make_simulation_config(*this).validate(make_trajectory_config(*this, cases.front()));
+  const sim::SimulationConfig simulation = make_simulation_config(*this);
+  for (const int c : cases) simulation.validate(make_trajectory_config(*this, c));
+  // Finally what only a simulator knows: the controller's model (model_error) and, for every
+  // case, a path the arm can follow (inverse kinematics along it). Checked here, before a
+  // run creates a single file, rather than half-way through a run.
+  const sim::RobotModel controller_model =
+      sim::puma560().with_model_error(mass_scale, inertia_scale, payload_kg);
+  for (const int c : cases) {
+    try {
+      (void)sim::Simulator(sim::puma560(), controller_model, make_trajectory_config(*this, c),
+                           simulation);
+    } catch (const InputError& e) {
+      if (cases.size() == 1) throw;
+      throw InputError(fmt::format("case {}: {}", c, e.what()));
+    }
+  }
 }
 
 TuneConfig parse_tune_config(const std::string& toml_text, const std::string& source) {

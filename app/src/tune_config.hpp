@@ -14,6 +14,10 @@
 namespace vssga::app {
 
 struct TuneConfig {
+  /// Upper bound on population * (generations + 1), the evaluations of one case: what the
+  /// evaluation cache and the checkpoint hold, so it bounds the memory of a run.
+  static constexpr std::int64_t kMaxEvaluations = 1'000'000;
+
   // [run]
   std::vector<int> cases{1, 2, 3, 4};
   std::uint64_t seed = 1;
@@ -58,7 +62,10 @@ struct TuneConfig {
   // [model_error] of the controller's model
   double mass_scale = 1.0, inertia_scale = 1.0, payload_kg = 0.0;
 
-  /// Range-checks every field (core::InputError naming "section.key").
+  /// Range-checks every field (core::InputError naming "section.key"), then checks that the
+  /// run can start: the controller model with its model error, and for every case a path
+  /// inside the workspace and clear of singularities (field "trajectory", prefixed with the
+  /// case when there are several).
   void validate() const;
 };
 

@@ -50,8 +50,10 @@ class TempFile {
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
   if (!path.has_filename()) fail(path, "naming the file", EISDIR);
-  std::filesystem::path temp_path = path;
-  temp_path += fmt::format(".tmp-{}", ::getpid());
+  // A hidden sibling ".<name>.tmp-<pid>": a crash can leave one behind, and the pattern lets a
+  // resume recognise (and remove) it without mistaking it for a result.
+  const std::filesystem::path temp_path =
+      path.parent_path() / fmt::format(".{}.tmp-{}", path.filename().string(), ::getpid());
 
   const int fd = ::open(temp_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) fail(path, fmt::format("creating '{}'", temp_path.string()), errno);
@@ -81,6 +83,29 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
     (void)::fsync(dir_fd);
     ::close(dir_fd);
   }
+}
+
+bool is_temporary_file_name(std::string_view name) noexcept {
+  const std::size_t marker = name.rfind(".tmp-");
+  if (name.size() < 2 || name.front() != '.' || marker == std::string_view::npos || marker < 2) {
+    return false;
+  }
+  const std::string_view digits = name.substr(marker + 5);
+  return !digits.empty() &&
+         digits.find_first_not_of("0123456789") == std::string_view::npos;
+}
+
+std::size_t remove_temporary_files(const std::filesystem::path& dir) noexcept {
+  std::size_t removed = 0;
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code entry_ec;
+    if (is_temporary_file_name(it->path().filename().string()) &&
+        it->is_regular_file(entry_ec) && std::filesystem::remove(it->path(), entry_ec)) {
+      ++removed;
+    }
+  }
+  return removed;
 }
 
 }  // namespace vssga::core

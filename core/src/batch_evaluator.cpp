@@ -16,6 +16,30 @@
 
 #include "vssga/core/error.hpp"
 
+// ThreadSanitizer sees only instrumented code, and Debian's libtbb is not instrumented: the
+// hand-offs inside the library (task spawn, steal, join) are invisible to it. What oneTBB
+// guarantees at the boundary of a parallel algorithm is made visible here instead:
+// everything the caller did before arena.execute() happens before each task body, and each
+// task body happens before execute() returns; consecutive uses of one arena slot's workspace
+// are ordered. Tasks do not otherwise synchronise with one another, so a race between two of
+// our items (state shared behind the problem's back, say) is still reported.
+// See docs/RELIABILITY.md; other builds compile these to nothing.
+#if defined(__SANITIZE_THREAD__)
+#define VSSGA_TSAN 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define VSSGA_TSAN 1
+#endif
+#endif
+#ifdef VSSGA_TSAN
+#include <sanitizer/tsan_interface.h>
+#define VSSGA_HAPPENS_BEFORE(address) __tsan_release(address)
+#define VSSGA_HAPPENS_AFTER(address) __tsan_acquire(address)
+#else
+#define VSSGA_HAPPENS_BEFORE(address) ((void)(address))
+#define VSSGA_HAPPENS_AFTER(address) ((void)(address))
+#endif
+
 namespace vssga::core {
 namespace {
 
@@ -83,6 +107,9 @@ struct BatchEvaluator::Impl {
   /// workspaces[s] belongs to arena slot s; a slot runs one task at a time (see isolate below).
   std::vector<std::unique_ptr<EvaluationWorkspace>> workspaces;
   std::atomic<bool> busy{false};
+  /// Addresses that only name the two happens-before edges above for ThreadSanitizer.
+  char dispatched = 0;
+  char completed = 0;
 };
 
 BatchEvaluator::BatchEvaluator(const EvaluationProblem& problem, std::size_t threads) {
@@ -144,8 +171,15 @@ void BatchEvaluator::evaluate(std::span<const double> points, std::span<Evaluati
       if (slot < 0 || static_cast<std::size_t>(slot) >= impl.threads) {
         throw std::logic_error(fmt::format("arena slot {} out of range", slot));
       }
-      const EvaluationResult result =
-          impl.problem->evaluate(points.subspan(i * dim, dim), *impl.workspaces[slot]);
+      EvaluationWorkspace& workspace = *impl.workspaces[static_cast<std::size_t>(slot)];
+      // A slot is held by one thread at a time, but may pass to another thread between two
+      // items (through the library): consecutive uses of one workspace are ordered.
+      VSSGA_HAPPENS_AFTER(&workspace);
+      struct SlotRelease {  // on the way out, exceptions included
+        void* address;
+        ~SlotRelease() { VSSGA_HAPPENS_BEFORE(address); }
+      } const slot_release{&workspace};
+      const EvaluationResult result = impl.problem->evaluate(points.subspan(i * dim, dim), workspace);
       if (!std::isfinite(result.cost)) {
         throw std::runtime_error(
             fmt::format("the problem returned a non-finite cost ({})", result.cost));
@@ -160,19 +194,23 @@ void BatchEvaluator::evaluate(std::span<const double> points, std::span<Evaluati
     }
   };
 
+  VSSGA_HAPPENS_BEFORE(&impl.dispatched);
   impl.arena.execute([&] {
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, count, 1),
         [&](const tbb::blocked_range<std::size_t>& range) {
+          VSSGA_HAPPENS_AFTER(&impl.dispatched);
           for (std::size_t i = range.begin(); i != range.end(); ++i) {
-            if (stop.load(std::memory_order_relaxed)) return;
+            if (stop.load(std::memory_order_relaxed)) break;
             // Isolation: should the problem itself use TBB, a thread waiting inside it must not
             // pick up another of our items, which would reuse this slot's workspace re-entrantly.
             tbb::this_task_arena::isolate([&] { evaluate_item(i); });
           }
+          VSSGA_HAPPENS_BEFORE(&impl.completed);
         },
         tbb::simple_partitioner{});  // grain 1: items can be costly (a whole simulation)
   });
+  VSSGA_HAPPENS_AFTER(&impl.completed);
 
   if (failure.failed()) {
     const std::size_t i = failure.index();

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <map>
 #include <numeric>
@@ -123,10 +124,33 @@ void GeneticAlgorithm::check_compatible(const GaState& state) const {
       state.space.total_bits() != config_.space.total_bits()) {
     fail("search space layout");
   }
+  if (!std::equal(state.space.bits().begin(), state.space.bits().end(),
+                  config_.space.bits().begin())) {
+    fail("gene bit widths");
+  }
   if (state.best.x.size() != config_.space.dimension()) fail("best-so-far dimension");
+  // A restored state may have been edited: NaN costs would break the ranking's strict weak
+  // order (std::sort may then run out of bounds), counters near INT_MAX would overflow.
+  const auto finite = [](std::span<const double> values) {
+    return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
+  };
+  if (!std::isfinite(state.best.result.cost) || !finite(state.best.x)) fail("best-so-far not finite");
   for (const Individual& ind : state.population) {
     if (ind.genome.size() != config_.space.total_bits()) fail("genome length");
     if (ind.x.size() != config_.space.dimension()) fail("individual dimension");
+    if (!std::isfinite(ind.result.cost) || !finite(ind.x)) fail("individual not finite");
+  }
+  for (const auto& [key, result] : state.cache) {
+    if (!std::isfinite(result.cost)) fail("cached cost not finite");
+  }
+  const auto counter_ok = [](int n) { return n >= 0 && n <= GaConfig::kMaxGenerations; };
+  if (!counter_ok(state.stagnation.stagnant_generations) ||
+      !counter_ok(state.stagnation.narrowed_generations) ||
+      !std::isfinite(state.stagnation.reference_best_cost)) {
+    fail("stagnation monitor state");
+  }
+  if (state.history.size() != static_cast<std::size_t>(state.next_generation)) {
+    fail("history length (one record per generation run)");
   }
 }
 

@@ -12,7 +12,25 @@ namespace {
 using core::InputError;
 using nlohmann::json;
 
-std::string type_name_of(const json& value) { return value.type_name(); }
+/// "an array", "a number", ...: the kind of a value, with its article.
+std::string kind_of(const json& value) {
+  const std::string name = value.type_name();
+  return (name == "array" || name == "object" ? "an " : "a ") + name;
+}
+
+/// A short description of a value for an error message. Never dump() a container: a hostile
+/// file can nest arrays a million deep (dump recurses) or hold megabytes.
+std::string describe(const json& value) {
+  const auto plural = [](std::size_t n) { return n == 1 ? "" : "s"; };
+  if (value.is_array()) return fmt::format("an array of {} item{}", value.size(), plural(value.size()));
+  if (value.is_object()) return fmt::format("an object of {} key{}", value.size(), plural(value.size()));
+  return fmt::format("{} ({})", kind_of(value), value.dump());  // a scalar: short, flat
+}
+
+/// A scalar as written in the file ("prismatic" with its quotes); a container described.
+std::string brief(const json& value) {
+  return value.is_structured() ? describe(value) : value.dump();
+}
 
 const json& require(const json& object, const char* key, const std::string& path) {
   const auto it = object.find(key);
@@ -24,8 +42,7 @@ const json& require(const json& object, const char* key, const std::string& path
 
 double number_at(const json& value, const std::string& path) {
   if (!value.is_number()) {
-    throw InputError(path, "a number", fmt::format("a {} ({})", type_name_of(value),
-                                                   value.dump()));
+    throw InputError(path, "a number", describe(value));
   }
   return value.get<double>();
 }
@@ -39,7 +56,7 @@ Eigen::Matrix<double, N, 1> vector_at(const json& value, const std::string& path
   if (!value.is_array() || value.size() != static_cast<std::size_t>(N)) {
     throw InputError(path, fmt::format("an array of {} numbers", N),
                      value.is_array() ? fmt::format("an array of {}", value.size())
-                                      : fmt::format("a {}", type_name_of(value)));
+                                      : describe(value));
   }
   Eigen::Matrix<double, N, 1> out;
   for (int i = 0; i < N; ++i) out[i] = number_at(value[i], fmt::format("{}[{}]", path, i));
@@ -51,7 +68,7 @@ Eigen::Matrix<double, N, N> matrix_at(const json& value, const std::string& path
   if (!value.is_array() || value.size() != static_cast<std::size_t>(N)) {
     throw InputError(path, fmt::format("a {}x{} array of rows", N, N),
                      value.is_array() ? fmt::format("{} rows", value.size())
-                                      : fmt::format("a {}", type_name_of(value)));
+                                      : describe(value));
   }
   Eigen::Matrix<double, N, N> out;
   for (int r = 0; r < N; ++r) {
@@ -63,13 +80,13 @@ Eigen::Matrix<double, N, N> matrix_at(const json& value, const std::string& path
 LinkParameters parse_link(const json& value, std::size_t j) {
   const std::string base = fmt::format("links[{}]", j);
   if (!value.is_object()) {
-    throw InputError(base, "an object", fmt::format("a {}", type_name_of(value)));
+    throw InputError(base, "an object", describe(value));
   }
   const auto path = [&](const char* key) { return fmt::format("{}.{}", base, key); };
   if (const auto it = value.find("joint_type"); it != value.end()) {
     if (!it->is_string() || it->get<std::string>() != "revolute") {
       throw InputError(path("joint_type"), "\"revolute\" (the only supported joint)",
-                       it->dump());
+                       brief(*it));
     }
   }
   LinkParameters p;
@@ -99,22 +116,22 @@ RobotModel robot_model_from_json(std::string_view json_text) {
   json document;
   try {
     document = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for 1e999
     throw InputError("robot file", "valid JSON", e.what());
   }
   if (!document.is_object()) {
-    throw InputError("robot file", "a JSON object", fmt::format("a {}", type_name_of(document)));
+    throw InputError("robot file", "a JSON object", describe(document));
   }
   std::string name = "robot";
   if (const auto it = document.find("name"); it != document.end()) {
-    if (!it->is_string()) throw InputError("name", "a string", it->dump());
+    if (!it->is_string()) throw InputError("name", "a string", brief(*it));
     name = it->get<std::string>();
   }
   const json& links = require(document, "links", "links");
   if (!links.is_array() || links.size() != kJointCount) {
     throw InputError("links", "an array of exactly 6 links",
                      links.is_array() ? fmt::format("{} links", links.size())
-                                      : fmt::format("a {}", type_name_of(links)));
+                                      : describe(links));
   }
   std::array<LinkParameters, kJointCount> parameters;
   for (std::size_t j = 0; j < kJointCount; ++j) parameters[j] = parse_link(links[j], j);
@@ -122,7 +139,7 @@ RobotModel robot_model_from_json(std::string_view json_text) {
   Vector3 gravity(0, 0, -9.81);
   if (const auto it = document.find("gravity"); it != document.end()) {
     const std::string path = "gravity.physical_acceleration_of_gravity_in_base_frame";
-    if (!it->is_object()) throw InputError("gravity", "an object", it->dump());
+    if (!it->is_object()) throw InputError("gravity", "an object", brief(*it));
     gravity = vector_at<3>(require(*it, "physical_acceleration_of_gravity_in_base_frame", path),
                            path);
   }

@@ -51,6 +51,17 @@ void SimulationConfig::validate(const TrajectoryConfig& trajectory) const {
   if (substeps < 1 || substeps > 1000) {
     throw InputError("simulation.substeps", "an integer in 1..1000", std::to_string(substeps));
   }
+  // A bound on the work of one run, so a typo (1e-9 for 1e-3) is refused instead of running
+  // for days: 10^7 integrator steps is 2000 times the method's run and about a minute of CPU.
+  const double integrator_steps = trajectory.total_time_s / servo_period_s * substeps;
+  if (!(integrator_steps <= kMaxIntegratorSteps)) {
+    throw InputError("simulation.servo_period_s",
+                     fmt::format("at most {} integrator steps per run (total_time_s / "
+                                 "servo_period_s * substeps)",
+                                 kMaxIntegratorSteps),
+                     fmt::format("{} ({:.3g} steps)", core::format_number(servo_period_s),
+                                 integrator_steps));
+  }
   if (!(divergence_bound_m > 0) || !std::isfinite(divergence_bound_m)) {
     throw InputError("simulation.divergence_bound_m", "a finite bound > 0 m",
                      core::format_number(divergence_bound_m));
@@ -77,8 +88,16 @@ Simulator::Simulator(RobotModel plant, RobotModel controller_model, TrajectoryCo
   steps_per_sample_ =
       static_cast<std::size_t>(std::lround(trajectory.sample_period_s / config.servo_period_s));
   servo_steps_ = samples * steps_per_sample_;
-  initial_q_ = inverse_kinematics(plant_, pose_of(trajectory_.at(0.0)),
-                                  config.initial_configuration);
+  try {
+    initial_q_ = inverse_kinematics(plant_, pose_of(trajectory_.at(0.0)),
+                                    config.initial_configuration);
+  } catch (const InputError& e) {
+    if (e.field() != "pose") throw;  // e.g. "robot": an arm the solver does not handle
+    const Vector3 p = trajectory_.at(0.0).position_m;
+    throw InputError("trajectory", "a start pose the arm can reach",
+                     fmt::format("t = 0 s, position ({:.4f}, {:.4f}, {:.4f}) m unreachable ({})",
+                                 p.x(), p.y(), p.z(), e.what()));
+  }
   check_path();
 }
 

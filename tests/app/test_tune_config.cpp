@@ -64,7 +64,7 @@ TEST_CASE("tune config: bits outside 1..32 are refused") {
 
 TEST_CASE("tune config: an empty search interval is refused") {
   CHECK(error_of("[gains]\nkp_min = 5000\nkp_max = 5000\n") ==
-        "gains.kp_min: expected 0 < kp_min < kp_max, found [5000, 5000]");
+        "gains.kp_max: expected a finite gain > kp_min = 5000, found 5000");
 }
 
 TEST_CASE("tune config: generations < 1 and huge values are refused") {

@@ -1,6 +1,7 @@
 vssga_add_test_suite(test_ga
   SOURCES
     main.cpp
+    test_contained_run.cpp
     test_encoding.cpp
     test_ga_config.cpp
     test_genetic_algorithm.cpp
@@ -8,4 +9,5 @@ vssga_add_test_suite(test_ga
     test_operators.cpp
     test_search_space.cpp
     test_stagnation_monitor.cpp
-  LIBS vssga::ga)
+  LIBS vssga::ga
+  TSAN)

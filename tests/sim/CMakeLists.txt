@@ -9,5 +9,6 @@ vssga_add_test_suite(test_sim
     test_no_allocation.cpp
     test_trajectory.cpp
     test_simulation.cpp
+    test_numerical_edges.cpp
     test_sin_cos.cpp
   LIBS vssga::sim nlohmann_json::nlohmann_json fmt::fmt)

@@ -11,7 +11,10 @@
 namespace vssga::core {
 
 /// Bad input from a user: a configuration field, a command-line argument, a file.
-/// `what()` reads "<field>: expected <expected>, found <found>".
+/// `what()` reads "<field>: expected <expected>, found <found>", always one line: control
+/// characters in the parts are escaped (\n, \x00, ...) and over-long parts are cut (the field
+/// at 200 bytes, expected at 400, found at 300, a free-form message at 2000), so echoing what
+/// a user typed can neither break the line nor flood the terminal.
 class InputError : public std::runtime_error {
  public:
   InputError(std::string_view field, std::string_view expected, std::string_view found);

@@ -66,12 +66,16 @@ class GeneticAlgorithm {
 
   [[nodiscard]] const GaConfig& config() const noexcept { return config_; }
 
+  /// Checks that `state` (e.g. restored from a file) fits this configuration before step()
+  /// touches it: initialised, population size, space layout, genome lengths, dimensions, and
+  /// every cost finite. Throws std::invalid_argument naming what does not fit.
+  void check_compatible(const GaState& state) const;
+
  private:
   struct BatchCounts;
   BatchCounts evaluate_through_cache(std::vector<Individual>& individuals,
                                      const EvaluationCache& cache,
                                      EvaluationCache& new_entries) const;
-  void check_compatible(const GaState& state) const;
 
   GaConfig config_;
   core::BatchEvaluator* evaluator_;

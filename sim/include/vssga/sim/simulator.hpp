@@ -22,6 +22,9 @@ enum class DivergenceReason { None, NonFiniteState, ErrorBound, SingularJacobian
 [[nodiscard]] const char* to_string(DivergenceReason reason) noexcept;
 
 struct SimulationConfig {
+  /// Upper bound on total_time_s / servo_period_s * substeps (validate()).
+  static constexpr double kMaxIntegratorSteps = 1e7;
+
   double servo_period_s = 1e-3;  ///< control period; the torque is held over it
   int substeps = 1;              ///< integrator steps per servo period
   Integrator integrator = Integrator::Rk4;
@@ -34,7 +37,8 @@ struct SimulationConfig {
   ErrorMeasure error_measure = ErrorMeasure::Position;
 
   /// Range checks with the field name, including that the servo period divides the sample
-  /// period of `trajectory`. Throws core::InputError.
+  /// period of `trajectory` and that a run has at most kMaxIntegratorSteps integrator steps.
+  /// Throws core::InputError.
   void validate(const TrajectoryConfig& trajectory) const;
 };
 

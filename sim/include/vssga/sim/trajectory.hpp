@@ -39,6 +39,9 @@ enum class PhaseReference { Start, Origin };
 
 /// Every number of the method's section 3, with its defaults (case 1).
 struct TrajectoryConfig {
+  /// Upper bound on total_time_s / sample_period_s (validate()).
+  static constexpr double kMaxSamples = 1e5;
+
   Vector3 start_m{0.28, -0.15, 0.0};
   Vector3 end_m{0.78, -0.15, 0.0};
   double total_time_s = 5.0;

@@ -1,0 +1,14 @@
+# The vssga binary as a user runs it: bad inputs (exit status and message), signals, kill -9
+# and resume, full disks, unwritable directories. test_cli spawns $<TARGET_FILE:vssga>.
+vssga_add_test_suite(test_cli
+  SOURCES
+    main.cpp
+    cli_driver.cpp
+    test_cli_inputs.cpp
+    test_cli_faults.cpp
+  LIBS vssga::app nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus fmt::fmt)
+target_compile_definitions(test_cli PRIVATE VSSGA_BINARY="$<TARGET_FILE:vssga>")
+if(VSSGA_SANITIZE)
+  target_compile_definitions(test_cli PRIVATE VSSGA_SANITIZED=1)
+endif()
+add_dependencies(test_cli vssga)

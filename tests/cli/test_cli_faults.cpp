@@ -1,0 +1,438 @@
+// Faults a long run must survive: kill -9 at any moment, SIGINT/SIGTERM, a full disk, an
+// unwritable directory, a second process on the same directory, tampered checkpoints, a
+// missing gnuplot. After each: no half-written file, and a resume gives the results of an
+// uninterrupted run, byte for byte.
+#include <doctest/doctest.h>
+#include <fmt/format.h>
+#include <signal.h>
+#include <sys/mount.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "checkpoint.hpp"
+#include "cli_driver.hpp"
+#include "tune_config.hpp"
+#include "vssga/core/rng_streams.hpp"
+
+namespace {
+
+using namespace vssga;
+namespace fs = std::filesystem;
+using std::chrono::milliseconds;
+
+/// Files that must be equal between runs: all but timing.csv (wall time), pictures and the lock.
+bool deterministic(const std::string& relative) {
+  return relative.find("timing.csv") == std::string::npos && relative.find(".png") == std::string::npos &&
+         relative.find(".svg") == std::string::npos && relative.find(".vssga.lock") == std::string::npos;
+}
+
+/// Same deterministic files, same bytes; returns how many were compared.
+int check_same_results(const fs::path& expected, const fs::path& actual) {
+  int compared = 0;
+  std::vector<std::string> expected_files, actual_files;
+  for (const std::string& f : test::files_in(expected)) {
+    if (deterministic(f)) expected_files.push_back(f);
+  }
+  for (const std::string& f : test::files_in(actual)) {
+    if (deterministic(f)) actual_files.push_back(f);
+  }
+  CHECK(expected_files == actual_files);
+  for (const std::string& f : expected_files) {
+    INFO("file " << f);
+    CHECK(test::read_file(expected / f) == test::read_file(actual / f));
+    ++compared;
+  }
+  CHECK(compared >= 7);
+  return compared;
+}
+
+std::vector<std::string> tune_args(const fs::path& config, const fs::path& out) {
+  return {"tune", "--config", config.string(), "--out", out.string(), "--quiet", "--threads", "2"};
+}
+
+std::vector<std::string> resume_args(const fs::path& dir) {
+  return {"tune", "--resume", dir.string(), "--quiet", "--threads", "2"};
+}
+
+/// Waits until `path` exists or the process ends; false on timeout.
+bool wait_for(const fs::path& path, test::Process& process, milliseconds timeout = milliseconds(60'000)) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (fs::exists(path)) return true;
+    if (!process.running()) return fs::exists(path);
+    std::this_thread::sleep_for(milliseconds(2));
+  }
+  return false;
+}
+
+bool temporary_leftovers(const fs::path& dir) {
+  for (const std::string& f : test::files_in(dir)) {
+    if (f.find(".tmp-") != std::string::npos) return true;
+  }
+  return false;
+}
+
+/// A finished reference run of `config_text` in dir/name.
+fs::path reference_run(const test::TempTree& dir, const std::string& name, const std::string& config_text) {
+  const fs::path config = dir.write(name + ".toml", config_text);
+  const test::RunResult r = test::run_vssga(tune_args(config, dir.path() / name));
+  REQUIRE_MESSAGE(r.status == 0, r.describe() << ": " << r.err);
+  return dir.path() / name;
+}
+
+test::RunOptions limited_files(long blocks) {
+  test::RunOptions options;
+  options.file_size_limit_blocks = blocks;
+  return options;
+}
+
+test::RunOptions with_environment(std::vector<std::string> environment) {
+  test::RunOptions options;
+  options.environment = std::move(environment);
+  return options;
+}
+
+/// Mounts a tmpfs of `size` (root only); false where that is not possible.
+bool mount_tmpfs(const fs::path& where, const char* options) {
+  fs::create_directories(where);
+  return ::geteuid() == 0 && ::mount("tmpfs", where.c_str(), "tmpfs", 0, options) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("faults: kill -9 at random moments, then resume: never a half-written file, same results") {
+  test::TempTree dir("kill");
+  const std::string config_text = test::tiny_tune_config(12, 8);
+  const fs::path config = dir.write("c.toml", config_text);
+  const auto start = std::chrono::steady_clock::now();
+  const fs::path whole = reference_run(dir, "whole", config_text);
+  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // Episodes: a fresh run killed at random moments until it finishes, then compared with the
+  // uninterrupted one; as many episodes as it takes to inject kKills kills.
+  core::Rng rng(20240613);  // seeded: the same kill moments on every run of the test
+  constexpr int kKills = 10;
+  int kills = 0, starts = 0, episodes = 0;
+  while (kills < kKills) {
+    REQUIRE(episodes < 10);
+    const fs::path killed = dir.path() / fmt::format("killed-{}", episodes++);
+    for (bool finished = false; !finished;) {
+      REQUIRE(starts < 100);
+      ++starts;
+      // Killed before config.toml existed: start again (the directory holds only the lock).
+      const bool resumable = fs::exists(killed / "config.toml");
+      std::vector<std::string> args = resumable ? resume_args(killed) : tune_args(config, killed);
+      if (!resumable) args.push_back("--force");
+      test::Process process(args);
+      const auto delay = std::chrono::duration<double>(rng.uniform(0.0, 1.5) * run_s);
+      const auto deadline = std::chrono::steady_clock::now() + delay;
+      while (std::chrono::steady_clock::now() < deadline && process.running()) {
+        std::this_thread::sleep_for(milliseconds(1));
+      }
+      const bool killed_now = process.running();
+      if (killed_now) process.send(SIGKILL);
+      const test::RunResult r = process.wait();
+      INFO("start " << starts << ": " << r.describe() << ": " << r.err);
+      CHECK_FALSE(test::has_sanitizer_report(r.err));
+      if (killed_now && r.signal == SIGKILL) {
+        ++kills;
+      } else {
+        REQUIRE(r.status == 0);
+        finished = true;
+      }
+      // Whatever the moment of the kill: every file on disk is complete.
+      const std::vector<std::string> bad = test::incomplete_files(killed);
+      CHECK_MESSAGE(bad.empty(), fmt::format("{}", fmt::join(bad, "; ")));
+    }
+    check_same_results(whole, killed);
+    for (const std::string& f : test::files_in(killed)) {
+      CHECK_MESSAGE(f.find(".tmp-") == std::string::npos, "left over: " << f);  // a resume removes them
+    }
+  }
+  MESSAGE("kill -9 faults injected: " << kills << " in " << episodes << " runs (" << starts
+                                      << " starts; an uninterrupted run takes " << run_s << " s)");
+}
+
+TEST_CASE("faults: SIGINT and SIGTERM stop after the generation with a checkpoint and exit 130") {
+  test::TempTree dir("signals");
+  const std::string config_text = test::tiny_tune_config(12, 40);
+  const fs::path whole = reference_run(dir, "whole", config_text);
+  const fs::path config = dir.write("c.toml", config_text);
+  for (const int signal : {SIGINT, SIGTERM}) {
+    INFO("signal " << signal);
+    const fs::path out = dir.path() / fmt::format("stopped-{}", signal);
+    std::vector<std::string> args = tune_args(config, out);
+    args.erase(std::find(args.begin(), args.end(), "--quiet"));  // we want the stop message
+    test::Process process(args);
+    REQUIRE(wait_for(out / "case1" / "checkpoint.vck", process));
+    process.send(signal);
+    const test::RunResult r = process.wait();
+    INFO(r.out << r.err);
+    CHECK(r.status == 130);
+    // The progress log (spdlog) goes to stdout.
+    CHECK(r.out.find("stopped after generation") != std::string::npos);
+    CHECK(r.out.find("resume with: vssga tune --resume " + out.string()) != std::string::npos);
+    CHECK(fs::exists(out / "case1" / "checkpoint.vck"));
+    CHECK(fs::exists(out / "case1" / "history.csv"));
+    CHECK_FALSE(fs::exists(out / "case1" / "best.json"));
+    CHECK(test::incomplete_files(out).empty());
+    const test::RunResult resumed = test::run_vssga(resume_args(out));
+    REQUIRE_MESSAGE(resumed.status == 0, resumed.err);
+    check_same_results(whole, out);
+  }
+}
+
+TEST_CASE("faults: a second SIGINT exits at once; the last checkpoint stays intact") {
+  test::TempTree dir("double-sigint");
+  // Long generations, so that the second signal arrives while one is being evaluated.
+  const fs::path config = dir.write("c.toml", test::tiny_tune_config(200, 50));
+  const fs::path out = dir.path() / "run";
+  test::Process process(tune_args(config, out));
+  REQUIRE(wait_for(out / "case1" / "checkpoint.vck", process));
+  process.send(SIGINT);
+  std::this_thread::sleep_for(milliseconds(5));
+  process.send(SIGINT);
+  const test::RunResult r = process.wait();
+  INFO(r.err);
+  CHECK(r.status == 130);
+  CHECK(r.err.find("second interrupt: exiting now") != std::string::npos);
+  CHECK(test::incomplete_files(out).empty());
+  const std::string hash = app::config_hash(app::parse_tune_config(test::read_file(out / "config.toml"), "c"));
+  CHECK_NOTHROW((void)app::read_checkpoint(out / "case1" / "checkpoint.vck", hash));
+}
+
+TEST_CASE("faults: a full disk stops the run naming the file; resumed with space, same results") {
+  test::TempTree dir("full-disk");
+  const std::string config_text = test::tiny_tune_config(12, 8);
+  const fs::path whole = reference_run(dir, "whole", config_text);
+  const fs::path config = dir.write("c.toml", config_text);
+
+  SUBCASE("a 64 KiB tmpfs (root), remounted larger for the resume") {
+    const fs::path disk = dir.path() / "disk";
+    if (!mount_tmpfs(disk, "size=64k")) {
+      MESSAGE("no tmpfs mount here (needs root and CAP_SYS_ADMIN); the ulimit -f case covers it");
+      return;
+    }
+    struct Unmount {
+      fs::path path;
+      ~Unmount() { ::umount2(path.c_str(), MNT_DETACH); }
+    } unmount{disk};
+    const fs::path out = disk / "run";
+    const test::RunResult r = test::run_vssga(tune_args(config, out));
+    INFO(r.err);
+    CHECK(r.status == 2);
+    CHECK(r.err.rfind("vssga: error: cannot write '" + out.string(), 0) == 0);
+    CHECK(r.err.find("No space left on device") != std::string::npos);
+    CHECK(test::incomplete_files(out).empty());
+    REQUIRE(::mount("tmpfs", disk.c_str(), "tmpfs", MS_REMOUNT, "size=16m") == 0);
+    const test::RunResult resumed = test::run_vssga(resume_args(out));
+    REQUIRE_MESSAGE(resumed.status == 0, resumed.err);
+    check_same_results(whole, out);
+    CHECK_FALSE(temporary_leftovers(out));
+  }
+  SUBCASE("a file-size limit (ulimit -f 24: 12 KiB), lifted for the resume") {
+    const fs::path out = dir.path() / "limited";
+    const test::RunResult r = test::run_vssga(tune_args(config, out), limited_files(24));
+    INFO(r.err);
+    CHECK(r.status == 2);
+    CHECK(r.err.rfind("vssga: error: cannot write '" + out.string(), 0) == 0);
+    CHECK(r.err.find("File too large") != std::string::npos);
+    CHECK(test::incomplete_files(out).empty());
+    const test::RunResult resumed = test::run_vssga(resume_args(out));
+    REQUIRE_MESSAGE(resumed.status == 0, resumed.err);
+    check_same_results(whole, out);
+    CHECK_FALSE(temporary_leftovers(out));
+  }
+}
+
+TEST_CASE("faults: an output directory that cannot be written is refused before any work") {
+  test::TempTree dir("unwritable");
+  const fs::path config = dir.write("c.toml", test::tiny_tune_config());
+  const fs::path ro = dir.path() / "ro";
+  std::string reason;
+  bool mounted = false;
+  if (::geteuid() == 0) {
+    // Permission bits do not stop root: a read-only file system does.
+    mounted = mount_tmpfs(ro, "size=64k") &&
+              ::mount("tmpfs", ro.c_str(), "tmpfs", MS_REMOUNT | MS_RDONLY, "size=64k") == 0;
+    reason = "Read-only file system";
+    if (!mounted) {
+      MESSAGE("root without mount rights: nothing here is unwritable for us; skipped");
+      return;
+    }
+  } else {
+    fs::create_directories(ro);
+    fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
+    reason = "Permission denied";
+  }
+  struct Unmount {
+    fs::path path;
+    bool active;
+    ~Unmount() {
+      if (active) ::umount2(path.c_str(), MNT_DETACH);
+    }
+  } unmount{ro, mounted};
+  const fs::path out = ro / "run";
+  const test::RunResult r = test::run_vssga(tune_args(config, out));
+  CHECK(r.status == 2);
+  CHECK(r.err == fmt::format("vssga: error: --out: expected a directory that can be created, found \"{}\" ({})\n",
+                             out.string(), reason));
+}
+
+TEST_CASE("faults: a second process on a running directory is refused; after kill -9 the lock is gone") {
+  test::TempTree dir("lock");
+  const fs::path config = dir.write("c.toml", test::tiny_tune_config(200, 50));
+  const fs::path out = dir.path() / "run";
+  test::Process first(tune_args(config, out));
+  REQUIRE(wait_for(out / "case1" / "checkpoint.vck", first));
+  const test::RunResult second = test::run_vssga(resume_args(out));
+  CHECK(second.status == 2);
+  CHECK(second.err == fmt::format("vssga: error: run directory: expected a run directory that no other "
+                                  "vssga process is using, found \"{}\" is locked by a running vssga "
+                                  "(Resource temporarily unavailable)\n",
+                                  out.string()));
+  first.send(SIGKILL);
+  CHECK(first.wait().signal == SIGKILL);
+  // The kernel dropped the lock with the process: a resume is accepted (and stopped at once).
+  const test::RunResult third =
+      test::run_vssga({"tune", "--resume", out.string(), "--quiet", "--stop-after-generation", "0"});
+  CHECK_MESSAGE(third.status == 130, third.err);
+}
+
+TEST_CASE("faults: checkpoints of another version or configuration, truncated or corrupted, are refused") {
+  test::TempTree dir("checkpoints");
+  const fs::path config = dir.write("c.toml", test::tiny_tune_config(12, 8));
+  const fs::path run = dir.path() / "run";
+  std::vector<std::string> stop = tune_args(config, run);
+  stop.insert(stop.end(), {"--stop-after-generation", "3"});
+  REQUIRE(test::run_vssga(stop).status == 130);
+  const fs::path checkpoint = run / "case1" / "checkpoint.vck";
+  const std::string original = test::read_file(checkpoint);
+  const std::string config_toml = test::read_file(run / "config.toml");
+  const std::string hash = app::config_hash(app::parse_tune_config(config_toml, "c"));
+  const std::string header = original.substr(0, original.find('\n'));
+  const std::string body = original.substr(header.size() + 1, original.size() - header.size() - 2);
+  const std::string name = "vssga: error: checkpoint " + checkpoint.string() + ": ";
+
+  const auto resume_with = [&](const std::string& text) {
+    std::ofstream(checkpoint, std::ios::binary | std::ios::trunc) << text;
+    return test::run_vssga(resume_args(run));
+  };
+  const auto first_line = [](const std::string& err) { return err.substr(0, err.find('\n')); };
+
+  SUBCASE("another version") {
+    std::string text = original;
+    text.replace(text.find(VSSGA_VERSION_STRING), std::string(VSSGA_VERSION_STRING).size(), "0.0.9");
+    const test::RunResult r = resume_with(text);
+    CHECK(r.status == 2);
+    CHECK(first_line(r.err) == name + "expected a checkpoint of version " VSSGA_VERSION_STRING ", found 0.0.9");
+  }
+  SUBCASE("another configuration (config.toml edited)") {
+    std::string edited = config_toml;
+    edited.replace(edited.find("seed = 3"), 8, "seed = 4");
+    std::ofstream(run / "config.toml", std::ios::trunc) << edited;
+    const std::string new_hash = app::config_hash(app::parse_tune_config(edited, "c"));
+    const test::RunResult r = test::run_vssga(resume_args(run));
+    CHECK(r.status == 2);
+    CHECK(first_line(r.err) ==
+          fmt::format("{}expected a checkpoint of this configuration (hash {}), found hash {}", name, new_hash, hash));
+  }
+  SUBCASE("truncated at any length") {
+    for (const std::size_t length : {std::size_t{0}, std::size_t{10}, header.size(), header.size() + 1,
+                                     original.size() / 2, original.size() - 2}) {
+      INFO("length " << length);
+      const test::RunResult r = resume_with(original.substr(0, length));
+      CHECK(r.status == 2);
+      CHECK(first_line(r.err).rfind(name + "expected ", 0) == 0);
+      CHECK_FALSE(test::has_sanitizer_report(r.err));
+    }
+    const test::RunResult r = resume_with(original.substr(0, original.size() / 2));
+    CHECK(first_line(r.err).find("(the file is truncated or corrupted)") != std::string::npos);
+  }
+  SUBCASE("one corrupted byte anywhere in the state") {
+    core::Rng rng(7);
+    for (int i = 0; i < 6; ++i) {
+      std::string text = original;
+      const std::size_t at = header.size() + 1 + rng.uniform_index(body.size());
+      text[at] = static_cast<char>(text[at] ^ 0x01);
+      const test::RunResult r = resume_with(text);
+      CHECK(r.status == 2);
+      CHECK(first_line(r.err).find("(the file is truncated or corrupted)") != std::string::npos);
+    }
+  }
+  SUBCASE("a header that is not JSON, or not an object") {
+    const test::RunResult r = resume_with("garbage\n" + body + "\n");
+    CHECK(r.status == 2);
+    CHECK(first_line(r.err).rfind(name + "expected a JSON header, found ", 0) == 0);
+    const test::RunResult s = resume_with("[1, 2]\n" + body + "\n");
+    CHECK(s.status == 2);
+    CHECK(first_line(s.err) == name + "expected format vssga-checkpoint-1, found none");
+  }
+  SUBCASE("a state edited with a matching checksum: NaN cost, wrong sizes") {
+    nlohmann::json state = nlohmann::json::parse(body);
+    state["population"][0]["result"][0] = "7ff8000000000000";  // NaN
+    const test::RunResult r = resume_with(app::checkpoint_file_text(state.dump(), hash));
+    CHECK(r.status == 2);
+    CHECK(first_line(r.err) == name + "expected a GA state of this configuration, found GaState does "
+                                      "not fit the GA configuration: individual not finite");
+    nlohmann::json small = nlohmann::json::parse(body);
+    small["population"].erase(0);
+    const test::RunResult s = resume_with(app::checkpoint_file_text(small.dump(), hash));
+    CHECK(s.status == 2);
+    CHECK(first_line(s.err) == name + "expected a GA state of this configuration, found GaState does "
+                                      "not fit the GA configuration: population size");
+    nlohmann::json typed = nlohmann::json::parse(body);
+    typed["next_generation"] = 1e300;
+    const test::RunResult t = resume_with(app::checkpoint_file_text(typed.dump(), hash));
+    CHECK(t.status == 2);
+    CHECK(first_line(t.err) == name + "expected a complete GA state, found expected an integer, found number");
+  }
+  SUBCASE("a finished case of another configuration") {
+    std::ofstream(checkpoint, std::ios::binary | std::ios::trunc) << original;
+    REQUIRE(test::run_vssga(resume_args(run)).status == 0);
+    std::string edited = config_toml;
+    edited.replace(edited.find("seed = 3"), 8, "seed = 4");
+    std::ofstream(run / "config.toml", std::ios::trunc) << edited;
+    const test::RunResult r = test::run_vssga(resume_args(run));
+    CHECK(r.status == 2);
+    CHECK(first_line(r.err) ==
+          fmt::format("vssga: error: {}: expected a case of this configuration (hash {}), found hash {}",
+                      (run / "case1" / "best.json").string(),
+                      app::config_hash(app::parse_tune_config(edited, "c")), hash));
+  }
+}
+
+TEST_CASE("faults: without gnuplot a run still finishes, with a warning, and the same results") {
+  test::TempTree dir("no-gnuplot");
+  const std::string config_text = test::tiny_tune_config(12, 8);
+  const fs::path whole = reference_run(dir, "whole", config_text);
+  const fs::path config = dir.write("c.toml", config_text);
+  const fs::path out = dir.path() / "bare";
+  const test::RunResult r = test::run_vssga(tune_args(config, out), with_environment({"PATH=/nonexistent"}));
+  CHECK_MESSAGE(r.status == 0, r.describe() << ": " << r.err);
+  CHECK(r.out.find("not rendered") != std::string::npos);  // the log goes to stdout
+  check_same_results(whole, out);
+}
+
+TEST_CASE("faults: memory stays within the documented bound (about 4 KiB per evaluation)") {
+#if defined(VSSGA_SANITIZED)
+  MESSAGE("skipped under sanitizers: their shadow memory is not the program's");
+#else
+  test::TempTree dir("memory");
+  // 1000 x 5 = 5000 evaluations of a 0.1 s motion.
+  const fs::path config = dir.write(
+      "c.toml", "[run]\ncases = [1]\n[ga]\npopulation = 1000\ngenerations = 4\n"
+                "[trajectory]\ntotal_time_s = 0.1\nramp_time_s = 0.05\nsample_period_s = 0.002\n");
+  const test::RunResult r = test::run_vssga(tune_args(config, dir.path() / "run"));
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  const double evaluations = 5000;
+  const double bound_kib = 32 * 1024 + 4.5 * evaluations;
+  MESSAGE("peak RSS " << r.max_rss_kib << " KiB for " << evaluations << " evaluations (bound "
+                      << bound_kib << " KiB)");
+  CHECK(static_cast<double>(r.max_rss_kib) <= bound_kib);
+#endif
+}

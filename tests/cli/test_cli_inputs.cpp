@@ -1,0 +1,383 @@
+// The catalogue of bad inputs: every entry runs the real vssga binary and checks the exit
+// status and the exact error line (which field or argument, what was expected, what was
+// found). Nothing a user can type may crash it, hang it or print a vague message.
+#include <doctest/doctest.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_driver.hpp"
+
+namespace {
+
+using namespace vssga;
+using nlohmann::json;
+
+/// One bad input. "{dir}" in args, files and message stands for the scratch directory. A
+/// message ending in "..." is a prefix (the rest quotes a third-party parser verbatim).
+struct BadInput {
+  const char* what;
+  std::vector<std::string> args;
+  std::vector<std::pair<std::string, std::string>> files;
+  int status;
+  std::string message;
+};
+
+std::string substituted(std::string text, const std::string& dir) {
+  for (std::size_t at = text.find("{dir}"); at != std::string::npos; at = text.find("{dir}", at)) {
+    text.replace(at, 5, dir);
+    at += dir.size();
+  }
+  return text;
+}
+
+/// The PUMA 560 robot file with `edit` applied.
+std::string robot(const std::function<void(json&)>& edit) {
+  json doc = json::parse(test::read_file(std::string(VSSGA_SHARED_DIR) + "/puma560.json"));
+  edit(doc);
+  return doc.dump();
+}
+
+/// tune --print-config of a TOML text: validation without a run.
+BadInput config(const char* what, const std::string& toml, std::string message) {
+  return {what, {"tune", "--config", "{dir}/c.toml", "--print-config"}, {{"c.toml", toml}}, 2,
+          std::move(message)};
+}
+
+/// dynamics on a robot file.
+BadInput robot_file(const char* what, const std::string& text, const std::string& message) {
+  return {what, {"dynamics", "--robot", "{dir}/r.json", "--pose", "qz"}, {{"r.json", text}}, 2,
+          "--robot {dir}/r.json: " + message};
+}
+
+std::vector<BadInput> catalogue() {
+  const std::string one_case = "[run]\ncases = [1]\n";
+  std::vector<BadInput> c = {
+      // --- malformed TOML, unknown names, wrong types
+      config("malformed TOML", "[ga\n", "{dir}/c.toml:1:4: expected valid TOML, found ..."),
+      config("a key without a value", "[ga]\npopulation =\n",
+             "{dir}/c.toml:2:13: expected valid TOML, found ..."),
+      config("not UTF-8", "\xff\xfe[ga]\n", "{dir}/c.toml:1:1: expected valid TOML, found ..."),
+      config("nesting 100000 deep", "[ga]\npopulation = " + std::string(100000, '[') + std::string(100000, ']'),
+             "{dir}/c.toml:2:270: expected valid TOML, found Error while parsing value: exceeded "
+             "maximum nested value depth of 256 (TOML_MAX_NESTED_VALUES)"),
+      config("an unknown key", "[ga]\npopulaton = 10\n",
+             "ga.populaton: expected a known key (did you mean ga.population?), found an unknown key"),
+      config("an unknown section", "[simulaton]\n",
+             "simulaton: expected a known section (did you mean [simulation]?), found an unknown section"),
+      config("a key that is a table", "ga = 5\n", "ga: expected a table, found an integer"),
+      config("a control character in a key", "[\"ga\\u0000x\"]\n",
+             "ga\\x00x: expected a known section (did you mean [ga]?), found an unknown section"),
+      config("a string for an integer", "[ga]\npopulation = \"many\"\n",
+             "ga.population: expected an integer, found a string"),
+      config("a float for an integer", "[ga]\npopulation = 10.5\n",
+             "ga.population: expected an integer, found a float"),
+      config("an integer for a boolean", "[vss]\nenabled = 1\n",
+             "vss.enabled: expected true or false, found an integer"),
+      config("a string for a number", "[simulation]\nservo_period_s = \"1ms\"\n",
+             "simulation.servo_period_s: expected a number, found a string"),
+      config("a scalar for the case list", "[run]\ncases = 1\n",
+             "run.cases: expected an array of case numbers, found an integer"),
+      config("a date for a number", "[ga]\nmutation_probability = 1979-05-27\n",
+             "ga.mutation_probability: expected a number, found a date/time"),
+      config("a newline in a string value", "[simulation]\nintegrator = \"rk4\\nX\"\n",
+             "simulation.integrator: expected rk4 or euler, found \"rk4\\nX\""),
+      config("a 100 kB string value", "[simulation]\nintegrator = \"" + std::string(100000, 'x') + "\"\n",
+             "simulation.integrator: expected rk4 or euler, found \"" + std::string(299, 'x') +
+                 "... (99702 more bytes)"),
+      config("an unknown integrator", "[simulation]\nintegrator = \"rk5\"\n",
+             "simulation.integrator: expected rk4 or euler, found \"rk5\""),
+      config("an unknown friction mode", "[simulation]\nfriction = \"sticky\"\n",
+             "simulation.friction: expected full, viscous or none, found \"sticky\""),
+      // --- cases
+      config("case 5", "[run]\ncases = [5]\n", "run.cases: expected case numbers 1, 2, 3 or 4, found 5"),
+      config("a case that wraps to 1 as an int", "[run]\ncases = [4294967297]\n",
+             "run.cases: expected case numbers 1, 2, 3 or 4, found 4294967297"),
+      config("no case", "[run]\ncases = []\n", "run.cases: expected at least one case, found an empty list"),
+      config("a repeated case", "[run]\ncases = [1, 1]\n",
+             "run.cases: expected distinct case numbers, found case 1 twice"),
+      config("a negative seed", "[run]\nseed = -1\n", "run.seed: expected a seed >= 0, found -1"),
+      // --- out-of-range values
+      config("a negative gain bound", "[gains]\nkv_min = -5\n",
+             "gains.kv_min: expected a finite gain > 0, found -5"),
+      config("a negative manual gain", "[gains]\nmanual_kp = -1\n",
+             "gains.manual_kp: expected a gain in [kp_min, kp_max] = [1000, 35000], found -1"),
+      config("a manual gain outside the space", "[gains]\nmanual_kv = 300\n",
+             "gains.manual_kv: expected a gain in [kv_min, kv_max] = [50, 220], found 300"),
+      config("an empty search interval", "[gains]\nkp_min = 5000\nkp_max = 5000\n",
+             "gains.kp_max: expected a finite gain > kp_min = 5000, found 5000"),
+      config("a reversed search interval", "[gains]\nkv_min = 200\nkv_max = 100\nmanual_kv = 150\n",
+             "gains.kv_max: expected a finite gain > kv_min = 200, found 100"),
+      config("a negative initial half-width", "[gains]\ninitial_kp_half_width = -1\n",
+             "gains.initial_kp_half_width: expected a finite half-width >= 0, found -1"),
+      config("a zero narrowing half-width", "[vss]\nkv_half_width = 0\n",
+             "vss.kv_half_width: expected a finite half-width > 0, found 0"),
+      config("0 bits", "[gains]\nkp_bits = 0\n", "gains.kp_bits: expected 1..32 bits, found 0"),
+      config("33 bits", "[gains]\nkv_bits = 33\n", "gains.kv_bits: expected 1..32 bits, found 33"),
+      config("65 bits", "[gains]\nkv_bits = 65\n", "gains.kv_bits: expected 1..32 bits, found 65"),
+      config("more elites than individuals", "[ga]\npopulation = 10\nelites = 12\n",
+             "ga.elites: expected 0 <= elites < population - 1 = 9, found 12"),
+      config("as many elites as individuals less one", "[ga]\npopulation = 7\n",
+             "ga.elites: expected 0 <= elites < population - 1 = 6, found 6"),
+      config("negative elites", "[ga]\nelites = -1\n",
+             "ga.elites: expected 0 <= elites < population - 1 = 99, found -1"),
+      config("a tournament larger than the population", "[ga]\npopulation = 10\nelites = 2\ntournament_size = 11\n",
+             "ga.tournament_size: expected 1..population = 1..10, found 11"),
+      config("a probability above 1", "[ga]\ncrossover_probability = 1.5\n",
+             "ga.crossover_probability: expected a probability in [0, 1], found 1.5"),
+      config("a negative probability", "[ga]\nmutation_probability = -0.1\n",
+             "ga.mutation_probability: expected a probability in [0, 1], found -0.1"),
+      config("a zero servo period", "[simulation]\nservo_period_s = 0\n",
+             "simulation.servo_period_s: expected a finite period > 0 s, found 0"),
+      config("a negative servo period", "[simulation]\nservo_period_s = -0.001\n",
+             "simulation.servo_period_s: expected a finite period > 0 s, found -0.001"),
+      config("a sample period that is no multiple of the servo period",
+             "[simulation]\nservo_period_s = 0.003\n",
+             "simulation.servo_period_s: expected a period that divides the sample period 0.01 s, found 0.003"),
+      config("a servo period longer than the sample period", "[simulation]\nservo_period_s = 0.02\n",
+             "simulation.servo_period_s: expected a period that divides the sample period 0.01 s, found 0.02"),
+      config("a zero sample period", "[trajectory]\nsample_period_s = 0\n",
+             "trajectory.sample_period_s: expected a period in (0, total_time_s = 5] s, found 0"),
+      config("a negative total time", "[trajectory]\ntotal_time_s = -1\n",
+             "trajectory.total_time_s: expected a finite time > 0 s, found -1"),
+      config("a ramp longer than half the motion", "[trajectory]\nramp_time_s = 3\n",
+             "trajectory.ramp_time_s: expected a time in (0, total_time_s / 2] = (0, 2.5] s, found 3"),
+      config("zero substeps", "[simulation]\nsubsteps = 0\n", "simulation.substeps: expected 1..1000, found 0"),
+      config("a negative payload", "[model_error]\npayload_kg = -2\n",
+             "model_error.payload_kg: expected a finite mass >= 0 kg, found -2"),
+      config("a zero mass scale", "[model_error]\nmass_scale = 0\n",
+             "model_error.mass_scale: expected a finite factor > 0, found 0"),
+      config("a tolerance of 1", "[vss]\nrelative_tolerance = 1\n",
+             "vss.relative_tolerance: expected a value in [0, 1), found 1"),
+      config("a zero penalty", "[simulation]\npenalty = 0\n",
+             "simulation.penalty: expected a finite penalty > 0, found 0"),
+      config("an unknown arm configuration", "[simulation]\ninitial_configuration = \"lefty\"\n",
+             "simulation.initial_configuration: expected ..."),
+      // --- NaN and infinity
+      config("a NaN period", "[simulation]\nservo_period_s = nan\n",
+             "simulation.servo_period_s: expected a finite period > 0 s, found nan"),
+      config("a NaN probability", "[ga]\nswap_probability = nan\n",
+             "ga.swap_probability: expected a probability in [0, 1], found nan"),
+      config("an infinite gain bound", "[gains]\nkp_max = inf\n",
+             "gains.kp_max: expected a finite gain > kp_min = 1000, found inf"),
+      config("a NaN manual gain", "[gains]\nmanual_kv = nan\n",
+             "gains.manual_kv: expected a gain in [kv_min, kv_max] = [50, 220], found nan"),
+      config("an infinite penalty", "[simulation]\npenalty = inf\n",
+             "simulation.penalty: expected a finite penalty > 0, found inf"),
+      config("a NaN amplitude", "[trajectory]\namplitude_m = nan\n",
+             "trajectory.amplitude_m: expected a finite amplitude >= 0 m, found nan"),
+      config("an infinite mass scale", "[model_error]\nmass_scale = inf\n",
+             "model_error.mass_scale: expected a finite factor > 0, found inf"),
+      config("a -inf divergence bound", "[simulation]\ndivergence_bound_m = -inf\n",
+             "simulation.divergence_bound_m: expected a finite bound > 0 m, found -inf"),
+      config("a NaN tolerance", "[vss]\nrelative_tolerance = nan\n",
+             "vss.relative_tolerance: expected a value in [0, 1), found nan"),
+      config("a NaN half-width", "[vss]\nkp_half_width = nan\n",
+             "vss.kp_half_width: expected a finite half-width > 0, found nan"),
+      config("a NaN start point", "[trajectory]\nstart_m = [nan, 0, 0]\n",
+             "trajectory.start_m: expected finite numbers, found a non-finite value"),
+      // --- huge values: refused with the bound, never an out-of-memory or a hang
+      config("population 10^9", "[ga]\npopulation = 1000000000\n",
+             "ga.population: expected 2..1000000, found 1000000000"),
+      config("10^9 generations", "[ga]\ngenerations = 1000000000\n",
+             "ga.generations: expected 1..10000000, found 1000000000"),
+      config("a run too large for memory", "[ga]\npopulation = 100000\ngenerations = 100\n",
+             "ga.population * (ga.generations + 1): expected at most 1000000 evaluations per case "
+             "(memory: about 4 KiB each), found 100000 * 101 = 10100000"),
+      config("10^7 generations of 2", "[ga]\npopulation = 2\nelites = 0\ngenerations = 10000000\n",
+             "ga.population * (ga.generations + 1): expected at most 1000000 evaluations per case "
+             "(memory: about 4 KiB each), found 2 * 10000001 = 20000002"),
+      config("the largest integer", "[ga]\npopulation = 9223372036854775807\n",
+             "ga.population: expected 2..1000000, found 9223372036854775807"),
+      config("an integer beyond 64 bits", "[ga]\npopulation = 9223372036854775808\n",
+             "{dir}/c.toml:2:33: expected valid TOML, found Error while parsing decimal integer: "
+             "'9223372036854775808' is not representable in 64 bits"),
+      config("a window that wraps as an int", "[vss]\nwindow_generations = 4294967297\n",
+             "vss.window_generations: expected an integer in 1..10000000, found 4294967297"),
+      config("a million substeps", "[simulation]\nsubsteps = 1000000\n",
+             "simulation.substeps: expected 1..1000, found 1000000"),
+      config("a motion of 10^9 s", "[trajectory]\ntotal_time_s = 1e9\n",
+             "trajectory.sample_period_s: expected at most 100000 samples (total_time_s / "
+             "sample_period_s), found 0.01 (1e+11 samples)"),
+      config("a servo period of 1e-12 s", "[simulation]\nservo_period_s = 1e-12\n",
+             "simulation.servo_period_s: expected at most 10000000 integrator steps per run "
+             "(total_time_s / servo_period_s * substeps), found 1e-12 (5e+12 steps)"),
+      // --- paths the arm cannot follow
+      config("an unreachable start pose", one_case + "[trajectory]\nstart_m = [5, 0, 0]\n",
+             "trajectory: expected a start pose the arm can reach, found t = 0 s, position "
+             "(5.0000, 0.0000, 0.0000) m unreachable (pose: expected a wrist centre within reach ..."),
+      config("a path that leaves the workspace", one_case + "[trajectory]\nend_m = [1.5, -0.15, 0]\n",
+             "trajectory: expected a path inside the workspace, found t = ..."),
+      config("a path through a singularity", one_case + "[trajectory]\nend_m = [0.8, -0.15, 0.3]\n",
+             "trajectory: expected a path that keeps one arm configuration, found t = 3.770 s, "
+             "position (0.7051, -0.1500, 0.3162) m: the solution jumps by 3.115 rad (a singularity "
+             "is crossed)"),
+      config("a bad path in one of several cases", "[run]\ncases = [1, 3]\n[trajectory]\nstart_m = [5, 0, 0]\n",
+             "case 1: trajectory: expected a start pose the arm can reach, found t = 0 s, position ..."),
+      // --- configuration files that are not files
+      {"a missing configuration file", {"tune", "--config", "{dir}/missing.toml"}, {}, 2,
+       "--config: expected a readable file, found \"{dir}/missing.toml\" (No such file or directory)"},
+      {"a directory as configuration", {"tune", "--config", "{dir}"}, {}, 2,
+       "--config: expected a readable file, found \"{dir}\" (a directory)"},
+      {"an endless configuration file", {"tune", "--config", "/dev/zero"}, {}, 2,
+       "--config: expected a file of at most 16777216 bytes, found \"/dev/zero\" (larger)"},
+      // --- robot files
+      robot_file("truncated JSON", robot([](json&) {}).substr(0, 300),
+                 "robot file: expected valid JSON, found [json.exception.parse_error.101] parse error at ..."),
+      robot_file("an empty robot file", "", "robot file: expected valid JSON, found ..."),
+      robot_file("a JSON array", "[1, 2]", "robot file: expected a JSON object, found an array of 2 items"),
+      robot_file("5 links", robot([](json& d) { d["links"].erase(5); }),
+                 "links: expected an array of exactly 6 links, found 5 links"),
+      robot_file("7 links", robot([](json& d) { d["links"].push_back(d["links"][5]); }),
+                 "links: expected an array of exactly 6 links, found 7 links"),
+      robot_file("no links", robot([](json& d) { d.erase("links"); }),
+                 "links: expected a value, found nothing (the field is missing)"),
+      robot_file("a non-PSD inertia", robot([](json& d) { d["links"][2]["I"] = {{1, 0, 0}, {0, -1, 0}, {0, 0, 1}}; }),
+                 "links[2].I (joint 3): expected a positive semi-definite inertia tensor, found smallest eigenvalue -1"),
+      robot_file("an asymmetric inertia", robot([](json& d) { d["links"][1]["I"][0][1] = 0.5; }),
+                 "links[1].I (joint 2): expected a symmetric 3x3 inertia tensor, found I[0][1]=0.5, "
+                 "I[1][0]=0, I[0][2]=0, I[2][0]=0, I[1][2]=0, I[2][1]=0"),
+      robot_file("a 2x3 inertia", robot([](json& d) { d["links"][1]["I"] = {{1, 0, 0}, {0, 1, 0}}; }),
+                 "links[1].I: expected a 3x3 array of rows, found 2 rows"),
+      robot_file("a string for a mass", robot([](json& d) { d["links"][0]["m"] = "heavy"; }),
+                 "links[0].m: expected a number, found a string (\"heavy\")"),
+      robot_file("a missing gear ratio", robot([](json& d) { d["links"][3].erase("G"); }),
+                 "links[3].G: expected a value, found nothing (the field is missing)"),
+      robot_file("a negative mass", robot([](json& d) { d["links"][1]["m"] = -17.4; }),
+                 "links[1].m (joint 2): expected a mass >= 0 kg, found -17.4"),
+      robot_file("a mass of 1e999 (inf)", robot([](json&) {}).replace(robot([](json&) {}).find("\"m\":17.4"), 8, "\"m\":1e999"),
+                 "robot file: expected valid JSON, found [json.exception.out_of_range.406] number "
+                 "overflow parsing '1e999'"),
+      robot_file("a zero gear ratio", robot([](json& d) { d["links"][4]["G"] = 0; }),
+                 "links[4].G (joint 5): expected a non-zero gear ratio, found 0"),
+      robot_file("reversed joint limits", robot([](json& d) { d["links"][0]["qlim"] = {1, -1}; }),
+                 "links[0].qlim (joint 1): expected lower limit < upper limit, found [1, -1]"),
+      robot_file("a prismatic joint", robot([](json& d) { d["links"][4]["joint_type"] = "prismatic"; }),
+                 "links[4].joint_type: expected \"revolute\" (the only supported joint), found \"prismatic\""),
+      robot_file("a name nested 100000 deep",
+                 "{\"name\": " + std::string(100000, '[') + std::string(100000, ']') + "}",
+                 "name: expected a string, found an array of 1 item"),
+      robot_file("a tool that is not rigid", robot([](json& d) {
+                   d["tool"] = {{2, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+                 }),
+                 "tool: expected a rigid homogeneous transform (orthonormal rotation, last row 0 0 0 1), "
+                 "found rotation orthogonality error 3"),
+      {"a missing robot file", {"dynamics", "--robot", "{dir}/none.json", "--pose", "qz"}, {}, 2,
+       "--robot: expected a readable file, found \"{dir}/none.json\" (No such file or directory)"},
+      {"an unreachable start pose (short upper arm)",
+       {"simulate", "--case", "1", "--robot", "{dir}/r.json"},
+       {{"r.json", robot([](json& d) { d["links"][1]["a"] = 0.05; })}}, 2,
+       "trajectory: expected a start pose the arm can reach, found t = 0 s, position (0.2800, "
+       "-0.1500, 0.0000) m unreachable (pose: expected a wrist centre within reach of the upper "
+       "arm and forearm, found position (0.28, -0.15, 0) m (wrist centre 0.28 m from the "
+       "shoulder; reach 0.3823 to 0.4823 m))"},
+      {"an arm that is not PUMA-like", {"simulate", "--case", "1", "--robot", "{dir}/r.json"},
+       {{"r.json", robot([](json& d) { d["links"][1]["alpha"] = 0.3; })}}, 2,
+       "robot: expected a PUMA-like arm for inverse kinematics ..."},
+      // --- command-line values
+      {"3 joint angles", {"dynamics", "--q", "1,2,3"}, {}, 2,
+       "--q: expected 6 comma-separated numbers, found 3 in \"1,2,3\""},
+      {"a NaN joint angle", {"dynamics", "--q", "nan,1,1,1,1,1"}, {}, 2,
+       "--q: expected finite numbers, found nan at position 1"},
+      {"an infinite velocity", {"dynamics", "--q", "0,0,0,0,0,0", "--qd", "0,inf,0,0,0,0"}, {}, 2,
+       "--qd: expected finite numbers, found inf at position 2"},
+      {"a number beyond double", {"dynamics", "--q", "0,0,1e999,0,0,0"}, {}, 2,
+       "--q: expected comma-separated numbers, found \"1e999\" at position 3"},
+      {"an empty item", {"dynamics", "--q", "1,,2,3,4,5"}, {}, 2,
+       "--q: expected comma-separated numbers, found an empty item at position 2 in \"1,,2,3,4,5\""},
+      {"a word", {"dynamics", "--q", "0,0,zero,0,0,0"}, {}, 2,
+       "--q: expected comma-separated numbers, found \"zero\" at position 3"},
+      {"velocities whose dynamics overflow", {"dynamics", "--q", "0,0,0,0,0,0", "--qd", "1e200,0,0,0,0,0"}, {}, 2,
+       "--q/--qd/--qdd: expected a state whose dynamics are finite in double precision, found a "
+       "non-finite coriolis (the values overflow)"},
+      {"no state", {"dynamics"}, {}, 2, "--q: expected 6 comma-separated joint angles (or --pose NAME), found nothing"},
+      {"an unknown pose", {"dynamics", "--pose", "nope"}, {}, 2,
+       "--pose: expected one of qz, qr, qs, qn, qn_unittest, found \"nope\""},
+      {"a negative gain", {"simulate", "--case", "1", "--kp", "-5"}, {}, 2, "--kp: expected gains > 0, found -5"},
+      {"a zero gain", {"simulate", "--case", "1", "--kv", "0"}, {}, 2, "--kv: expected gains > 0, found 0"},
+      {"five gains", {"simulate", "--case", "1", "--kp", "1,2,3,4,5"}, {}, 2,
+       "--kp: expected 1 number (all axes) or 6 comma-separated numbers, found 5 in \"1,2,3,4,5\""},
+      {"case 0", {"simulate", "--case", "0"}, {}, 2, "--case: expected a case number 1, 2, 3 or 4, found 0"},
+      {"a zero servo period (flag)", {"simulate", "--case", "1", "--servo-period", "0"}, {}, 2,
+       "--servo-period: expected a finite period > 0 s, found 0"},
+      {"a servo period that does not divide 10 ms", {"simulate", "--case", "1", "--servo-period", "0.003"}, {}, 2,
+       "--servo-period: expected a period that divides the sample period 0.01 s, found 0.003"},
+      {"a servo period of 1 ns", {"simulate", "--case", "1", "--servo-period", "1e-9"}, {}, 2,
+       "--servo-period: expected at most 10000000 integrator steps per run (total_time_s / "
+       "servo_period_s * substeps), found 1e-09 (5e+09 steps)"},
+      {"a NaN servo period", {"simulate", "--case", "1", "--servo-period", "nan"}, {}, 2,
+       "--servo-period: expected a finite period > 0 s, found nan"},
+      {"zero substeps (flag)", {"simulate", "--case", "1", "--substeps", "0"}, {}, 2,
+       "--substeps: expected an integer in 1..1000, found 0"},
+      {"an unknown integrator (flag)", {"simulate", "--case", "1", "--integrator", "rk5"}, {}, 2,
+       "--integrator: expected rk4 or euler, found \"rk5\""},
+      {"a negative thread count", {"tune", "--threads", "-1", "--print-config"}, {}, 2,
+       "--threads: Value -1 not in range 0 to 1024"},
+      {"a negative seed (flag)", {"tune", "--seed", "-1", "--print-config"}, {}, 2,
+       "--seed: Value -1 not in range 0 to 9223372036854775807"},
+      {"case 7 (flag)", {"tune", "--case", "7", "--print-config"}, {}, 2, "--case: Value 7 not in range 1 to 4"},
+      {"population 1 (flag)", {"tune", "--population", "1", "--print-config"}, {}, 2,
+       "--population: Value 1 not in range 2 to 1000000"},
+      {"population 10^9 (flag)", {"tune", "--population", "1000000000", "--print-config"}, {}, 2,
+       "--population: Value 1000000000 not in range 2 to 1000000"},
+      {"10^9 generations (flag)", {"tune", "--generations", "1000000000", "--print-config"}, {}, 2,
+       "--generations: Value 1000000000 not in range 1 to 10000000"},
+      {"a word for a count", {"tune", "--population", "abc"}, {}, 2,
+       "--population: Value abc not in range 2 to 1000000"},
+      {"an unknown flag", {"tune", "--populaton", "5"}, {}, 2, "The following arguments were not expected: 5 --populaton"},
+      {"an unknown command", {"tuen"}, {}, 2,
+       "tuen: expected a command (dynamics, simulate, tune, verify..."},
+      {"no command", {}, {}, 2, "A subcommand is required"},
+      {"a setting with --resume", {"tune", "--resume", "{dir}", "--seed", "3"}, {}, 2, "--seed excludes --resume"},
+      {"a resume of a directory without a run", {"tune", "--resume", "{dir}"}, {}, 2,
+       "--resume: expected a run directory with config.toml, found \"{dir}\""},
+      {"a missing golden directory", {"verify", "--golden", "{dir}/none"}, {}, 2,
+       "--golden: expected a directory of golden runs, found \"{dir}/none\""},
+      // --- output directories that cannot be written
+      {"an output path that is a file", {"tune", "--out", "{dir}/file", "--quiet"}, {{"file", "x"}}, 2,
+       "--out: expected a directory, found \"{dir}/file\" is a file"},
+      {"an output path under a file", {"tune", "--out", "{dir}/file/run", "--quiet"}, {{"file", "x"}}, 2,
+       "--out: expected a directory that can be created, found \"{dir}/file/run\" (Not a directory)"},
+      {"an output path in /proc", {"simulate", "--case", "1", "--out", "/proc/vssga-test/out"}, {}, 2,
+       "--out: expected a directory that can be created, found \"/proc/vssga-test/out\" (No such file or directory)"},
+      {"a used output directory", {"tune", "--out", "{dir}", "--quiet"}, {{"old.txt", "x"}}, 2,
+       "--out: expected a new or empty directory (or --force to overwrite), found \"{dir}\" already exists"},
+  };
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("cli catalogue: every bad input exits 2 with one line naming field, expectation and value") {
+  const std::vector<BadInput> inputs = catalogue();
+  int tried = 0;
+  for (const BadInput& input : inputs) {
+    test::TempTree dir("catalogue");
+    for (const auto& [name, content] : input.files) (void)dir.write(name, content);
+    std::vector<std::string> args;
+    for (const std::string& a : input.args) args.push_back(substituted(a, dir.path().string()));
+    const test::RunResult r = test::run_vssga(args);
+    ++tried;
+    INFO("input: " << std::string(input.what));
+    INFO("stderr: " << r.err);
+    CHECK_FALSE(test::has_sanitizer_report(r.err));
+    CHECK_MESSAGE(r.status == input.status, r.describe());
+    std::string expected = "vssga: error: " + substituted(input.message, dir.path().string());
+    const std::string first_line = r.err.substr(0, r.err.find('\n'));
+    if (expected.size() > 3 && expected.compare(expected.size() - 3, 3, "...") == 0) {
+      expected.resize(expected.size() - 3);
+      CHECK(first_line.substr(0, expected.size()) == expected);
+    } else {
+      CHECK(first_line == expected);
+    }
+    // One line (CLI11's own errors add a usage hint), nothing on stdout.
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') <= 2);
+    CHECK(r.out.empty());
+  }
+  MESSAGE("bad inputs tried: " << tried);
+}
