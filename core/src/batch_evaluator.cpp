@@ -33,8 +33,9 @@
 #endif
 #ifdef VSSGA_TSAN
 #include <sanitizer/tsan_interface.h>
-#define VSSGA_HAPPENS_BEFORE(address) __tsan_release(address)
-#define VSSGA_HAPPENS_AFTER(address) __tsan_acquire(address)
+// The address only names a synchronisation object: nothing is written through it.
+#define VSSGA_HAPPENS_BEFORE(address) __tsan_release(const_cast<void*>(static_cast<const void*>(address)))
+#define VSSGA_HAPPENS_AFTER(address) __tsan_acquire(const_cast<void*>(static_cast<const void*>(address)))
 #else
 #define VSSGA_HAPPENS_BEFORE(address) ((void)(address))
 #define VSSGA_HAPPENS_AFTER(address) ((void)(address))
@@ -71,6 +72,52 @@ class FailureRecord {
   std::mutex mutex_;
   std::size_t index_ = kNoFailure;
   std::string message_;
+};
+
+/// The body of the batch's parallel_for: calls `item(i)` for each index of its range until
+/// `stop` is set. A class rather than a lambda for ThreadSanitizer only: oneTBB copies the body
+/// into a task object on the thread that splits the range, runs it on whichever thread takes
+/// the task, and later reuses the task's memory, each hand-off inside the uninstrumented
+/// library. The constructors and operator() mark exactly those hand-offs on the object's own
+/// address (no-ops in other builds).
+template <typename Item>
+class ItemRangeBody {
+ public:
+  ItemRangeBody(const Item& item, const std::atomic<bool>& stop, const char& dispatched,
+                const char& completed)
+      : item_(&item), stop_(&stop), dispatched_(&dispatched), completed_(&completed) {
+    VSSGA_HAPPENS_BEFORE(this);
+  }
+  ItemRangeBody(const ItemRangeBody& other) {
+    VSSGA_HAPPENS_AFTER(this);    // the memory's last user (a finished task) is done with it
+    VSSGA_HAPPENS_AFTER(&other);  // `other` as the thread that made it left it
+    item_ = other.item_;
+    stop_ = other.stop_;
+    dispatched_ = other.dispatched_;
+    completed_ = other.completed_;
+    VSSGA_HAPPENS_BEFORE(this);
+  }
+  ItemRangeBody& operator=(const ItemRangeBody&) = delete;
+  ~ItemRangeBody() = default;
+
+  void operator()(const tbb::blocked_range<std::size_t>& range) const {
+    VSSGA_HAPPENS_AFTER(this);
+    VSSGA_HAPPENS_AFTER(dispatched_);
+    for (std::size_t i = range.begin(); i != range.end(); ++i) {
+      if (stop_->load(std::memory_order_relaxed)) break;
+      // Isolation: should the problem itself use TBB, a thread waiting inside it must not pick
+      // up another of our items, which would reuse this slot's workspace re-entrantly.
+      tbb::this_task_arena::isolate([this, i] { (*item_)(i); });
+    }
+    VSSGA_HAPPENS_BEFORE(completed_);
+    VSSGA_HAPPENS_BEFORE(this);  // last: the task's memory may be reused once this returns
+  }
+
+ private:
+  const Item* item_;
+  const std::atomic<bool>* stop_;
+  const char* dispatched_;
+  const char* completed_;
 };
 
 }  // namespace
@@ -194,21 +241,13 @@ void BatchEvaluator::evaluate(std::span<const double> points, std::span<Evaluati
     }
   };
 
+  const ItemRangeBody body(evaluate_item, stop, impl.dispatched, impl.completed);
   VSSGA_HAPPENS_BEFORE(&impl.dispatched);
+  // The calling thread always joins the arena (one evaluate at a time, a slot reserved for
+  // it), so this functor runs here and only the parallel_for's tasks cross threads.
   impl.arena.execute([&] {
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, count, 1),
-        [&](const tbb::blocked_range<std::size_t>& range) {
-          VSSGA_HAPPENS_AFTER(&impl.dispatched);
-          for (std::size_t i = range.begin(); i != range.end(); ++i) {
-            if (stop.load(std::memory_order_relaxed)) break;
-            // Isolation: should the problem itself use TBB, a thread waiting inside it must not
-            // pick up another of our items, which would reuse this slot's workspace re-entrantly.
-            tbb::this_task_arena::isolate([&] { evaluate_item(i); });
-          }
-          VSSGA_HAPPENS_BEFORE(&impl.completed);
-        },
-        tbb::simple_partitioner{});  // grain 1: items can be costly (a whole simulation)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1), body,
+                      tbb::simple_partitioner{});  // grain 1: items can be costly (a simulation)
   });
   VSSGA_HAPPENS_AFTER(&impl.completed);
 
