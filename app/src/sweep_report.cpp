@@ -108,7 +108,7 @@ struct Group {
 };
 
 std::string fmt_ev(double v) {
-  return fmt::format("{:.7g}", v);
+  return fmt::format("{:#.7g}", v);
 }
 std::string fmt_p(double p) {
   return p < 1e-4 ? fmt::format("{:.2e}", p) : fmt::format("{:.4f}", p);
