@@ -91,6 +91,14 @@ find_package(tomlplusplus REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(sim)
+if("address" IN_LIST _vssga_sanitizers)
+  # The simulation kernels are fixed-size Eigen arithmetic on the stack, no heap in the step
+  # loop, and they are what every test runs millions of times. They keep ASan's heap, global
+  # and stack-overflow checks and UBSan, but not the scope and return tracking of stack
+  # objects, which alone make a simulation 3 times slower again (docs/RELIABILITY.md).
+  target_compile_options(vssga_sim PRIVATE -fno-sanitize-address-use-after-scope
+    --param=asan-use-after-return=0)
+endif()
 add_subdirectory(ga)
 add_subdirectory(app)
 if(VSSGA_SANITIZE)

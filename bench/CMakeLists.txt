@@ -20,3 +20,4 @@ vssga_add_benchmark(bench_engine SOURCES bench_engine.cpp LIBS vssga::ga)
 vssga_add_benchmark(bench_simulation SOURCES bench_simulation.cpp LIBS vssga::sim)
 
 vssga_add_benchmark(bench_tune SOURCES bench_tune.cpp LIBS vssga::app)
+vssga_add_benchmark(bench_checkpoint SOURCES bench_checkpoint.cpp LIBS vssga::app)

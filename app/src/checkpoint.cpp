@@ -16,7 +16,8 @@ namespace vssga::app {
 namespace {
 
 using nlohmann::json;
-constexpr const char* kFormat = "vssga-checkpoint-1";
+// 2: the evaluation cache as one string of fixed-width records (1: an array of arrays).
+constexpr const char* kFormat = "vssga-checkpoint-2";
 
 // Doubles travel as the hex of their bit patterns: exact, and NaN-proof.
 std::string bits_of(double v) { return fmt::format("{:016x}", std::bit_cast<std::uint64_t>(v)); }
@@ -95,17 +96,80 @@ ga::VssState state_of(const json& j) {
   return v == 0 ? ga::VssState::Normal : ga::VssState::Narrowed;
 }
 
+// The evaluation cache is most of a checkpoint (about 20 000 points by the end of a default
+// run) and is rewritten after every generation, so it is not a JSON array of strings (168 ms
+// to build and dump at 20 000 entries: 8 % of a whole run) but one string of fixed-width
+// records, each the hex of the key's words, then of the cost, then '0' or '1' for
+// `penalized`, encoded by hand (bench/bench_checkpoint.cpp has the figures).
+constexpr int kMaxCacheDimension = 1 << 16;
+
+/// The length of the cache's keys (all equal: the problem's dimension; append_cache_text checks).
+int cache_dimension(const ga::EvaluationCache& cache) {
+  return cache.empty() ? 0 : static_cast<int>(cache.begin()->first.size());
+}
+
+void append_hex(std::string& out, std::uint64_t word) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  char text[16];
+  for (int i = 15; i >= 0; --i, word >>= 4) text[i] = kDigits[word & 0xf];
+  out.append(text, sizeof text);
+}
+
+/// Appends the cache's records to `out` (see above).
+void append_cache_text(std::string& out, const ga::EvaluationCache& cache, int dimension) {
+  out.reserve(out.size() + cache.size() * (static_cast<std::size_t>(dimension + 1) * 16 + 1));
+  for (const auto& [key, result] : cache) {
+    if (key.size() != static_cast<std::size_t>(dimension)) throw std::logic_error("checkpoint: cache keys differ in length");
+    for (const std::uint64_t word : key) append_hex(out, word);
+    append_hex(out, std::bit_cast<std::uint64_t>(result.cost));
+    out.push_back(result.penalized ? '1' : '0');
+  }
+}
+
+std::uint64_t word_of_text(std::string_view text) {
+  std::uint64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value, 16);
+  if (error != std::errc() || end != text.data() + text.size()) {
+    throw std::invalid_argument(fmt::format("cache: expected 16 hex digits, found \"{}\"", text));
+  }
+  return value;
+}
+
+ga::EvaluationCache cache_of_text(std::string_view text, int dimension) {
+  if (dimension < 0 || dimension > kMaxCacheDimension) {
+    throw std::invalid_argument(fmt::format("cache_dimension {} outside 0..{}", dimension, kMaxCacheDimension));
+  }
+  ga::EvaluationCache cache;
+  if (dimension == 0) {
+    if (!text.empty()) throw std::invalid_argument("cache: entries with cache_dimension 0");
+    return cache;
+  }
+  const std::size_t record = static_cast<std::size_t>(dimension + 1) * 16 + 1;
+  if (text.size() % record != 0) {
+    throw std::invalid_argument(fmt::format("cache: {} characters, not a whole number of {}-character records",
+                                            text.size(), record));
+  }
+  for (std::size_t at = 0; at < text.size(); at += record) {
+    ga::CacheKey key(static_cast<std::size_t>(dimension));
+    for (std::size_t w = 0; w < key.size(); ++w) key[w] = word_of_text(text.substr(at + 16 * w, 16));
+    const double cost = std::bit_cast<double>(word_of_text(text.substr(at + record - 17, 16)));
+    const char flag = text[at + record - 1];
+    if (flag != '0' && flag != '1') {
+      throw std::invalid_argument(fmt::format("cache: penalized flag '{}', expected 0 or 1", flag));
+    }
+    // Written in key order: the hint makes reading linear; a repeated key is corruption.
+    const std::size_t before = cache.size();
+    cache.emplace_hint(cache.end(), std::move(key), core::EvaluationResult{cost, flag == '1'});
+    if (cache.size() == before) throw std::invalid_argument("cache: a key appears twice");
+  }
+  return cache;
+}
+
 json state_to_json(const ga::GaState& s) {
   json population = json::array();
   for (const ga::Individual& ind : s.population) {
     population.push_back({{"genome", ind.genome.to_string()}, {"x", doubles(ind.x)},
                           {"result", result_to_json(ind.result)}});
-  }
-  json cache = json::array();
-  for (const auto& [key, result] : s.cache) {
-    json k = json::array();
-    for (const std::uint64_t word : key) k.push_back(fmt::format("{:016x}", word));
-    cache.push_back({k, result_to_json(result)});
   }
   json history = json::array();
   for (const ga::GenerationRecord& r : s.history) {
@@ -133,7 +197,6 @@ json state_to_json(const ga::GaState& s) {
           {"best",
            {{"x", doubles(s.best.x)}, {"result", result_to_json(s.best.result)},
             {"generation", s.best.generation}}},
-          {"cache", cache},
           {"evaluations", s.evaluations},
           {"cache_hits", s.cache_hits},
           {"penalized", s.penalized},
@@ -155,13 +218,9 @@ ga::GaState state_of_json(const json& j) {
                   int_of(st.at("narrowed_generations")), double_of(st.at("reference_best_cost"))};
   s.best = {doubles_of(j.at("best").at("x")), result_of(j.at("best").at("result")),
             int_of(j.at("best").at("generation"))};
-  for (const json& entry : array_at(j, "cache")) {
-    if (!entry.is_array() || entry.size() != 2) throw std::invalid_argument("a cache entry is [key, result]");
-    ga::CacheKey key;
-    if (!entry.at(0).is_array()) throw std::invalid_argument("a cache key is an array");
-    for (const json& w : entry.at(0)) key.push_back(word_of(w));
-    s.cache.emplace(std::move(key), result_of(entry.at(1)));
-  }
+  const json& cache = j.at("cache");
+  if (!cache.is_string()) throw std::invalid_argument(fmt::format("\"cache\": expected a string, found {}", cache.type_name()));
+  s.cache = cache_of_text(cache.get_ref<const std::string&>(), int_of(j.at("cache_dimension")));
   s.evaluations = count_of(j.at("evaluations"));
   s.cache_hits = count_of(j.at("cache_hits"));
   s.penalized = count_of(j.at("penalized"));
@@ -198,18 +257,34 @@ std::string checksum(std::string_view text) {
   return fmt::format("{:016x}", hash);
 }
 
-}  // namespace
-
-std::string checkpoint_file_text(std::string_view state_json, const std::string& config_hash) {
+std::string header_line(std::string_view state_json, const std::string& config_hash) {
   const json header = {{"format", kFormat}, {"version", VSSGA_VERSION_STRING},
                        {"config_hash", config_hash}, {"checksum", checksum(state_json)}};
-  // Line 1: the header; line 2: the state, whose checksum the header holds.
-  return fmt::format("{}\n{}\n", header.dump(), state_json);
+  return header.dump() + '\n';
+}
+
+}  // namespace
+
+// Line 1: the header; line 2: the state, whose checksum the header holds.
+std::string checkpoint_file_text(std::string_view state_json, const std::string& config_hash) {
+  return fmt::format("{}{}\n", header_line(state_json, config_hash), state_json);
 }
 
 void write_checkpoint(const std::filesystem::path& path, const ga::GaState& state,
                       const std::string& config_hash) {
-  core::write_file_atomically(path, checkpoint_file_text(state_to_json(state).dump(), config_hash));
+  // The state without its cache, then the cache spliced in as the object's last member: the
+  // line stays one JSON object, and the bulk of it skips nlohmann's per-character escaping.
+  const int dimension = cache_dimension(state.cache);
+  json document = state_to_json(state);
+  document["cache_dimension"] = dimension;
+  std::string state_json = document.dump();
+  state_json.pop_back();  // the object's closing brace
+  state_json += ",\"cache\":\"";
+  append_cache_text(state_json, state.cache, dimension);
+  state_json += "\"}";
+  const std::string header = header_line(state_json, config_hash);
+  const std::string_view parts[] = {header, state_json, "\n"};
+  core::write_file_atomically(path, parts);
 }
 
 ga::GaState parse_checkpoint(std::string_view text, const std::string& name,

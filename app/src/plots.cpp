@@ -1,9 +1,9 @@
 #include "plots.hpp"
 
-#include <fmt/format.h>
-#include <spdlog/spdlog.h>
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <pthread.h>
+#include <spdlog/spdlog.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,6 +11,8 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <string_view>
 #include <system_error>
 
 namespace vssga::app {
@@ -33,7 +35,26 @@ namespace {
 /// the run directory after a resume has cleaned it. And SIGPIPE is blocked in this thread
 /// while writing: a missing or crashing gnuplot gives EPIPE, not the death of vssga.
 /// Only async-signal-safe calls between fork and exec (the process has TBB threads).
+/// Returns false, without forking, when gnuplot is not on PATH.
+/// The gnuplot executable on PATH, or empty. Looked up before fork(): the child may only make
+/// async-signal-safe calls, which execv() is and a PATH search (execvp) is not.
+std::string find_gnuplot() {
+  const char* path = std::getenv("PATH");
+  std::string_view dirs = path != nullptr ? path : "/usr/bin:/bin";
+  while (true) {
+    const std::size_t colon = dirs.find(':');
+    const std::string_view dir = dirs.substr(0, colon);
+    const std::string candidate = fmt::format("{}/gnuplot", dir.empty() ? "." : dir);
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+    if (colon == std::string_view::npos) return {};
+    dirs.remove_prefix(colon + 1);
+  }
+}
+
 bool run_gnuplot(const std::string& script) {
+  const std::string gnuplot = find_gnuplot();
+  if (gnuplot.empty()) return false;
+  char* const argv[] = {const_cast<char*>("gnuplot"), nullptr};
   sigset_t pipe_signal, previous;
   sigemptyset(&pipe_signal);
   sigaddset(&pipe_signal, SIGPIPE);
@@ -51,7 +72,7 @@ bool run_gnuplot(const std::string& script) {
     ::dup2(fds[0], STDIN_FILENO);
     ::dup2(STDOUT_FILENO, STDERR_FILENO);  // as "gnuplot 2>&1": its complaints on our stdout
     pthread_sigmask(SIG_SETMASK, &previous, nullptr);
-    ::execlp("gnuplot", "gnuplot", static_cast<char*>(nullptr));
+    ::execv(gnuplot.c_str(), argv);
     ::_exit(127);
   }
   ::close(fds[0]);

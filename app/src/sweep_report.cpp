@@ -424,7 +424,9 @@ fs::path write_sweep_report(const fs::path& dir) {
       "|---|---|---|---|---|---|---|\n";
   std::map<int, std::vector<const RunResult*>> by_case;
   for (const RunResult& r : runs) by_case[r.case_number].push_back(&r);
-  for (const auto& [case_number, list] : by_case) {
+  for (const auto& [case_number, case_runs] : by_case) {
+    // Not a capture of the structured binding itself: C++20 allows that, clang 14 does not.
+    const std::vector<const RunResult*>& list = case_runs;
     const auto best_of =
         [&](int arm) -> const RunResult* {  // -1: any arm; ties: first in run order
       const RunResult* best = nullptr;

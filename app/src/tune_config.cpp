@@ -251,9 +251,9 @@ void TuneConfig::validate() const {
   require(generations >= 1 && generations <= 10'000'000, "ga.generations", "1..10000000",
           std::to_string(generations));
   // Bounded memory: the evaluation cache and the checkpoint grow with the evaluations of a
-  // case (about 4 KiB each at the peak of a checkpoint write, docs/RELIABILITY.md).
+  // case (at most about 1.5 KiB each at the peak of a checkpoint write, docs/RELIABILITY.md).
   require(population * (generations + 1) <= kMaxEvaluations, "ga.population * (ga.generations + 1)",
-          fmt::format("at most {} evaluations per case (memory: about 4 KiB each)", kMaxEvaluations),
+          fmt::format("at most {} evaluations per case (memory: up to 1.5 KiB each)", kMaxEvaluations),
           fmt::format("{} * {} = {}", population, generations + 1, population * (generations + 1)));
   require(elites >= 0 && elites + 1 < population, "ga.elites",
           fmt::format("0 <= elites < population - 1 = {}", population - 1), std::to_string(elites));

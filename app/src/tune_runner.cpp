@@ -1,9 +1,8 @@
 #include "tune_runner.hpp"
 
 #include <fmt/format.h>
-#include <spdlog/spdlog.h>
-
 #include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -149,6 +148,10 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
                         state.next_generation - 1 >= *options.stop_after_generation;
       if (stop_requested().load() || hook) {
         write_history_files(case_dir, state);
+        if (problem.failures() > 0) {
+          spdlog::warn("case {}: {} evaluations failed in this session and were given the penalty",
+                       case_number, problem.failures());
+        }
         if (!options.quiet) spdlog::warn("stopped after generation {} of case {}; resume with: vssga tune --resume {}",
                      state.next_generation - 1, case_number, run_dir.string());
         return 130;

@@ -49,6 +49,11 @@ class TempFile {
 }  // namespace
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+  write_file_atomically(path, std::span<const std::string_view>(&content, 1));
+}
+
+void write_file_atomically(const std::filesystem::path& path,
+                           std::span<const std::string_view> parts) {
   if (!path.has_filename()) fail(path, "naming the file", EISDIR);
   // A hidden sibling ".<name>.tmp-<pid>": a crash can leave one behind, and the pattern lets a
   // resume recognise (and remove) it without mistaking it for a result.
@@ -59,17 +64,19 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   if (fd < 0) fail(path, fmt::format("creating '{}'", temp_path.string()), errno);
   TempFile temp(temp_path, fd);
 
-  const char* data = content.data();
-  std::size_t left = content.size();
-  while (left > 0) {
-    const ssize_t written = ::write(temp.fd(), data, left);
-    if (written < 0) {
-      if (errno == EINTR) continue;
-      fail(path, "write", errno);
+  for (const std::string_view content : parts) {
+    const char* data = content.data();
+    std::size_t left = content.size();
+    while (left > 0) {
+      const ssize_t written = ::write(temp.fd(), data, left);
+      if (written < 0) {
+        if (errno == EINTR) continue;
+        fail(path, "write", errno);
+      }
+      if (written == 0) fail(path, "write", EIO);  // no progress and no error: do not spin
+      data += written;
+      left -= static_cast<std::size_t>(written);
     }
-    if (written == 0) fail(path, "write", EIO);  // no progress and no error: do not spin
-    data += written;
-    left -= static_cast<std::size_t>(written);
   }
   if (::fsync(temp.fd()) != 0) fail(path, "fsync", errno);
   if (const int error = temp.close(); error != 0) fail(path, "close", error);

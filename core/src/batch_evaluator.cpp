@@ -21,9 +21,10 @@
 // guarantees at the boundary of a parallel algorithm is made visible here instead:
 // everything the caller did before arena.execute() happens before each task body, and each
 // task body happens before execute() returns; consecutive uses of one arena slot's workspace
-// are ordered. Tasks do not otherwise synchronise with one another, so a race between two of
-// our items (state shared behind the problem's back, say) is still reported.
-// See docs/RELIABILITY.md; other builds compile these to nothing.
+// are ordered; the body object is ordered from its construction to its use (ItemRangeBody).
+// Tasks do not otherwise synchronise with one another, so a race between two of our items
+// (state shared behind the problem's back, say) is still reported: the tsan canary test proves
+// it. See docs/RELIABILITY.md; other builds compile these to nothing.
 #if defined(__SANITIZE_THREAD__)
 #define VSSGA_TSAN 1
 #elif defined(__has_feature)

@@ -46,7 +46,8 @@ TEST_CASE("tune determinism: 1, 2 and 4 threads and a repeat give identical file
   const app::TuneConfig config = test::small_config();
   const auto one = scratch.path() / "t1";
   REQUIRE(run(config, one, 1) == 0);
-  for (const auto& [name, threads] : {std::pair{"t2", 2}, {"t4", 4}, {"t1-repeat", 1}}) {
+  for (const auto& [run_name, threads] : {std::pair{"t2", 2}, {"t4", 4}, {"t1-repeat", 1}}) {
+    const char* name = run_name;  // INFO captures by reference, and clang 14 cannot capture a binding
     INFO("run " << name);
     const auto dir = scratch.path() / name;
     REQUIRE(run(config, dir, static_cast<std::size_t>(threads)) == 0);

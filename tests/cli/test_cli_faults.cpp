@@ -186,7 +186,7 @@ TEST_CASE("faults: SIGINT and SIGTERM stop after the generation with a checkpoin
   }
 }
 
-TEST_CASE("faults: a second SIGINT exits at once; the last checkpoint stays intact") {
+TEST_CASE("faults: a second SIGINT exits at once, the last checkpoint intact") {
   test::TempTree dir("double-sigint");
   // Long generations, so that the second signal arrives while one is being evaluated.
   const fs::path config = dir.write("c.toml", test::tiny_tune_config(200, 50));
@@ -205,7 +205,7 @@ TEST_CASE("faults: a second SIGINT exits at once; the last checkpoint stays inta
   CHECK_NOTHROW((void)app::read_checkpoint(out / "case1" / "checkpoint.vck", hash));
 }
 
-TEST_CASE("faults: a full disk stops the run naming the file; resumed with space, same results") {
+TEST_CASE("faults: a full disk stops the run naming the file, and resumed with space gives the same results") {
   test::TempTree dir("full-disk");
   const std::string config_text = test::tiny_tune_config(12, 8);
   const fs::path whole = reference_run(dir, "whole", config_text);
@@ -283,7 +283,7 @@ TEST_CASE("faults: an output directory that cannot be written is refused before 
                              out.string(), reason));
 }
 
-TEST_CASE("faults: a second process on a running directory is refused; after kill -9 the lock is gone") {
+TEST_CASE("faults: a second process on a running directory is refused, and after kill -9 the lock is gone") {
   test::TempTree dir("lock");
   const fs::path config = dir.write("c.toml", test::tiny_tune_config(200, 50));
   const fs::path out = dir.path() / "run";
@@ -370,7 +370,7 @@ TEST_CASE("faults: checkpoints of another version or configuration, truncated or
     CHECK(first_line(r.err).rfind(name + "expected a JSON header, found ", 0) == 0);
     const test::RunResult s = resume_with("[1, 2]\n" + body + "\n");
     CHECK(s.status == 2);
-    CHECK(first_line(s.err) == name + "expected format vssga-checkpoint-1, found none");
+    CHECK(first_line(s.err) == name + "expected format vssga-checkpoint-2, found none");
   }
   SUBCASE("a state edited with a matching checksum: NaN cost, wrong sizes") {
     nlohmann::json state = nlohmann::json::parse(body);
@@ -418,21 +418,33 @@ TEST_CASE("faults: without gnuplot a run still finishes, with a warning, and the
   check_same_results(whole, out);
 }
 
-TEST_CASE("faults: memory stays within the documented bound (about 4 KiB per evaluation)") {
+TEST_CASE("faults: memory stays within the documented bound (up to 1.5 KiB per evaluation)") {
 #if defined(VSSGA_SANITIZED)
   MESSAGE("skipped under sanitizers: their shadow memory is not the program's");
 #else
+  // 5 generations of a 0.1 s motion, with 1000 and 4000 individuals: 5000 and 20000
+  // evaluations. A large population is the worst case per evaluation (its JSON document in the
+  // checkpoint grows with it, on top of the cache); the difference of the two peaks is what
+  // each further evaluation costs, whatever the fixed part on this machine.
   test::TempTree dir("memory");
-  // 1000 x 5 = 5000 evaluations of a 0.1 s motion.
-  const fs::path config = dir.write(
-      "c.toml", "[run]\ncases = [1]\n[ga]\npopulation = 1000\ngenerations = 4\n"
-                "[trajectory]\ntotal_time_s = 0.1\nramp_time_s = 0.05\nsample_period_s = 0.002\n");
-  const test::RunResult r = test::run_vssga(tune_args(config, dir.path() / "run"));
-  REQUIRE_MESSAGE(r.status == 0, r.err);
-  const double evaluations = 5000;
-  const double bound_kib = 32 * 1024 + 4.5 * evaluations;
-  MESSAGE("peak RSS " << r.max_rss_kib << " KiB for " << evaluations << " evaluations (bound "
-                      << bound_kib << " KiB)");
-  CHECK(static_cast<double>(r.max_rss_kib) <= bound_kib);
+  const auto peak_rss_kib = [&](int population) {
+    const fs::path config = dir.write(
+        fmt::format("c{}.toml", population),
+        fmt::format("[run]\ncases = [1]\n[ga]\npopulation = {}\ngenerations = 4\n"
+                    "[trajectory]\ntotal_time_s = 0.1\nramp_time_s = 0.05\nsample_period_s = 0.002\n",
+                    population));
+    const test::RunResult r = test::run_vssga(tune_args(config, dir.path() / fmt::format("run{}", population)));
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    return static_cast<double>(r.max_rss_kib);
+  };
+  constexpr double kKibPerEvaluation = 1.5;
+  const double small = peak_rss_kib(1000);
+  const double large = peak_rss_kib(4000);
+  const double slope_kib = (large - small) / 15000;
+  MESSAGE("peak RSS " << small << " KiB for 5000 evaluations, " << large << " KiB for 20000: "
+                      << slope_kib << " KiB per evaluation (bound " << kKibPerEvaluation << ")");
+  CHECK(slope_kib <= kKibPerEvaluation);
+  CHECK(small <= 32 * 1024 + kKibPerEvaluation * 5000);
+  CHECK(large <= 32 * 1024 + kKibPerEvaluation * 20000);
 #endif
 }

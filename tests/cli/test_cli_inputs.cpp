@@ -188,10 +188,10 @@ std::vector<BadInput> catalogue() {
              "ga.generations: expected 1..10000000, found 1000000000"),
       config("a run too large for memory", "[ga]\npopulation = 100000\ngenerations = 100\n",
              "ga.population * (ga.generations + 1): expected at most 1000000 evaluations per case "
-             "(memory: about 4 KiB each), found 100000 * 101 = 10100000"),
+             "(memory: up to 1.5 KiB each), found 100000 * 101 = 10100000"),
       config("10^7 generations of 2", "[ga]\npopulation = 2\nelites = 0\ngenerations = 10000000\n",
              "ga.population * (ga.generations + 1): expected at most 1000000 evaluations per case "
-             "(memory: about 4 KiB each), found 2 * 10000001 = 20000002"),
+             "(memory: up to 1.5 KiB each), found 2 * 10000001 = 20000002"),
       config("the largest integer", "[ga]\npopulation = 9223372036854775807\n",
              "ga.population: expected 2..1000000, found 9223372036854775807"),
       config("an integer beyond 64 bits", "[ga]\npopulation = 9223372036854775808\n",

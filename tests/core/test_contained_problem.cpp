@@ -64,7 +64,7 @@ TEST_CASE("contained problem: out of memory and non-std exceptions are not penal
   CHECK(problem.failures() == 0);
 }
 
-TEST_CASE("contained problem: a NaN report names the value; a throwing reporter changes nothing") {
+TEST_CASE("contained problem: a NaN report names the value, and a throwing reporter changes nothing") {
   const FaultyProblem faulty;
   std::string cause;
   const ContainedProblem problem(faulty, 5.0, [&](const EvaluationFailure& f) {

@@ -2,6 +2,7 @@
 /// All-or-nothing file output for results and checkpoints.
 
 #include <filesystem>
+#include <span>
 #include <string_view>
 
 namespace vssga::core {
@@ -17,6 +18,10 @@ namespace vssga::core {
 /// Thread-safety: distinct paths may be written concurrently; one path from one process at a
 /// time (the temporary name is per process).
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
+
+/// The same, for content given as consecutive parts (written one after the other), so that a
+/// large file assembled from pieces need not be copied into one string first.
+void write_file_atomically(const std::filesystem::path& path, std::span<const std::string_view> parts);
 
 /// True for the name of a temporary file that write_file_atomically (or a plot renderer
 /// following the same convention) may leave behind when the process is killed mid-write:
