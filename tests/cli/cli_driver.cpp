@@ -208,7 +208,7 @@ std::string check_file(const fs::path& path, const std::string& config_hash) {
   const std::string text = read_file(path);
   const std::string extension = path.extension().string();
   try {
-    if (name == ".vssga.lock") return text.empty() ? "" : "a lock file with content";
+    if (name == ".vssga.lock" || name == ".sweep.lock") return text.empty() ? "" : "a lock file with content";
     if (extension == ".json") {
       const nlohmann::json parsed = nlohmann::json::parse(text);
       (void)parsed;
@@ -247,20 +247,24 @@ std::string check_file(const fs::path& path, const std::string& config_hash) {
 }  // namespace
 
 std::vector<std::string> incomplete_files(const fs::path& dir) {
-  std::string hash;
-  if (fs::exists(dir / "config.toml")) {
-    try {
-      hash = app::config_hash(app::parse_tune_config(read_file(dir / "config.toml"), "config.toml"));
-    } catch (const std::exception& e) {
-      return {fmt::format("config.toml: {}", e.what())};
-    }
-  }
   std::vector<std::string> bad;
   for (const std::string& relative : files_in(dir)) {
     const fs::path path = dir / relative;
     const std::string name = path.filename().string();
     // A temporary file of a killed writer: never read by vssga, removed by the next run.
     if (name.size() > 1 && name.front() == '.' && name.find(".tmp-") != std::string::npos) continue;
+    // A checkpoint belongs to the tune run whose config.toml is beside its case directory
+    // (RUN/case1/checkpoint.vck; in a sweep, SWEEP/runs/ID/case1/checkpoint.vck).
+    std::string hash;
+    const fs::path config = path.parent_path().parent_path() / "config.toml";
+    if (path.extension() == ".vck" && fs::exists(config)) {
+      try {
+        hash = app::config_hash(app::parse_tune_config(read_file(config), "config.toml"));
+      } catch (const std::exception& e) {
+        bad.push_back(fmt::format("{}: {}", fs::relative(config, dir).string(), e.what()));
+        continue;
+      }
+    }
     if (const std::string why = check_file(path, hash); !why.empty()) {
       bad.push_back(fmt::format("{}: {}", relative, why));
     }

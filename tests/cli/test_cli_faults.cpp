@@ -157,6 +157,96 @@ TEST_CASE("faults: kill -9 at random moments, then resume: never a half-written 
                                       << " starts; an uninterrupted run takes " << run_s << " s)");
 }
 
+/// 2 cases x VSS on/off, population 8, 6 generations of a 0.5 s motion: 4 tune runs.
+constexpr const char* kTinySweep = R"([sweep]
+name = "tiny"
+[base.ga]
+population = 8
+generations = 6
+elites = 2
+[base.trajectory]
+total_time_s = 0.5
+ramp_time_s = 0.125
+[axes]
+case = [1, 2]
+seed = [1]
+vss = [true, false]
+)";
+
+/// Sweep files that must be equal between sweeps: results.csv has the wall time column, its
+/// twin results_deterministic.csv has not; run directories as for a tune run.
+bool sweep_deterministic(const std::string& relative) {
+  return relative != "results.csv" && relative.find(".sweep.lock") == std::string::npos &&
+         deterministic(relative);
+}
+
+TEST_CASE("faults: kill -9 of a sweep at random moments, then the same command again: never a half-written file, same results") {
+  test::TempTree dir("sweep-kill");
+  const fs::path spec = dir.write("sweep.toml", kTinySweep);
+  const auto sweep_args = [&](const fs::path& out) {
+    return std::vector<std::string>{"sweep", "--config", spec.string(), "--out", out.string(),
+                                    "--quiet", "--threads", "2"};
+  };
+  const fs::path whole = dir.path() / "whole";
+  const auto start = std::chrono::steady_clock::now();
+  const test::RunResult reference = test::run_vssga(sweep_args(whole));
+  REQUIRE_MESSAGE(reference.status == 0, reference.describe() << ": " << reference.err);
+  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::vector<std::string> expected_files;
+  for (const std::string& f : test::files_in(whole)) {
+    if (sweep_deterministic(f)) expected_files.push_back(f);
+  }
+  REQUIRE(std::find(expected_files.begin(), expected_files.end(), "results_deterministic.csv") !=
+          expected_files.end());
+
+  // Episodes: a fresh sweep killed at random moments until it finishes, then compared with
+  // the uninterrupted one; as many episodes as it takes to inject kKills kills.
+  core::Rng rng(20261213);  // seeded: the same kill moments on every run of the test
+  constexpr int kKills = 6;
+  int kills = 0, starts = 0, episodes = 0;
+  while (kills < kKills) {
+    REQUIRE(episodes < 10);
+    const fs::path killed = dir.path() / fmt::format("killed-{}", episodes++);
+    for (bool finished = false; !finished;) {
+      REQUIRE(starts < 100);
+      ++starts;
+      test::Process process(sweep_args(killed));  // the same command again resumes
+      const auto delay = std::chrono::duration<double>(rng.uniform(0.0, 1.5) * run_s);
+      const auto deadline = std::chrono::steady_clock::now() + delay;
+      while (std::chrono::steady_clock::now() < deadline && process.running()) {
+        std::this_thread::sleep_for(milliseconds(1));
+      }
+      const bool killed_now = process.running();
+      if (killed_now) process.send(SIGKILL);
+      const test::RunResult r = process.wait();
+      INFO("start " << starts << ": " << r.describe() << ": " << r.err);
+      CHECK_FALSE(test::has_sanitizer_report(r.err));
+      if (killed_now && r.signal == SIGKILL) {
+        ++kills;
+      } else {
+        REQUIRE(r.status == 0);
+        finished = true;
+      }
+      const std::vector<std::string> bad = test::incomplete_files(killed);
+      CHECK_MESSAGE(bad.empty(), fmt::format("{}", fmt::join(bad, "; ")));
+    }
+    std::vector<std::string> actual_files;
+    for (const std::string& f : test::files_in(killed)) {
+      if (sweep_deterministic(f)) actual_files.push_back(f);
+      CHECK_MESSAGE(f.find(".tmp-") == std::string::npos, "left over: " << f);
+    }
+    CHECK(expected_files == actual_files);
+    for (const std::string& f : expected_files) {
+      INFO("file " << f);
+      CHECK(test::read_file(whole / f) == test::read_file(killed / f));
+    }
+  }
+  MESSAGE("kill -9 faults injected into a sweep: " << kills << " in " << episodes << " sweeps ("
+                                                   << starts << " starts; an uninterrupted sweep takes "
+                                                   << run_s << " s)");
+}
+
 TEST_CASE("faults: SIGINT and SIGTERM stop after the generation with a checkpoint and exit 130") {
   test::TempTree dir("signals");
   const std::string config_text = test::tiny_tune_config(12, 40);
