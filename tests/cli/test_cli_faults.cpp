@@ -247,6 +247,38 @@ TEST_CASE("faults: kill -9 of a sweep at random moments, then the same command a
                                                    << run_s << " s)");
 }
 
+TEST_CASE("faults: SIGINT and SIGTERM stop a sweep with exit 130, and the same command again finishes it with the same results") {
+  test::TempTree dir("sweep-signals");
+  const fs::path spec = dir.write("sweep.toml", kTinySweep);
+  const auto sweep_args = [&](const fs::path& out) {
+    return std::vector<std::string>{"sweep", "--config", spec.string(), "--out", out.string(),
+                                    "--quiet", "--threads", "1", "--jobs", "1"};
+  };
+  const fs::path whole = dir.path() / "whole";
+  REQUIRE(test::run_vssga(sweep_args(whole)).status == 0);
+  for (const int signal : {SIGINT, SIGTERM}) {
+    INFO("signal " << signal);
+    const fs::path out = dir.path() / fmt::format("stopped-{}", signal);
+    test::Process process(sweep_args(out));
+    // Stopped while its first run is under way: that run has a checkpoint and no result.
+    REQUIRE(wait_for(out / "runs" / "0000-case1-seed1-vss_on" / "case1" / "checkpoint.vck", process));
+    process.send(signal);
+    const test::RunResult r = process.wait();
+    INFO(r.describe() << ": " << r.err);
+    CHECK(r.status == 130);
+    CHECK(test::incomplete_files(out).empty());
+    const test::RunResult resumed = test::run_vssga(sweep_args(out));
+    REQUIRE_MESSAGE(resumed.status == 0, resumed.err);
+    CHECK(test::read_file(out / "results_deterministic.csv") ==
+          test::read_file(whole / "results_deterministic.csv"));
+    for (const std::string& f : test::files_in(whole)) {
+      if (f.find("history.csv") == std::string::npos && f.find("best.json") == std::string::npos) continue;
+      INFO("file " << f);
+      CHECK(test::read_file(out / f) == test::read_file(whole / f));
+    }
+  }
+}
+
 TEST_CASE("faults: SIGINT and SIGTERM stop after the generation with a checkpoint and exit 130") {
   test::TempTree dir("signals");
   const std::string config_text = test::tiny_tune_config(12, 40);
