@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -102,6 +103,58 @@ bool mount_tmpfs(const fs::path& where, const char* options) {
   return ::geteuid() == 0 && ::mount("tmpfs", where.c_str(), "tmpfs", 0, options) == 0;
 }
 
+/// How many kills, starts and episodes a kill -9 campaign took.
+struct KillTally {
+  int kills = 0;
+  int starts = 0;
+  int episodes = 0;
+};
+
+/// Kill -9 episodes: a fresh directory, where `args_of(dir)` is started again and again and
+/// killed at seeded random moments (uniform over 1.5 times `run_s`, an uninterrupted run's
+/// time) until a start finishes; after every start every file on disk must be complete, and
+/// after every episode `compare(dir)` checks the results and no temporary file may be left.
+/// As many episodes as it takes to inject `kills_wanted` kills.
+KillTally kill_episodes(const test::TempTree& dir, std::uint64_t seed, int kills_wanted, double run_s,
+                        const std::function<std::vector<std::string>(const fs::path&)>& args_of,
+                        const std::function<void(const fs::path&)>& compare) {
+  core::Rng rng(seed);  // seeded: the same kill moments on every run of the test
+  KillTally tally;
+  while (tally.kills < kills_wanted) {
+    REQUIRE(tally.episodes < 10);
+    const fs::path killed = dir.path() / fmt::format("killed-{}", tally.episodes++);
+    for (bool finished = false; !finished;) {
+      REQUIRE(tally.starts < 100);
+      ++tally.starts;
+      test::Process process(args_of(killed));
+      const auto delay = std::chrono::duration<double>(rng.uniform(0.0, 1.5) * run_s);
+      const auto deadline = std::chrono::steady_clock::now() + delay;
+      while (std::chrono::steady_clock::now() < deadline && process.running()) {
+        std::this_thread::sleep_for(milliseconds(1));
+      }
+      const bool killed_now = process.running();
+      if (killed_now) process.send(SIGKILL);
+      const test::RunResult r = process.wait();
+      INFO("start " << tally.starts << ": " << r.describe() << ": " << r.err);
+      CHECK_FALSE(test::has_sanitizer_report(r.err));
+      if (killed_now && r.signal == SIGKILL) {
+        ++tally.kills;
+      } else {
+        REQUIRE(r.status == 0);
+        finished = true;
+      }
+      // Whatever the moment of the kill: every file on disk is complete.
+      const std::vector<std::string> bad = test::incomplete_files(killed);
+      CHECK_MESSAGE(bad.empty(), fmt::format("{}", fmt::join(bad, "; ")));
+    }
+    compare(killed);
+    for (const std::string& f : test::files_in(killed)) {
+      CHECK_MESSAGE(f.find(".tmp-") == std::string::npos, "left over: " << f);  // a resume removes them
+    }
+  }
+  return tally;
+}
+
 }  // namespace
 
 TEST_CASE("faults: kill -9 at random moments, then resume: never a half-written file, same results") {
@@ -112,48 +165,16 @@ TEST_CASE("faults: kill -9 at random moments, then resume: never a half-written 
   const fs::path whole = reference_run(dir, "whole", config_text);
   const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  // Episodes: a fresh run killed at random moments until it finishes, then compared with the
-  // uninterrupted one; as many episodes as it takes to inject kKills kills.
-  core::Rng rng(20240613);  // seeded: the same kill moments on every run of the test
-  constexpr int kKills = 10;
-  int kills = 0, starts = 0, episodes = 0;
-  while (kills < kKills) {
-    REQUIRE(episodes < 10);
-    const fs::path killed = dir.path() / fmt::format("killed-{}", episodes++);
-    for (bool finished = false; !finished;) {
-      REQUIRE(starts < 100);
-      ++starts;
-      // Killed before config.toml existed: start again (the directory holds only the lock).
-      const bool resumable = fs::exists(killed / "config.toml");
-      std::vector<std::string> args = resumable ? resume_args(killed) : tune_args(config, killed);
-      if (!resumable) args.push_back("--force");
-      test::Process process(args);
-      const auto delay = std::chrono::duration<double>(rng.uniform(0.0, 1.5) * run_s);
-      const auto deadline = std::chrono::steady_clock::now() + delay;
-      while (std::chrono::steady_clock::now() < deadline && process.running()) {
-        std::this_thread::sleep_for(milliseconds(1));
-      }
-      const bool killed_now = process.running();
-      if (killed_now) process.send(SIGKILL);
-      const test::RunResult r = process.wait();
-      INFO("start " << starts << ": " << r.describe() << ": " << r.err);
-      CHECK_FALSE(test::has_sanitizer_report(r.err));
-      if (killed_now && r.signal == SIGKILL) {
-        ++kills;
-      } else {
-        REQUIRE(r.status == 0);
-        finished = true;
-      }
-      // Whatever the moment of the kill: every file on disk is complete.
-      const std::vector<std::string> bad = test::incomplete_files(killed);
-      CHECK_MESSAGE(bad.empty(), fmt::format("{}", fmt::join(bad, "; ")));
-    }
-    check_same_results(whole, killed);
-    for (const std::string& f : test::files_in(killed)) {
-      CHECK_MESSAGE(f.find(".tmp-") == std::string::npos, "left over: " << f);  // a resume removes them
-    }
-  }
-  MESSAGE("kill -9 faults injected: " << kills << " in " << episodes << " runs (" << starts
+  const auto args_of = [&](const fs::path& killed) {
+    // Killed before config.toml existed: start again (the directory holds only the lock).
+    if (fs::exists(killed / "config.toml")) return resume_args(killed);
+    std::vector<std::string> args = tune_args(config, killed);
+    args.push_back("--force");
+    return args;
+  };
+  const KillTally t = kill_episodes(dir, 20240613, 10, run_s, args_of,
+                                    [&](const fs::path& killed) { check_same_results(whole, killed); });
+  MESSAGE("kill -9 faults injected: " << t.kills << " in " << t.episodes << " runs (" << t.starts
                                       << " starts; an uninterrupted run takes " << run_s << " s)");
 }
 
@@ -200,50 +221,19 @@ TEST_CASE("faults: kill -9 of a sweep at random moments, then the same command a
   REQUIRE(std::find(expected_files.begin(), expected_files.end(), "results_deterministic.csv") !=
           expected_files.end());
 
-  // Episodes: a fresh sweep killed at random moments until it finishes, then compared with
-  // the uninterrupted one; as many episodes as it takes to inject kKills kills.
-  core::Rng rng(20261213);  // seeded: the same kill moments on every run of the test
-  constexpr int kKills = 6;
-  int kills = 0, starts = 0, episodes = 0;
-  while (kills < kKills) {
-    REQUIRE(episodes < 10);
-    const fs::path killed = dir.path() / fmt::format("killed-{}", episodes++);
-    for (bool finished = false; !finished;) {
-      REQUIRE(starts < 100);
-      ++starts;
-      test::Process process(sweep_args(killed));  // the same command again resumes
-      const auto delay = std::chrono::duration<double>(rng.uniform(0.0, 1.5) * run_s);
-      const auto deadline = std::chrono::steady_clock::now() + delay;
-      while (std::chrono::steady_clock::now() < deadline && process.running()) {
-        std::this_thread::sleep_for(milliseconds(1));
-      }
-      const bool killed_now = process.running();
-      if (killed_now) process.send(SIGKILL);
-      const test::RunResult r = process.wait();
-      INFO("start " << starts << ": " << r.describe() << ": " << r.err);
-      CHECK_FALSE(test::has_sanitizer_report(r.err));
-      if (killed_now && r.signal == SIGKILL) {
-        ++kills;
-      } else {
-        REQUIRE(r.status == 0);
-        finished = true;
-      }
-      const std::vector<std::string> bad = test::incomplete_files(killed);
-      CHECK_MESSAGE(bad.empty(), fmt::format("{}", fmt::join(bad, "; ")));
-    }
+  const KillTally t = kill_episodes(dir, 20261213, 6, run_s, sweep_args, [&](const fs::path& killed) {
     std::vector<std::string> actual_files;
     for (const std::string& f : test::files_in(killed)) {
       if (sweep_deterministic(f)) actual_files.push_back(f);
-      CHECK_MESSAGE(f.find(".tmp-") == std::string::npos, "left over: " << f);
     }
     CHECK(expected_files == actual_files);
     for (const std::string& f : expected_files) {
       INFO("file " << f);
       CHECK(test::read_file(whole / f) == test::read_file(killed / f));
     }
-  }
-  MESSAGE("kill -9 faults injected into a sweep: " << kills << " in " << episodes << " sweeps ("
-                                                   << starts << " starts; an uninterrupted sweep takes "
+  });
+  MESSAGE("kill -9 faults injected into a sweep: " << t.kills << " in " << t.episodes << " sweeps ("
+                                                   << t.starts << " starts; an uninterrupted sweep takes "
                                                    << run_s << " s)");
 }
 
