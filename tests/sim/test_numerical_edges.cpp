@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "test_support.hpp"
 #include "vssga/sim/dynamics.hpp"
@@ -74,7 +75,7 @@ TEST_CASE("edges: gains at the corners of the search space give finite Ev or a c
         diverged += out.diverged ? 1 : 0;
       }
       CHECK(runs == 32);
-      MESSAGE("case " << number << (integrator == sim::Integrator::Rk4 ? " rk4" : " euler") << ": "
+      MESSAGE("case " << number << std::string(integrator == sim::Integrator::Rk4 ? " rk4" : " euler") << ": "
                       << diverged << " of 32 corners diverged");
     }
   }
