@@ -300,11 +300,16 @@ TEST_CASE("faults: SIGINT and SIGTERM stop after the generation with a checkpoin
 
 TEST_CASE("faults: a second SIGINT exits at once, the last checkpoint intact") {
   test::TempTree dir("double-sigint");
-  // Long generations, so that the second signal arrives while one is being evaluated.
-  const fs::path config = dir.write("c.toml", test::tiny_tune_config(200, 50));
+  // Both signals must arrive while a generation is being evaluated: a first one that lands
+  // just after a checkpoint is honoured at once (the stop check follows the checkpoint write),
+  // and the run would end cleanly before the second. So: long generations (400 individuals,
+  // over 100 ms even on a fast machine), and the first signal 30 ms after the first checkpoint
+  // appeared, well past that check and well before the generation's end.
+  const fs::path config = dir.write("c.toml", test::tiny_tune_config(400, 50));
   const fs::path out = dir.path() / "run";
   test::Process process(tune_args(config, out));
   REQUIRE(wait_for(out / "case1" / "checkpoint.vck", process));
+  std::this_thread::sleep_for(milliseconds(30));
   process.send(SIGINT);
   std::this_thread::sleep_for(milliseconds(5));
   process.send(SIGINT);
