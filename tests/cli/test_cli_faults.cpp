@@ -8,10 +8,12 @@
 #include <sys/mount.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <string>
 #include <thread>
 
 #include "checkpoint.hpp"
@@ -153,6 +155,26 @@ KillTally kill_episodes(const test::TempTree& dir, std::uint64_t seed, int kills
     }
   }
   return tally;
+}
+
+/// Waits until `signal`, sent to process `pid`, is no longer pending (Linux:
+/// /proc/PID/status, ShdPnd): a thread has taken it and runs its handler. Two signals of one
+/// kind sent before the first is taken merge into one (POSIX signals do not queue), which a
+/// loaded machine makes likely; a test of a *second* signal waits for this first.
+bool wait_until_taken(pid_t pid, int signal, milliseconds timeout = milliseconds(10'000)) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  const std::uint64_t bit = std::uint64_t{1} << (signal - 1);
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::ifstream status(fmt::format("/proc/{}/status", pid));
+    if (!status) return false;  // gone
+    std::uint64_t pending = bit;
+    for (std::string line; std::getline(status, line);) {
+      if (line.rfind("ShdPnd:", 0) == 0) pending = std::stoull(line.substr(7), nullptr, 16);
+    }
+    if ((pending & bit) == 0) return true;
+    std::this_thread::sleep_for(milliseconds(1));
+  }
+  return false;
 }
 
 }  // namespace
@@ -311,7 +333,7 @@ TEST_CASE("faults: a second SIGINT exits at once, the last checkpoint intact") {
   REQUIRE(wait_for(out / "case1" / "checkpoint.vck", process));
   std::this_thread::sleep_for(milliseconds(30));
   process.send(SIGINT);
-  std::this_thread::sleep_for(milliseconds(5));
+  REQUIRE(wait_until_taken(process.pid(), SIGINT));
   process.send(SIGINT);
   const test::RunResult r = process.wait();
   INFO(r.err);
