@@ -123,10 +123,12 @@ KillTally kill_episodes(const test::TempTree& dir, std::uint64_t seed, int kills
   core::Rng rng(seed);  // seeded: the same kill moments on every run of the test
   KillTally tally;
   while (tally.kills < kills_wanted) {
-    REQUIRE(tally.episodes < 10);
+    // Bounds against a loop without end only: an episode often finishes with one kill or none
+    // (a resumed run is shorter than a whole one), so allow several episodes per wanted kill.
+    REQUIRE(tally.episodes < 5 * kills_wanted);
     const fs::path killed = dir.path() / fmt::format("killed-{}", tally.episodes++);
     for (bool finished = false; !finished;) {
-      REQUIRE(tally.starts < 100);
+      REQUIRE(tally.starts < 20 * kills_wanted);
       ++tally.starts;
       test::Process process(args_of(killed));
       const auto delay = std::chrono::duration<double>(rng.uniform(0.0, 1.5) * run_s);
