@@ -33,15 +33,17 @@ bool deterministic(const std::string& relative) {
          relative.find(".svg") == std::string::npos && relative.find(".vssga.lock") == std::string::npos;
 }
 
-/// Same deterministic files, same bytes; returns how many were compared.
-int check_same_results(const fs::path& expected, const fs::path& actual) {
+/// The same files pass `keep` in both directories, with the same bytes; returns how many were
+/// compared (at least 7: a whole tune run's result files).
+int check_same_results(const fs::path& expected, const fs::path& actual,
+                       bool (*keep)(const std::string&) = deterministic) {
   int compared = 0;
   std::vector<std::string> expected_files, actual_files;
   for (const std::string& f : test::files_in(expected)) {
-    if (deterministic(f)) expected_files.push_back(f);
+    if (keep(f)) expected_files.push_back(f);
   }
   for (const std::string& f : test::files_in(actual)) {
-    if (deterministic(f)) actual_files.push_back(f);
+    if (keep(f)) actual_files.push_back(f);
   }
   CHECK(expected_files == actual_files);
   for (const std::string& f : expected_files) {
@@ -202,6 +204,8 @@ TEST_CASE("faults: kill -9 at random moments, then resume: never a half-written 
                                       << " starts; an uninterrupted run takes " << run_s << " s)");
 }
 
+namespace {
+
 /// 2 cases x VSS on/off, population 8, 6 generations of a 0.5 s motion: 4 tune runs.
 constexpr const char* kTinySweep = R"([sweep]
 name = "tiny"
@@ -225,6 +229,8 @@ bool sweep_deterministic(const std::string& relative) {
          deterministic(relative);
 }
 
+}  // namespace
+
 TEST_CASE("faults: kill -9 of a sweep at random moments, then the same command again: never a half-written file, same results") {
   test::TempTree dir("sweep-kill");
   const fs::path spec = dir.write("sweep.toml", kTinySweep);
@@ -238,23 +244,9 @@ TEST_CASE("faults: kill -9 of a sweep at random moments, then the same command a
   REQUIRE_MESSAGE(reference.status == 0, reference.describe() << ": " << reference.err);
   const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  std::vector<std::string> expected_files;
-  for (const std::string& f : test::files_in(whole)) {
-    if (sweep_deterministic(f)) expected_files.push_back(f);
-  }
-  REQUIRE(std::find(expected_files.begin(), expected_files.end(), "results_deterministic.csv") !=
-          expected_files.end());
-
+  REQUIRE(fs::exists(whole / "results_deterministic.csv"));
   const KillTally t = kill_episodes(dir, 20261213, 6, run_s, sweep_args, [&](const fs::path& killed) {
-    std::vector<std::string> actual_files;
-    for (const std::string& f : test::files_in(killed)) {
-      if (sweep_deterministic(f)) actual_files.push_back(f);
-    }
-    CHECK(expected_files == actual_files);
-    for (const std::string& f : expected_files) {
-      INFO("file " << f);
-      CHECK(test::read_file(whole / f) == test::read_file(killed / f));
-    }
+    check_same_results(whole, killed, sweep_deterministic);
   });
   MESSAGE("kill -9 faults injected into a sweep: " << t.kills << " in " << t.episodes << " sweeps ("
                                                    << t.starts << " starts; an uninterrupted sweep takes "
