@@ -27,6 +27,7 @@ target_compile_definitions(vssga_app PRIVATE VSSGA_GOLDEN_DIR="${PROJECT_SOURCE_
 
 # vssga sweep / report (issue 5): sweep files, runner, statistics and report.
 target_sources(vssga_app PRIVATE
+  src/csv_text.cpp
   src/sweep_spec.cpp
   src/sweep_runner.cpp
   src/command_sweep.cpp

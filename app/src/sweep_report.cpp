@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "csv_text.hpp"
 #include "mann_whitney.hpp"
 #include "plots.hpp"
 #include "quantiles.hpp"
@@ -23,26 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using core::InputError;
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) out.push_back(field);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (!line.empty()) out.push_back(line);
-  }
-  return out;
-}
 
 /// A CSV file as a header and rows of fields, every row checked for the header's width.
 struct Table {
@@ -62,9 +43,9 @@ Table read_table(const fs::path& path) {
   table.path = path.string();
   const std::vector<std::string> lines = lines_of(read_text_file(path.string(), "DIR"));
   if (lines.empty()) throw InputError(table.path, "a CSV header", "an empty file");
-  table.header = split(lines.front());
+  table.header = split_fields(lines.front());
   for (std::size_t i = 1; i < lines.size(); ++i) {
-    table.rows.push_back(split(lines[i]));
+    table.rows.push_back(split_fields(lines[i]));
     if (table.rows.back().size() != table.header.size()) {
       throw InputError(fmt::format("{}:{}", table.path, i + 1),
                        fmt::format("{} fields", table.header.size()),

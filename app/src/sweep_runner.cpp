@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "csv_text.hpp"
 #include "robot_source.hpp"
 #include "tune_runner.hpp"
 #include "vssga/core/atomic_file.hpp"
@@ -27,26 +28,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using core::InputError;
-
-std::vector<std::string> split(const std::string& line, char separator) {
-  std::vector<std::string> out;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, separator)) out.push_back(field);
-  if (!line.empty() && line.back() == separator) out.emplace_back();
-  return out;
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (!line.empty()) out.push_back(line);
-  }
-  return out;
-}
 
 double parse_number(const std::string& text, const std::string& where) {
   try {
@@ -101,7 +82,7 @@ SweepRow read_run_row(const SweepPlan& plan, const SweepRun& run, const fs::path
   const std::vector<std::string> history = lines_of(read_text_file(history_path.string(), "sweep"));
   if (history.size() < 2)
     throw InputError(history_path.string(), "a header and generations", "no rows");
-  const std::vector<std::string> header = split(history.front(), ',');
+  const std::vector<std::string> header = split_fields(history.front(), ',');
   const auto column = [&](const std::string& name) {
     const auto it = std::find(header.begin(), header.end(), name);
     if (it == header.end()) throw InputError(history_path.string(), "a column " + name, "none");
@@ -111,7 +92,7 @@ SweepRow read_run_row(const SweepPlan& plan, const SweepRun& run, const fs::path
   std::vector<double> best_ev;
   std::size_t diverged = 0;
   for (std::size_t i = 1; i < history.size(); ++i) {
-    const std::vector<std::string> f = split(history[i], ',');
+    const std::vector<std::string> f = split_fields(history[i], ',');
     if (f.size() != header.size())
       throw InputError(history_path.string(), "complete rows", history[i]);
     best_ev.push_back(parse_number(f[best_col], history_path.string()));
@@ -126,7 +107,7 @@ SweepRow read_run_row(const SweepPlan& plan, const SweepRun& run, const fs::path
   const fs::path timing_path = case_dir / "timing.csv";
   const std::vector<std::string> timing = lines_of(read_text_file(timing_path.string(), "sweep"));
   for (std::size_t i = 1; i < timing.size(); ++i) {
-    const std::vector<std::string> f = split(timing[i], ',');
+    const std::vector<std::string> f = split_fields(timing[i], ',');
     if (f.size() >= 2) wall += parse_number(f[1], timing_path.string());
   }
 
