@@ -29,6 +29,22 @@ namespace {
 namespace fs = std::filesystem;
 using core::InputError;
 
+/// True when `dir` holds only what a sweep killed before writing plan.csv leaves: its lock, its
+/// copy of the sweep file, an empty runs/ and temporary files. Such a directory is resumed
+/// like an empty one; anything else without a plan.csv is not a sweep's and is refused.
+bool killed_before_its_plan(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    const bool leftover = name == ".sweep.lock" || name == "sweep.toml" ||
+                          core::is_temporary_file_name(name) ||
+                          (name == "runs" && fs::is_directory(entry.path(), ec) &&
+                           fs::is_empty(entry.path(), ec));
+    if (!leftover) return false;
+  }
+  return !ec;
+}
+
 double parse_number(const std::string& text, const std::string& where) {
   try {
     std::size_t used = 0;
@@ -176,7 +192,7 @@ SweepDirectory::SweepDirectory(const SweepPlan& plan, const std::string& sweep_t
     if (!fs::is_directory(dir_, ec)) {
       throw InputError(argument, "a directory", fmt::format("\"{}\" is a file", dir_.string()));
     }
-    if (!fs::is_empty(dir_, ec) && !fs::exists(dir_ / "plan.csv")) {
+    if (!fs::is_empty(dir_, ec) && !fs::exists(dir_ / "plan.csv") && !killed_before_its_plan(dir_)) {
       throw InputError(argument, "a new or empty directory, or a sweep directory to resume",
                        fmt::format("\"{}\" (not empty, no plan.csv)", dir_.string()));
     }
@@ -194,6 +210,8 @@ SweepDirectory::SweepDirectory(const SweepPlan& plan, const std::string& sweep_t
     throw InputError(argument, "a sweep directory no other vssga sweep is writing",
                      fmt::format("\"{}\" (locked by another process)", dir_.string()));
   }
+  // Under the lock, a temporary file here is a leftover of a killed sweep (never read).
+  (void)core::remove_temporary_files(dir_);
   fs::create_directories(dir_ / "runs");
   core::write_file_atomically(dir_ / "sweep.toml", sweep_text);
   core::write_file_atomically(dir_ / "plan.csv", plan.plan_csv());

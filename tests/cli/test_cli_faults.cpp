@@ -253,6 +253,33 @@ TEST_CASE("faults: kill -9 of a sweep at random moments, then the same command a
                                                    << run_s << " s)");
 }
 
+TEST_CASE("faults: a sweep killed before it wrote its plan is resumed by the same command, its leftovers removed") {
+  // What a kill -9 at the very start of a sweep leaves (found by the kill campaign above):
+  // the lock, a complete or a half-written copy of the sweep file, an empty runs/.
+  test::TempTree dir("sweep-early-kill");
+  const fs::path spec = dir.write("sweep.toml", kTinySweep);
+  const fs::path out = dir.path() / "sweep";
+  fs::create_directories(out / "runs");
+  std::ofstream(out / ".sweep.lock").flush();
+  std::ofstream(out / "sweep.toml") << kTinySweep;
+  std::ofstream(out / ".plan.csv.tmp-12345") << "run_index,id";
+  const test::RunResult r = test::run_vssga(
+      {"sweep", "--config", spec.string(), "--out", out.string(), "--quiet", "--threads", "2"});
+  REQUIRE_MESSAGE(r.status == 0, r.describe() << ": " << r.err);
+  CHECK(fs::exists(out / "results_deterministic.csv"));
+  CHECK_FALSE(fs::exists(out / ".plan.csv.tmp-12345"));
+  CHECK(test::incomplete_files(out).empty());
+
+  // Anything else without a plan.csv is still not a sweep directory.
+  const fs::path foreign = dir.path() / "foreign";
+  fs::create_directories(foreign);
+  std::ofstream(foreign / "notes.txt") << "mine";
+  const test::RunResult refused = test::run_vssga(
+      {"sweep", "--config", spec.string(), "--out", foreign.string(), "--quiet"});
+  CHECK(refused.status == 2);
+  CHECK(refused.err.find("(not empty, no plan.csv)") != std::string::npos);
+}
+
 TEST_CASE("faults: SIGINT and SIGTERM stop a sweep with exit 130, and the same command again finishes it with the same results") {
   test::TempTree dir("sweep-signals");
   const fs::path spec = dir.write("sweep.toml", kTinySweep);
