@@ -149,9 +149,12 @@ KillTally kill_episodes(const test::TempTree& dir, std::uint64_t seed, int kills
         REQUIRE(r.status == 0);
         finished = true;
       }
-      // Whatever the moment of the kill: every file on disk is complete.
-      const std::vector<std::string> bad = test::incomplete_files(killed);
-      CHECK_MESSAGE(bad.empty(), fmt::format("{}", fmt::join(bad, "; ")));
+      // Whatever the moment of the kill: every file on disk is complete (and killed before it
+      // created its directory, a run has left nothing at all).
+      if (fs::exists(killed)) {
+        const std::vector<std::string> bad = test::incomplete_files(killed);
+        CHECK_MESSAGE(bad.empty(), fmt::format("{}", fmt::join(bad, "; ")));
+      }
     }
     compare(killed);
     for (const std::string& f : test::files_in(killed)) {
