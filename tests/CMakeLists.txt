@@ -5,6 +5,8 @@ function(vssga_add_test_suite name)
   cmake_parse_arguments(ARG "TSAN" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} doctest::doctest vssga::options)
+  # Helpers shared by several suites (support/).
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
   target_compile_definitions(${name} PRIVATE
     VSSGA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
     VSSGA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -14,6 +14,7 @@
 #include "sweep_report.hpp"
 #include "sweep_runner.hpp"
 #include "sweep_spec.hpp"
+#include "tiny_sweep.hpp"
 #include "vssga/core/error.hpp"
 
 namespace {
@@ -21,22 +22,8 @@ namespace {
 using namespace vssga;
 namespace fs = std::filesystem;
 
-/// 2 cases x VSS on/off of population 8, 3 generations, a 0.5 s trajectory: 4 runs.
-const char* kTinySweep = R"(
-[sweep]
-name = "tiny"
-[base.ga]
-population = 8
-generations = 3
-elites = 2
-[base.trajectory]
-total_time_s = 0.5
-ramp_time_s = 0.125
-[axes]
-case = [1, 2]
-seed = [1]
-vss = [true, false]
-)";
+/// 4 tune runs of 3 generations (tiny_sweep.hpp).
+const std::string kTinySweep = test::tiny_sweep_toml(3);
 
 /// Plots are not what these tests check and gnuplot costs ~1 s per run: while alive, a
 /// stand-in `gnuplot` that renders nothing comes first on PATH, and warnings are silenced.
@@ -192,9 +179,7 @@ TEST_CASE(
   REQUIRE(sweep(plan, dir, 2, 1, app::Shard{0, 2}).status == 0);  // runs 0 and 2
 
   // The same ids with another configuration (5 generations): refused, or discarded with force.
-  std::string changed = kTinySweep;
-  changed.replace(changed.find("generations = 3"), 15, "generations = 5");
-  const app::SweepPlan plan5 = app::parse_sweep(changed, "tiny.toml");
+  const app::SweepPlan plan5 = app::parse_sweep(test::tiny_sweep_toml(5), "tiny.toml");
   CHECK(plan5.runs[0].id == plan.runs[0].id);
   CHECK_THROWS_WITH(sweep(plan5, dir, 1, 1),
                     doctest::Contains("holds a run of another configuration"));

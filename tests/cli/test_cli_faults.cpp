@@ -18,6 +18,7 @@
 
 #include "checkpoint.hpp"
 #include "cli_driver.hpp"
+#include "tiny_sweep.hpp"
 #include "tune_config.hpp"
 #include "vssga/core/rng_streams.hpp"
 
@@ -209,21 +210,8 @@ TEST_CASE("faults: kill -9 at random moments, then resume: never a half-written 
 
 namespace {
 
-/// 2 cases x VSS on/off, population 8, 6 generations of a 0.5 s motion: 4 tune runs.
-constexpr const char* kTinySweep = R"([sweep]
-name = "tiny"
-[base.ga]
-population = 8
-generations = 6
-elites = 2
-[base.trajectory]
-total_time_s = 0.5
-ramp_time_s = 0.125
-[axes]
-case = [1, 2]
-seed = [1]
-vss = [true, false]
-)";
+/// 4 tune runs of 6 generations (tiny_sweep.hpp): long enough to be killed in the middle.
+const std::string kTinySweep = test::tiny_sweep_toml(6);
 
 /// Sweep files that must be equal between sweeps: results.csv has the wall time column, its
 /// twin results_deterministic.csv has not; run directories as for a tune run.
