@@ -1,6 +1,6 @@
 #pragma once
 /// Reading back the CSV files vssga itself writes (history, timing, results): plain fields
-/// without quoting, one record per line.
+/// without quoting, one record per line. The MPI sweep splits its messages with it too.
 
 #include <string>
 #include <vector>

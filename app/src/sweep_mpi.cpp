@@ -9,10 +9,10 @@
 #include <chrono>
 #include <exception>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 
+#include "csv_text.hpp"
 #include "robot_source.hpp"
 #include "tune_runner.hpp"
 #include "vssga/core/batch_evaluator.hpp"
@@ -63,15 +63,6 @@ std::string receive_text(const MPI_Status& probed) {
   MPI_Recv(text.data(), count, MPI_CHAR, probed.MPI_SOURCE, probed.MPI_TAG, MPI_COMM_WORLD,
            MPI_STATUS_IGNORE);
   return text;
-}
-
-std::vector<std::string> fields_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::string field;
-  std::istringstream in(text);
-  while (std::getline(in, field, kSeparator)) out.push_back(field);
-  if (!text.empty() && text.back() == kSeparator) out.emplace_back();
-  return out;
 }
 
 std::string one_line(std::string text) {
@@ -161,7 +152,7 @@ int coordinate(const SweepPlan& plan, SweepDirectory& directory, const SweepOpti
     }
     const std::string report = receive_text(probed);
     if (!report.empty()) {
-      const std::vector<std::string> f = fields_of(report);
+      const std::vector<std::string> f = split_fields(report, kSeparator);
       const std::size_t index = std::stoull(f.at(0));
       const int code = std::stoi(f.at(1));
       const SweepRun& run = plan.runs.at(index);
