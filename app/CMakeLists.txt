@@ -1,50 +1,84 @@
-# The command-line tool. app_lib holds everything but main() so tests can drive the commands.
-add_library(vssga_app STATIC
-  src/cli_values.cpp
-  src/robot_source.cpp
-  src/command_dynamics.cpp
-  src/command_simulate.cpp
-  src/simulation_setup.cpp
-  src/tracking_report.cpp
-  src/plots.cpp
-  src/output_directory.cpp
-  src/gain_tuning_problem.cpp
-  src/tune_config.cpp
-  src/checkpoint.cpp
-  src/tune_outputs.cpp
-  src/tune_runner.cpp
-  src/command_tune.cpp
-  src/command_verify.cpp
-)
-add_library(vssga::app ALIAS vssga_app)
-target_include_directories(vssga_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(vssga_app PUBLIC vssga::sim vssga::ga vssga::core CLI11::CLI11
-  nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus spdlog::spdlog fmt::fmt vssga::options)
+# The command-line tool, in rooms: one static library per folder, each with its public headers
+# under <room>/include/vssga/app/<room>/, so that a room can include only the rooms it links
+# (as core, sim and ga). Bottom to top (docs/DESIGN.md):
+#   io      files, CSV, TOML schema helpers, output directory and lock, run layout, stop token
+#   plot    gnuplot and the time-limited external-program runner; the tracking report
+#   tune    configuration, gain-tuning problem, checkpoint, outputs, the tune runner
+#   sweep   sweep files, the sweep directory and scheduler; sweep_mpi the MPI driver
+#   report  the sweep report and its statistics
+#   cli     the commands and their arguments; main.cpp on top
 
-add_executable(vssga src/main.cpp)
-target_link_libraries(vssga PRIVATE vssga::app)
-target_compile_definitions(vssga_app PRIVATE VSSGA_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden")
+# vssga_add_app_room(<room> SOURCES ... [PUBLIC ...] [PRIVATE ...]): the library vssga_app_<room>
+# (alias vssga::app_<room>) from <room>/src, exposing <room>/include.
+function(vssga_add_app_room room)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  list(TRANSFORM ARG_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/${room}/src/)
+  add_library(vssga_app_${room} STATIC ${ARG_SOURCES})
+  add_library(vssga::app_${room} ALIAS vssga_app_${room})
+  target_include_directories(vssga_app_${room} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/${room}/include)
+  target_link_libraries(vssga_app_${room} PUBLIC ${ARG_PUBLIC} vssga::options
+    PRIVATE ${ARG_PRIVATE} fmt::fmt)
+endfunction()
 
-# vssga sweep / report (issue 5): sweep files, runner, statistics and report.
-target_sources(vssga_app PRIVATE
-  src/csv_text.cpp
-  src/sweep_spec.cpp
-  src/sweep_runner.cpp
-  src/command_sweep.cpp
-  src/sweep_report.cpp
-  src/mann_whitney.cpp
-  src/quantiles.cpp
-)
+vssga_add_app_room(io
+  SOURCES text_file.cpp csv_text.cpp toml_schema.cpp output_directory.cpp run_layout.cpp
+          numbers.cpp integer_range.cpp fnv1a.cpp duration.cpp
+  PUBLIC vssga::core tomlplusplus::tomlplusplus)
 
-# MPI sweeps (mpirun -np N vssga sweep ...): built when MPI (Debian's OpenMPI) is found.
+vssga_add_app_room(plot
+  SOURCES plots.cpp tracking_report.cpp
+  PUBLIC vssga::app_io vssga::sim
+  PRIVATE spdlog::spdlog)
+
+vssga_add_app_room(tune
+  SOURCES tune_config.cpp simulation_setup.cpp robot_source.cpp gain_tuning_problem.cpp
+          checkpoint.cpp tune_outputs.cpp progress_display.cpp tune_runner.cpp
+  PUBLIC vssga::app_plot vssga::app_io vssga::sim vssga::ga vssga::core
+  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json spdlog::spdlog)
+
+vssga_add_app_room(sweep
+  SOURCES sweep_spec.cpp sweep_runner.cpp
+  PUBLIC vssga::app_tune vssga::app_io
+  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json spdlog::spdlog)
+
+# MPI sweeps (mpirun -np N vssga sweep ...): built when MPI (Debian's OpenMPI) is found. The
+# driver is its own target, the only one that links MPI; its header has no MPI types.
 find_package(MPI QUIET COMPONENTS CXX)
 option(VSSGA_MPI "Build the MPI sweep driver (needs MPI, e.g. libopenmpi-dev)" ${MPI_CXX_FOUND})
 if(VSSGA_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
-  target_sources(vssga_app PRIVATE src/sweep_mpi.cpp)
-  target_link_libraries(vssga_app PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(vssga_app PUBLIC VSSGA_HAVE_MPI=1)
+  add_library(vssga_app_sweep_mpi STATIC sweep/src/sweep_mpi.cpp)
+  add_library(vssga::app_sweep_mpi ALIAS vssga_app_sweep_mpi)
+  target_link_libraries(vssga_app_sweep_mpi PUBLIC vssga::app_sweep vssga::options
+    PRIVATE MPI::MPI_CXX fmt::fmt spdlog::spdlog)
+  target_compile_definitions(vssga_app_sweep_mpi PUBLIC VSSGA_HAVE_MPI=1)
   message(STATUS "vssga: MPI sweeps enabled (${MPI_CXX_LIBRARIES})")
 else()
   message(STATUS "vssga: MPI sweeps disabled (VSSGA_MPI=OFF or no MPI found)")
 endif()
+
+vssga_add_app_room(report
+  SOURCES sweep_report.cpp mann_whitney.cpp quantiles.cpp
+  PUBLIC vssga::app_plot vssga::app_io)
+
+vssga_add_app_room(cli
+  SOURCES cli_values.cpp stop_signals.cpp command_dynamics.cpp command_simulate.cpp
+          command_tune.cpp command_verify.cpp command_sweep.cpp
+  PUBLIC vssga::app_report vssga::app_sweep vssga::app_tune vssga::app_plot vssga::app_io
+         CLI11::CLI11
+  PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog)
+target_compile_definitions(vssga_app_cli PRIVATE
+  VSSGA_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden")
+if(VSSGA_MPI)
+  target_link_libraries(vssga_app_cli PRIVATE vssga::app_sweep_mpi)
+endif()
+
+# Everything but main(), for the suites that drive the commands (tests/app, tests/cli).
+add_library(vssga_app INTERFACE)
+add_library(vssga::app ALIAS vssga_app)
+target_link_libraries(vssga_app INTERFACE vssga::app_cli)
+
+add_executable(vssga main.cpp)
+target_link_libraries(vssga PRIVATE vssga::app_cli spdlog::spdlog fmt::fmt vssga::options)
+
+install(TARGETS vssga RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -11,7 +11,7 @@
 #include <string>
 #include <unistd.h>
 
-#include "checkpoint.hpp"
+#include "vssga/app/tune/checkpoint.hpp"
 #include "vssga/core/rng_streams.hpp"
 
 namespace {

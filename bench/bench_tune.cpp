@@ -6,8 +6,8 @@
 
 #include <memory>
 
-#include "gain_tuning_problem.hpp"
-#include "tune_config.hpp"
+#include "vssga/app/tune/gain_tuning_problem.hpp"
+#include "vssga/app/tune/tune_config.hpp"
 #include "vssga/core/batch_evaluator.hpp"
 #include "vssga/ga/genetic_algorithm.hpp"
 #include "vssga/sim/puma560.hpp"

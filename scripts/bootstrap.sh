@@ -12,6 +12,7 @@ packages=(
   gnuplot-nox         # plots (PNG and SVG)
   libopenmpi-dev openmpi-bin   # MPI sweeps (mpirun -np N vssga sweep ...)
   clang libclang-rt-14-dev     # libFuzzer targets (preset fuzz, scripts/fuzz.sh)
+  clang-format-14              # the pinned formatter (scripts/check_format.sh, CI)
 )
 
 missing=()

@@ -8,7 +8,8 @@ function(vssga_add_test_suite name)
   # Helpers shared by several suites (support/).
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
   target_compile_definitions(${name} PRIVATE
-    VSSGA_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+    VSSGA_ROBOT_FILE="${PROJECT_SOURCE_DIR}/sim/data/puma560.json"
+    VSSGA_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     VSSGA_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   if(VSSGA_SANITIZE)
     target_sources(${name} PRIVATE ${VSSGA_SANITIZER_DEFAULTS})

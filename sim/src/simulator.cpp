@@ -48,8 +48,9 @@ void SimulationConfig::validate(const TrajectoryConfig& trajectory) const {
                                  trajectory.sample_period_s),
                      core::format_number(servo_period_s));
   }
-  if (substeps < 1 || substeps > 1000) {
-    throw InputError("simulation.substeps", "an integer in 1..1000", std::to_string(substeps));
+  if (substeps < 1 || substeps > kMaxSubsteps) {
+    throw InputError("simulation.substeps", fmt::format("an integer in 1..{}", kMaxSubsteps),
+                     std::to_string(substeps));
   }
   // A bound on the work of one run, so a typo (1e-9 for 1e-3) is refused instead of running
   // for days: 10^7 integrator steps is 2000 times the method's run and about a minute of CPU.

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "tune_config.hpp"
+#include "vssga/app/tune/tune_config.hpp"
 
 namespace vssga::test {
 

@@ -4,8 +4,8 @@
 #include <fstream>
 
 #include "app_test_support.hpp"
-#include "checkpoint.hpp"
-#include "tune_runner.hpp"
+#include "vssga/app/tune/checkpoint.hpp"
+#include "vssga/app/tune/tune_runner.hpp"
 #include "vssga/core/error.hpp"
 
 namespace {

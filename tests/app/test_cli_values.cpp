@@ -1,7 +1,7 @@
 // Command-line values: wrong counts, non-numbers, NaN and inf are named.
 #include <doctest/doctest.h>
 
-#include "cli_values.hpp"
+#include "vssga/app/cli/cli_values.hpp"
 #include "vssga/core/error.hpp"
 
 using namespace vssga;

@@ -5,8 +5,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "mann_whitney.hpp"
-#include "quantiles.hpp"
+#include "vssga/app/report/mann_whitney.hpp"
+#include "vssga/app/report/quantiles.hpp"
 
 namespace {
 

@@ -11,9 +11,9 @@
 #include <string>
 
 #include "app_test_support.hpp"
-#include "sweep_report.hpp"
-#include "sweep_runner.hpp"
-#include "sweep_spec.hpp"
+#include "vssga/app/report/sweep_report.hpp"
+#include "vssga/app/sweep/sweep_runner.hpp"
+#include "vssga/app/sweep/sweep_spec.hpp"
 #include "tiny_sweep.hpp"
 #include "vssga/core/error.hpp"
 
@@ -174,7 +174,7 @@ TEST_CASE(
   const fs::path dir = scratch.path() / "sweep";
   {
     const app::SweepDirectory open(plan, kTinySweep, dir, "--out", false);
-    CHECK_THROWS_WITH(sweep(plan, dir, 1, 1), doctest::Contains("locked by another process"));
+    CHECK_THROWS_WITH(sweep(plan, dir, 1, 1), doctest::Contains("is locked by a running vssga"));
   }
   REQUIRE(sweep(plan, dir, 2, 1, app::Shard{0, 2}).status == 0);  // runs 0 and 2
 

@@ -5,7 +5,7 @@
 #include <set>
 #include <string>
 
-#include "sweep_spec.hpp"
+#include "vssga/app/sweep/sweep_spec.hpp"
 #include "vssga/core/error.hpp"
 
 namespace {

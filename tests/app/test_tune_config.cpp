@@ -1,7 +1,7 @@
 // The tune configuration: every field range-checked with a clear error; TOML round trip.
 #include <doctest/doctest.h>
 
-#include "tune_config.hpp"
+#include "vssga/app/tune/tune_config.hpp"
 #include "vssga/core/error.hpp"
 
 namespace {
@@ -58,8 +58,8 @@ TEST_CASE("tune config: a probability outside [0, 1] is refused") {
 }
 
 TEST_CASE("tune config: bits outside 1..32 are refused") {
-  CHECK(error_of("[gains]\nkp_bits = 0\n") == "gains.kp_bits: expected 1..32 bits, found 0");
-  CHECK(error_of("[gains]\nkv_bits = 33\n") == "gains.kv_bits: expected 1..32 bits, found 33");
+  CHECK(error_of("[gains]\nkp_bits = 0\n") == "gains.kp_bits: expected an integer in 1..32, found 0");
+  CHECK(error_of("[gains]\nkv_bits = 33\n") == "gains.kv_bits: expected an integer in 1..32, found 33");
 }
 
 TEST_CASE("tune config: an empty search interval is refused") {
@@ -68,9 +68,9 @@ TEST_CASE("tune config: an empty search interval is refused") {
 }
 
 TEST_CASE("tune config: generations < 1 and huge values are refused") {
-  CHECK(error_of("[ga]\ngenerations = 0\n") == "ga.generations: expected 1..10000000, found 0");
+  CHECK(error_of("[ga]\ngenerations = 0\n") == "ga.generations: expected an integer in 1..10000000, found 0");
   CHECK(error_of("[ga]\npopulation = 1000000000\n") ==
-        "ga.population: expected 2..1000000, found 1000000000");
+        "ga.population: expected an integer in 2..1000000, found 1000000000");
 }
 
 TEST_CASE("tune config: wrong types and malformed TOML are named") {

@@ -5,7 +5,7 @@
 #include <cstring>
 
 #include "app_test_support.hpp"
-#include "tune_runner.hpp"
+#include "vssga/app/tune/tune_runner.hpp"
 
 namespace {
 

@@ -17,8 +17,8 @@
 #include <thread>
 #include <toml++/toml.h>
 
-#include "checkpoint.hpp"
-#include "tune_config.hpp"
+#include "vssga/app/tune/checkpoint.hpp"
+#include "vssga/app/tune/tune_config.hpp"
 
 extern char** environ;
 

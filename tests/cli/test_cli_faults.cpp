@@ -16,10 +16,10 @@
 #include <string>
 #include <thread>
 
-#include "checkpoint.hpp"
+#include "vssga/app/tune/checkpoint.hpp"
 #include "cli_driver.hpp"
 #include "tiny_sweep.hpp"
-#include "tune_config.hpp"
+#include "vssga/app/tune/tune_config.hpp"
 #include "vssga/core/rng_streams.hpp"
 
 namespace {
@@ -319,9 +319,10 @@ TEST_CASE("faults: SIGINT and SIGTERM stop after the generation with a checkpoin
     const test::RunResult r = process.wait();
     INFO(r.out << r.err);
     CHECK(r.status == 130);
-    // The progress log (spdlog) goes to stdout.
-    CHECK(r.out.find("stopped after generation") != std::string::npos);
-    CHECK(r.out.find("resume with: vssga tune --resume " + out.string()) != std::string::npos);
+    // Logs and warnings go to stderr; stdout carries data only (nothing, for a stopped run).
+    CHECK(r.err.find("stopped after generation") != std::string::npos);
+    CHECK(r.err.find("resume with: vssga tune --resume " + out.string()) != std::string::npos);
+    CHECK(r.out.empty());
     CHECK(fs::exists(out / "case1" / "checkpoint.vck"));
     CHECK(fs::exists(out / "case1" / "history.csv"));
     CHECK_FALSE(fs::exists(out / "case1" / "best.json"));
@@ -565,7 +566,7 @@ TEST_CASE("faults: without gnuplot a run still finishes, with a warning, and the
   const fs::path out = dir.path() / "bare";
   const test::RunResult r = test::run_vssga(tune_args(config, out), with_environment({"PATH=/nonexistent"}));
   CHECK_MESSAGE(r.status == 0, r.describe() << ": " << r.err);
-  CHECK(r.out.find("not rendered") != std::string::npos);  // the log goes to stdout
+  CHECK(r.err.find("not rendered") != std::string::npos);  // warnings go to stderr
   check_same_results(whole, out);
 }
 

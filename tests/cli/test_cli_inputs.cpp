@@ -38,7 +38,7 @@ std::string substituted(std::string text, const std::string& dir) {
 
 /// The PUMA 560 robot file with `edit` applied.
 std::string robot(const std::function<void(json&)>& edit) {
-  json doc = json::parse(test::read_file(std::string(VSSGA_SHARED_DIR) + "/puma560.json"));
+  json doc = json::parse(test::read_file(VSSGA_ROBOT_FILE));
   edit(doc);
   return doc.dump();
 }
@@ -117,9 +117,9 @@ std::vector<BadInput> catalogue() {
              "gains.initial_kp_half_width: expected a finite half-width >= 0, found -1"),
       config("a zero narrowing half-width", "[vss]\nkv_half_width = 0\n",
              "vss.kv_half_width: expected a finite half-width > 0, found 0"),
-      config("0 bits", "[gains]\nkp_bits = 0\n", "gains.kp_bits: expected 1..32 bits, found 0"),
-      config("33 bits", "[gains]\nkv_bits = 33\n", "gains.kv_bits: expected 1..32 bits, found 33"),
-      config("65 bits", "[gains]\nkv_bits = 65\n", "gains.kv_bits: expected 1..32 bits, found 65"),
+      config("0 bits", "[gains]\nkp_bits = 0\n", "gains.kp_bits: expected an integer in 1..32, found 0"),
+      config("33 bits", "[gains]\nkv_bits = 33\n", "gains.kv_bits: expected an integer in 1..32, found 33"),
+      config("65 bits", "[gains]\nkv_bits = 65\n", "gains.kv_bits: expected an integer in 1..32, found 65"),
       config("more elites than individuals", "[ga]\npopulation = 10\nelites = 12\n",
              "ga.elites: expected 0 <= elites < population - 1 = 9, found 12"),
       config("as many elites as individuals less one", "[ga]\npopulation = 7\n",
@@ -147,7 +147,7 @@ std::vector<BadInput> catalogue() {
              "trajectory.total_time_s: expected a finite time > 0 s, found -1"),
       config("a ramp longer than half the motion", "[trajectory]\nramp_time_s = 3\n",
              "trajectory.ramp_time_s: expected a time in (0, total_time_s / 2] = (0, 2.5] s, found 3"),
-      config("zero substeps", "[simulation]\nsubsteps = 0\n", "simulation.substeps: expected 1..1000, found 0"),
+      config("zero substeps", "[simulation]\nsubsteps = 0\n", "simulation.substeps: expected an integer in 1..1000, found 0"),
       config("a negative payload", "[model_error]\npayload_kg = -2\n",
              "model_error.payload_kg: expected a finite mass >= 0 kg, found -2"),
       config("a zero mass scale", "[model_error]\nmass_scale = 0\n",
@@ -183,9 +183,9 @@ std::vector<BadInput> catalogue() {
              "trajectory.start_m: expected finite numbers, found a non-finite value"),
       // --- huge values: refused with the bound, never an out-of-memory or a hang
       config("population 10^9", "[ga]\npopulation = 1000000000\n",
-             "ga.population: expected 2..1000000, found 1000000000"),
+             "ga.population: expected an integer in 2..1000000, found 1000000000"),
       config("10^9 generations", "[ga]\ngenerations = 1000000000\n",
-             "ga.generations: expected 1..10000000, found 1000000000"),
+             "ga.generations: expected an integer in 1..10000000, found 1000000000"),
       config("a run too large for memory", "[ga]\npopulation = 100000\ngenerations = 100\n",
              "ga.population * (ga.generations + 1): expected at most 1000000 evaluations per case "
              "(memory: up to 1.5 KiB each), found 100000 * 101 = 10100000"),
@@ -193,14 +193,14 @@ std::vector<BadInput> catalogue() {
              "ga.population * (ga.generations + 1): expected at most 1000000 evaluations per case "
              "(memory: up to 1.5 KiB each), found 2 * 10000001 = 20000002"),
       config("the largest integer", "[ga]\npopulation = 9223372036854775807\n",
-             "ga.population: expected 2..1000000, found 9223372036854775807"),
+             "ga.population: expected an integer in 2..1000000, found 9223372036854775807"),
       config("an integer beyond 64 bits", "[ga]\npopulation = 9223372036854775808\n",
              "{dir}/c.toml:2:33: expected valid TOML, found Error while parsing decimal integer: "
              "'9223372036854775808' is not representable in 64 bits"),
       config("a window that wraps as an int", "[vss]\nwindow_generations = 4294967297\n",
              "vss.window_generations: expected an integer in 1..10000000, found 4294967297"),
       config("a million substeps", "[simulation]\nsubsteps = 1000000\n",
-             "simulation.substeps: expected 1..1000, found 1000000"),
+             "simulation.substeps: expected an integer in 1..1000, found 1000000"),
       config("a motion of 10^9 s", "[trajectory]\ntotal_time_s = 1e9\n",
              "trajectory.sample_period_s: expected at most 100000 samples (total_time_s / "
              "sample_period_s), found 0.01 (1e+11 samples)"),
@@ -223,9 +223,9 @@ std::vector<BadInput> catalogue() {
       {"a missing configuration file", {"tune", "--config", "{dir}/missing.toml"}, {}, 2,
        "--config: expected a readable file, found \"{dir}/missing.toml\" (No such file or directory)"},
       {"a directory as configuration", {"tune", "--config", "{dir}"}, {}, 2,
-       "--config: expected a readable file, found \"{dir}\" (a directory)"},
+       "--config: expected a regular file, found \"{dir}\" (a directory)"},
       {"an endless configuration file", {"tune", "--config", "/dev/zero"}, {}, 2,
-       "--config: expected a file of at most 16777216 bytes, found \"/dev/zero\" (larger)"},
+       "--config: expected a regular file, found \"/dev/zero\" (a character device)"},
       // --- robot files
       robot_file("truncated JSON", robot([](json&) {}).substr(0, 300),
                  "robot file: expected valid JSON, found [json.exception.parse_error.101] parse error at ..."),

@@ -5,19 +5,10 @@
 set(_fuzz_sources fuzz_support.cpp fuzz_tune_config.cpp fuzz_robot_file.cpp fuzz_checkpoint.cpp
   fuzz_cli_values.cpp)
 add_library(vssga_fuzz_targets STATIC ${_fuzz_sources})
-if(VSSGA_FUZZ)
-  # Only the app sources behind the fuzzed parsers, not the whole app library: the fuzz build
-  # stays small and does not depend on commands it does not exercise.
-  set(_app ${PROJECT_SOURCE_DIR}/app/src)
-  add_library(vssga_fuzz_app STATIC ${_app}/tune_config.cpp ${_app}/simulation_setup.cpp
-    ${_app}/checkpoint.cpp ${_app}/robot_source.cpp ${_app}/cli_values.cpp)
-  target_include_directories(vssga_fuzz_app PUBLIC ${_app})
-  target_link_libraries(vssga_fuzz_app PUBLIC vssga::sim vssga::ga vssga::core
-    tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt vssga::options)
-  target_link_libraries(vssga_fuzz_targets PUBLIC vssga_fuzz_app)
-else()
-  target_link_libraries(vssga_fuzz_targets PUBLIC vssga::app vssga::options)
-endif()
+# The parsers live in the app rooms (tune: configuration, checkpoint, robot source; cli: value
+# lists); linking the rooms, not a hand-made list of their sources, keeps the fuzz build in
+# step with the code.
+target_link_libraries(vssga_fuzz_targets PUBLIC vssga::app vssga::options)
 target_compile_definitions(vssga_fuzz_targets PUBLIC VSSGA_FUZZ_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 if(VSSGA_BUILD_TESTS)

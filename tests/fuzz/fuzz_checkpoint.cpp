@@ -3,9 +3,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "checkpoint.hpp"
+#include "vssga/app/tune/checkpoint.hpp"
 #include "fuzz_targets.hpp"
-#include "tune_config.hpp"
+#include "vssga/app/tune/tune_config.hpp"
 #include "vssga/core/batch_evaluator.hpp"
 #include "vssga/core/error.hpp"
 #include "vssga/ga/genetic_algorithm.hpp"

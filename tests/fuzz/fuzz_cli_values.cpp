@@ -1,6 +1,6 @@
 #include <string_view>
 
-#include "cli_values.hpp"
+#include "vssga/app/cli/cli_values.hpp"
 #include "fuzz_targets.hpp"
 #include "vssga/core/error.hpp"
 

@@ -1,7 +1,7 @@
 #include <string>
 
 #include "fuzz_targets.hpp"
-#include "tune_config.hpp"
+#include "vssga/app/tune/tune_config.hpp"
 #include "vssga/core/error.hpp"
 
 namespace vssga::fuzz {

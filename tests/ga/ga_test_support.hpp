@@ -15,7 +15,7 @@
 namespace vssga::ga::test {
 
 /// Six 8-bit genes on [50, 220] then six 16-bit genes on [1000, 35000]: the 144-bit layout of
-/// method.md, built here because ga itself is robot-agnostic.
+/// docs/METHOD.md, built here because ga itself is robot-agnostic.
 inline SearchSpace gains_space() {
   std::vector<Interval> intervals(6, Interval{50.0, 220.0});
   intervals.insert(intervals.end(), 6, Interval{1000.0, 35000.0});

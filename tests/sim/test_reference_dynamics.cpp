@@ -1,4 +1,4 @@
-// Every quantity of shared/reference/puma560_dynamics.json (KDL, an independent library)
+// Every quantity of tests/data/puma560_dynamics.json (KDL, an independent library)
 // reproduced to 1e-9, absolute or relative where larger.
 #include <doctest/doctest.h>
 
@@ -30,7 +30,7 @@ Eigen::Matrix<double, R, C> from_json(const json& value) {
 
 const json& reference() {
   static const json doc =
-      json::parse(test::read_text_file(test::shared_path("reference/puma560_dynamics.json")));
+      json::parse(test::read_text_file(test::reference_path("puma560_dynamics.json")));
   return doc;
 }
 

@@ -1,4 +1,4 @@
-// The built-in PUMA 560 equals shared/puma560.json, and the robot-file loader names the field
+// The built-in PUMA 560 equals sim/data/puma560.json, and the robot-file loader names the field
 // of every defect it refuses.
 #include <doctest/doctest.h>
 
@@ -13,7 +13,7 @@ using namespace vssga;
 using nlohmann::json;
 
 json puma_document() {
-  return json::parse(test::read_text_file(test::shared_path("puma560.json")));
+  return json::parse(test::read_text_file(test::robot_file_path()));
 }
 
 std::string load_error(const json& document) {
@@ -27,7 +27,7 @@ std::string load_error(const json& document) {
 
 }  // namespace
 
-TEST_CASE("robot model: built-in PUMA 560 equals shared/puma560.json exactly") {
+TEST_CASE("robot model: built-in PUMA 560 equals sim/data/puma560.json exactly") {
   const sim::RobotModel loaded = sim::robot_model_from_json(puma_document().dump());
   const sim::RobotModel& builtin = sim::puma560();
   for (std::size_t j = 0; j < sim::kJointCount; ++j) {

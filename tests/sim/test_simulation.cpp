@@ -1,4 +1,4 @@
-// Closed-loop behaviour checked by properties (shared/method.md sections 4-5).
+// Closed-loop behaviour checked by properties (docs/METHOD.md sections 4-5).
 #include <doctest/doctest.h>
 
 #include <vector>

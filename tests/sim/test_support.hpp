@@ -1,5 +1,5 @@
 #pragma once
-/// Shared helpers of the sim tests: files from shared/, deterministic random states, and
+/// Shared helpers of the sim tests: the robot file and reference data of the project, deterministic random states, and
 /// tolerance checks that print the offending entry.
 
 #include <doctest/doctest.h>
@@ -24,8 +24,12 @@ inline std::string read_text_file(const std::string& path) {
   return buffer.str();
 }
 
-inline std::string shared_path(const std::string& relative) {
-  return std::string(VSSGA_SHARED_DIR) + "/" + relative;
+/// The project's PUMA 560 robot file (sim/data/puma560.json).
+inline std::string robot_file_path() { return VSSGA_ROBOT_FILE; }
+
+/// A file of the independent reference data (tests/data/).
+inline std::string reference_path(const std::string& name) {
+  return std::string(VSSGA_REFERENCE_DIR) + "/" + name;
 }
 
 /// SplitMix64: a tiny deterministic generator for test states (no std distributions).

@@ -1,4 +1,4 @@
-// The 4-1-4 profile and the four case paths of shared/method.md section 3.
+// The 4-1-4 profile and the four case paths of docs/METHOD.md section 3.
 #include <doctest/doctest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 #pragma once
-/// Settings of one GA run. Defaults are the publication's Table 1 (method.md section 6); the
+/// Settings of one GA run. Defaults are the publication's Table 1 (docs/METHOD.md section 6); the
 /// problem-specific parts (space, initial box, narrowing half-widths) have no default here,
 /// because the GA knows nothing of robots: the app fills them.
 

@@ -1,5 +1,5 @@
 #pragma once
-/// The variable-search-space GA of method.md section 6 (minimisation).
+/// The variable-search-space GA of docs/METHOD.md section 6 (minimisation).
 ///
 /// Generation 0: individual 0 is `initial_center` exactly; individual i >= 1 is drawn uniformly
 /// in the box initial_center +/- initial_half_widths (stream (kInit, 0, i), one draw per gene),

@@ -1,5 +1,5 @@
 #pragma once
-/// The variable-search-space (VSS) state machine of method.md section 6.
+/// The variable-search-space (VSS) state machine of docs/METHOD.md section 6.
 ///
 ///   NORMAL --(best not improved for W consecutive generations)--> NARROWED
 ///   NARROWED --(best improves, or T generations without improvement)--> NORMAL
@@ -21,7 +21,7 @@
 
 namespace vssga::ga {
 
-/// Stagnation monitor settings (defaults: method.md section 6).
+/// Stagnation monitor settings (defaults: docs/METHOD.md section 6).
 struct StagnationConfig {
   /// Off: the space never changes (the "VSS off" baseline).
   bool enabled = true;

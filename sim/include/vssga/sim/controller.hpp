@@ -1,5 +1,5 @@
 #pragma once
-/// The resolved acceleration controller, equation (2) of shared/method.md:
+/// The resolved acceleration controller, equation (2) of docs/METHOD.md:
 ///
 ///     tau = RNE_model(q, qd, a),   a = J^-1 (x''_r + Kv e' + Kp e - J' qd),
 ///

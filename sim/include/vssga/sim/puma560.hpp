@@ -1,5 +1,5 @@
 #pragma once
-/// The built-in PUMA 560: the values of shared/puma560.json (Corke's mdl_puma560, standard DH),
+/// The built-in PUMA 560: the values of sim/data/puma560.json (Corke's mdl_puma560, standard DH),
 /// compiled in so that the binary needs no data file. A test checks them against the file.
 
 #include <optional>

@@ -1,5 +1,5 @@
 #pragma once
-/// Loading a robot from a JSON document with the schema of shared/puma560.json.
+/// Loading a robot from a JSON document with the schema of sim/data/puma560.json.
 
 #include <string_view>
 

@@ -1,7 +1,7 @@
 #pragma once
 /// Immutable parameters of a 6-joint revolute serial arm in standard Denavit-Hartenberg form.
 ///
-/// Conventions (shared/puma560.md): link j has A_j(q_j) = Rz(q_j + offset_j) Tz(d_j) Tx(a_j)
+/// Conventions (sim/data/README.md): link j has A_j(q_j) = Rz(q_j + offset_j) Tz(d_j) Tx(a_j)
 /// Rx(alpha_j); frame j sits at the distal end of link j. Inertial parameters of link j are in
 /// frame j: `com_m` from the frame-j origin, `inertia_kgm2` about the COM. Motor parameters are
 /// on the motor side; only G^2 and |G| enter the dynamics, through the joint-side values that

@@ -1,5 +1,5 @@
 #pragma once
-/// The closed-loop simulation of shared/method.md section 4 and the fitness Ev of section 5.
+/// The closed-loop simulation of docs/METHOD.md section 4 and the fitness Ev of section 5.
 ///
 /// A servo loop at a fixed period holds the controller's torque over each period while the
 /// plant (its own RobotModel, with friction) is integrated by RK4 or semi-implicit Euler with
@@ -24,6 +24,7 @@ enum class DivergenceReason { None, NonFiniteState, ErrorBound, SingularJacobian
 struct SimulationConfig {
   /// Upper bound on total_time_s / servo_period_s * substeps (validate()).
   static constexpr double kMaxIntegratorSteps = 1e7;
+  static constexpr int kMaxSubsteps = 1000;
 
   double servo_period_s = 1e-3;  ///< control period; the torque is held over it
   int substeps = 1;              ///< integrator steps per servo period

@@ -1,5 +1,5 @@
 #pragma once
-/// Desired Cartesian trajectories of the method (shared/method.md section 3): a 4-1-4 profile
+/// Desired Cartesian trajectories of the method (docs/METHOD.md section 3): a 4-1-4 profile
 /// along x and a sine path in the x-z or x-y plane, with analytic velocity and acceleration and
 /// a constant orientation. Pure functions of time; immutable after construction.
 

@@ -1,0 +1,70 @@
+#include "vssga/app/cli/cli_values.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+
+#include "vssga/core/error.hpp"
+
+namespace vssga::app {
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+  return s;
+}
+
+}  // namespace
+
+std::vector<double> parse_number_list(std::string_view text, std::string_view argument) {
+  std::vector<double> values;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = text.find(',', start);
+    const std::string_view item =
+        trim(text.substr(start, comma == std::string_view::npos ? std::string_view::npos
+                                                                : comma - start));
+    const std::size_t position = values.size() + 1;
+    if (item.empty()) {
+      throw core::InputError(argument, "comma-separated numbers",
+                             fmt::format("an empty item at position {} in \"{}\"", position, text));
+    }
+    double value = 0;
+    const auto [end, error] = std::from_chars(item.data(), item.data() + item.size(), value);
+    if (error != std::errc() || end != item.data() + item.size()) {
+      throw core::InputError(argument, "comma-separated numbers",
+                             fmt::format("\"{}\" at position {}", item, position));
+    }
+    if (!std::isfinite(value)) {
+      throw core::InputError(argument, "finite numbers",
+                             fmt::format("{} at position {}", item, position));
+    }
+    values.push_back(value);
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return values;
+}
+
+sim::JointVector parse_joint_vector(std::string_view text, std::string_view argument) {
+  const std::vector<double> values = parse_number_list(text, argument);
+  if (values.size() != sim::kJointCount) {
+    throw core::InputError(argument, "6 comma-separated numbers",
+                           fmt::format("{} in \"{}\"", values.size(), text));
+  }
+  return Eigen::Map<const sim::JointVector>(values.data());
+}
+
+sim::JointVector parse_per_axis(std::string_view text, std::string_view argument) {
+  const std::vector<double> values = parse_number_list(text, argument);
+  if (values.size() == 1) return sim::JointVector::Constant(values[0]);
+  if (values.size() != sim::kJointCount) {
+    throw core::InputError(argument, "1 number (all axes) or 6 comma-separated numbers",
+                           fmt::format("{} in \"{}\"", values.size(), text));
+  }
+  return Eigen::Map<const sim::JointVector>(values.data());
+}
+
+}  // namespace vssga::app

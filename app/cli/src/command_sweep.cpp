@@ -1,0 +1,143 @@
+#include "vssga/app/io/text_file.hpp"
+#include "vssga/app/cli/command_sweep.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "vssga/app/tune/robot_source.hpp"
+#include "vssga/app/report/sweep_report.hpp"
+#include "vssga/app/cli/stop_signals.hpp"
+#include "vssga/app/sweep/sweep_runner.hpp"
+#include "vssga/app/sweep/sweep_spec.hpp"
+#include "vssga/app/tune/tune_runner.hpp"
+#include "vssga/core/error.hpp"
+#ifdef VSSGA_HAVE_MPI
+#include "vssga/app/sweep/sweep_mpi.hpp"
+#endif
+
+namespace vssga::app {
+namespace {
+
+struct SweepArguments {
+  std::string config, out, shard, mpi = "auto";
+  std::size_t threads = 0, jobs = 0;
+  bool quiet = false, force = false, print_plan = false;
+  std::string merge_out;
+  std::vector<std::string> merge_inputs;
+};
+
+/// Started by mpirun (Open MPI), srun (PMIx/PMI) or another PMI launcher.
+bool launched_by_mpi() {
+  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) {
+    if (std::getenv(name) != nullptr) return true;
+  }
+  return false;
+}
+
+int run_sweep_command(const SweepArguments& args) {
+  if (args.config.empty())
+    throw core::InputError("--config", "a sweep file (vssga sweep --config FILE --out DIR)",
+                           "none");
+  if (args.quiet) spdlog::set_level(spdlog::level::warn);
+  SweepOptions options;
+  options.jobs = args.jobs;
+  options.threads = args.threads;
+  options.quiet = args.quiet;
+  options.force = args.force;
+  if (!args.shard.empty()) options.shard = parse_shard(args.shard, "--shard");
+  if (args.mpi != "auto" && args.mpi != "on" && args.mpi != "off") {
+    throw core::InputError("--mpi", "auto, on or off", fmt::format("\"{}\"", args.mpi));
+  }
+  if (args.print_plan) {
+    const SweepPlan plan = parse_sweep(read_text_file(args.config, "--config", kMaxInputFileBytes), args.config);
+    std::cout << plan.plan_csv();
+    return 0;
+  }
+  if (args.out.empty())
+    throw core::InputError("--out", "a sweep directory (vssga sweep --config FILE --out DIR)",
+                           "none");
+  options.stop = install_stop_signal_handlers(
+      "rerun the same command to resume the sweep (finished runs are kept, the runs in flight "
+      "continue from their last checkpoint)");
+  const bool mpi = args.mpi == "on" || (args.mpi == "auto" && launched_by_mpi());
+  if (mpi) {
+#ifdef VSSGA_HAVE_MPI
+    return run_sweep_mpi(args.config, args.out, options);
+#else
+    throw core::InputError(
+        args.mpi == "on" ? "--mpi" : "mpirun",
+        "a vssga built with MPI (install libopenmpi-dev, configure with -DVSSGA_MPI=ON)",
+        "a build without MPI");
+#endif
+  }
+  const std::string text = read_text_file(args.config, "--config", kMaxInputFileBytes);
+  const SweepPlan plan = parse_sweep(text, args.config);
+  return run_sweep(plan, text, args.out, options).status;
+}
+
+}  // namespace
+
+void register_sweep_command(CLI::App& app) {
+  auto args = std::make_shared<SweepArguments>();
+  CLI::App* cmd = app.add_subcommand("sweep",
+                                     "Run every run of a sweep file (axes x seeds x VSS on/off "
+                                     "...), resumable, sharded or under mpirun");
+  cmd->add_option("--config", args->config,
+                  "sweep file: [base] tune settings, [axes] lists, [[runs]] (docs/SWEEPS.md)");
+  cmd->add_option("--out", args->out, "sweep directory (created; rerun on it to resume)");
+  cmd->add_option("--threads", args->threads,
+                  "evaluator threads per run (0: the cores divided among the runs in flight)");
+  cmd->add_option("--jobs", args->jobs, "runs in flight at once (0: one per core); 1 under MPI");
+  cmd->add_option("--shard", args->shard, "i/n: only the runs whose index modulo n is i");
+  cmd->add_option("--mpi", args->mpi, "auto (when started by mpirun/srun), on or off")
+      ->capture_default_str();
+  cmd->add_flag("--force", args->force,
+                "discard run directories of another configuration (changed sweep file)");
+  cmd->add_flag("--print-plan", args->print_plan,
+                "print run_index,run_id,config_hash of every run and exit");
+  cmd->add_flag("--quiet", args->quiet, "warnings and errors only");
+
+  CLI::App* merge = cmd->add_subcommand(
+      "merge",
+      "Merge sweep directories of one plan (e.g. shards) into OUT: the unsharded sweep's results");
+  merge
+      ->add_option("OUT", args->merge_out,
+                   "merged sweep directory (new, empty, or a sweep directory)")
+      ->required();
+  merge->add_option("DIR", args->merge_inputs, "sweep directories to merge")->required();
+  merge->add_flag("--quiet", args->quiet, "warnings and errors only");
+  merge->callback([args] {
+    if (args->quiet) spdlog::set_level(spdlog::level::warn);
+    std::vector<std::filesystem::path> inputs(args->merge_inputs.begin(), args->merge_inputs.end());
+    (void)merge_sweeps(args->merge_out, inputs, args->quiet);
+  });
+
+  cmd->callback([args, merge] {
+    if (merge->parsed()) return;
+    const int status = run_sweep_command(*args);
+    if (status != 0) throw CLI::RuntimeError(status);
+  });
+}
+
+void register_report_command(CLI::App& app) {
+  struct ReportArguments {
+    std::string dir;
+    bool quiet = false;
+  };
+  auto args = std::make_shared<ReportArguments>();
+  CLI::App* cmd = app.add_subcommand("report",
+                                     "Write DIR/report.md and plots for a sweep: VSS on against "
+                                     "off, Mann-Whitney tests, best per case");
+  cmd->add_option("DIR", args->dir, "sweep directory (with results.csv and runs/)")->required();
+  cmd->add_flag("--quiet", args->quiet, "do not print the report");
+  cmd->callback([args] {
+    const std::filesystem::path report = write_sweep_report(args->dir);
+    if (!args->quiet) std::cout << read_text_file(report.string(), "report", kMaxRunFileBytes);
+  });
+}
+
+}  // namespace vssga::app

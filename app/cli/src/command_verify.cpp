@@ -1,0 +1,98 @@
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "vssga/app/io/text_file.hpp"
+#include "vssga/app/io/run_layout.hpp"
+#include "vssga/app/cli/command_tune.hpp"
+#include "vssga/app/tune/robot_source.hpp"
+#include "vssga/app/tune/tune_runner.hpp"
+#include "vssga/core/error.hpp"
+
+namespace vssga::app {
+namespace {
+
+struct VerifyArguments {
+  std::string golden = VSSGA_GOLDEN_DIR;
+  std::size_t threads = 0;
+};
+
+/// Reruns one golden directory (config.toml + expected/) and lists the files that differ.
+std::vector<std::string> verify_one(const std::filesystem::path& golden, std::size_t threads,
+                                    std::size_t& compared) {
+  namespace fs = std::filesystem;
+  const fs::path config_path = golden / layout::kConfig;
+  const TuneConfig config =
+      parse_tune_config(read_text_file(config_path.string(), "--golden", kMaxInputFileBytes), config_path.string());
+  const fs::path scratch =
+      fs::temp_directory_path() / fmt::format("vssga-verify-{}-{}", golden.filename().string(), ::getpid());
+  fs::remove_all(scratch);
+  fs::create_directories(scratch);
+  TuneRunOptions options;
+  options.threads = threads;
+  options.quiet = true;
+  const int status = run_tuning(config, scratch, options);
+  std::vector<std::string> differences;
+  if (status != 0) differences.push_back(fmt::format("(run ended with status {})", status));
+  for (const auto& entry : fs::recursive_directory_iterator(golden / "expected")) {
+    if (!entry.is_regular_file()) continue;
+    const fs::path relative = fs::relative(entry.path(), golden / "expected");
+    ++compared;
+    const fs::path produced = scratch / relative;
+    if (!fs::exists(produced) ||
+        read_text_file(produced.string(), "verify", kMaxRunFileBytes) != read_text_file(entry.path().string(), "verify", kMaxRunFileBytes)) {
+      differences.push_back(relative.string());
+    }
+  }
+  fs::remove_all(scratch);
+  return differences;
+}
+
+}  // namespace
+
+void register_verify_command(CLI::App& app) {
+  auto args = std::make_shared<VerifyArguments>();
+  CLI::App* cmd = app.add_subcommand(
+      "verify", "Rerun the shipped golden regression runs; exit 1 on any difference");
+  cmd->add_option("--golden", args->golden, "directory of golden runs")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "worker threads (0: all cores)");
+  cmd->callback([args] {
+    namespace fs = std::filesystem;
+    if (!fs::is_directory(args->golden)) {
+      throw core::InputError("--golden", "a directory of golden runs", fmt::format("\"{}\"", args->golden));
+    }
+    if (std::string_view(VSSGA_FLAVOUR_NAME) != "portable") {
+      spdlog::warn("golden files hold portable-flavour bits; this {} build may differ in the last bits",
+                   VSSGA_FLAVOUR_NAME);
+    }
+    std::vector<fs::path> runs;
+    for (const auto& entry : fs::directory_iterator(args->golden)) {
+      if (fs::exists(entry.path() / layout::kConfig) && fs::is_directory(entry.path() / "expected")) {
+        runs.push_back(entry.path());
+      }
+    }
+    std::sort(runs.begin(), runs.end());
+    if (runs.empty()) {
+      throw core::InputError("--golden", "directories with config.toml and expected/",
+                             fmt::format("none in \"{}\"", args->golden));
+    }
+    bool all_same = true;
+    for (const fs::path& run : runs) {
+      std::size_t compared = 0;
+      const std::vector<std::string> differences = verify_one(run, args->threads, compared);
+      if (differences.empty()) {
+        std::cout << fmt::format("golden {}: identical ({} files)\n", run.filename().string(), compared);
+      } else {
+        all_same = false;
+        std::cout << fmt::format("golden {}: DIFFERENT: {}\n", run.filename().string(),
+                                 fmt::join(differences, ", "));
+      }
+    }
+    if (!all_same) throw CLI::RuntimeError(1);
+  });
+}
+
+}  // namespace vssga::app

@@ -1,0 +1,64 @@
+#include "vssga/app/io/output_directory.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+
+#include <system_error>
+
+#include "vssga/core/error.hpp"
+
+namespace vssga::app {
+
+std::filesystem::path prepare_output_directory(const std::string& path,
+                                               const std::string& argument, bool allow_existing) {
+  namespace fs = std::filesystem;
+  const fs::path dir(path);
+  std::error_code ec;
+  if (fs::exists(dir, ec)) {
+    if (!fs::is_directory(dir, ec)) {
+      throw core::InputError(argument, "a directory", fmt::format("\"{}\" is a file", path));
+    }
+    if (!allow_existing && !fs::is_empty(dir, ec)) {
+      throw core::InputError(argument, "a new or empty directory (or --force to overwrite)",
+                             fmt::format("\"{}\" already exists", path));
+    }
+  } else if (!fs::create_directories(dir, ec) || ec) {
+    throw core::InputError(argument, "a directory that can be created",
+                           fmt::format("\"{}\" ({})", path, ec.message()));
+  }
+  if (::access(dir.c_str(), W_OK) != 0) {
+    throw core::InputError(argument, "a writable directory",
+                           fmt::format("\"{}\" (permission denied)", path));
+  }
+  return dir;
+}
+
+DirectoryLock::DirectoryLock(const std::filesystem::path& dir, const std::string& argument,
+                             const char* lock_name, const char* kind) {
+  const std::filesystem::path path = dir / lock_name;
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  if (fd_ < 0) {
+    throw core::InputError(argument, "a directory where vssga can create its lock file",
+                           fmt::format("\"{}\" ({})", path.string(),
+                                       std::system_category().message(errno)));
+  }
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    if (error == ENOLCK || error == EOPNOTSUPP || error == ENOSYS) return;  // no locks here
+    ::close(fd_);
+    fd_ = -1;
+    throw core::InputError(argument, fmt::format("a {} that no other vssga process is using", kind),
+                           fmt::format("\"{}\" is locked by a running vssga ({})", dir.string(),
+                                       std::system_category().message(error)));
+  }
+}
+
+DirectoryLock::~DirectoryLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing releases the lock
+}
+
+}  // namespace vssga::app

@@ -1,0 +1,72 @@
+// vssga: gain tuning of a resolved acceleration controller by a variable-search-space GA.
+// main() parses the command line, runs one command, and turns every error into one line on
+// stderr and a non-zero exit status: 2 for bad input, 1 for a failure while running.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <exception>
+#include <iostream>
+
+#include "vssga/app/cli/command_dynamics.hpp"
+#include "vssga/app/cli/command_simulate.hpp"
+#include "vssga/app/cli/command_sweep.hpp"
+#include "vssga/app/cli/command_tune.hpp"
+#include "vssga/core/error.hpp"
+
+int main(int argc, char** argv) {
+  // Past a file-size limit (ulimit -f) a write fails with EFBIG, which the atomic writers
+  // report with the file's name, instead of the default SIGXFSZ killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
+  // Data on stdout (JSON, CSV, TOML, reports), every log line and warning on stderr: a
+  // command's output stays parseable whatever it logs.
+  spdlog::set_default_logger(spdlog::stderr_logger_mt("vssga"));
+  CLI::App app{"vssga: fine gain tuning of a model-based robot servo controller with a "
+               "variable-search-space genetic algorithm"};
+  app.set_version_flag("--version", std::string(VSSGA_VERSION_STRING) + " (" +
+                                        VSSGA_FLAVOUR_NAME + " build)");
+  app.require_subcommand(1);
+  vssga::app::register_dynamics_command(app);
+  vssga::app::register_simulate_command(app);
+  vssga::app::register_tune_command(app);
+  vssga::app::register_verify_command(app);
+  vssga::app::register_sweep_command(app);
+  vssga::app::register_report_command(app);
+
+  try {
+    // CLI11 reports a mistyped command as "A subcommand is required": name it instead.
+    if (argc > 1 && argv[1][0] != '-') {
+      std::string names;
+      bool known = false;
+      for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+        if (command->get_name().empty()) continue;  // an option group
+        known = known || command->check_name(argv[1]);
+        names += (names.empty() ? "" : ", ") + command->get_name();
+      }
+      if (!known) {
+        throw vssga::core::InputError(argv[1], fmt::format("a command ({})", names), "an unknown command");
+      }
+    }
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // a command's own status (130: stopped with a checkpoint)
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "vssga: error: " << e.what() << "\n(run 'vssga --help' for usage)\n";
+    return 2;
+  } catch (const vssga::core::InputError& e) {
+    std::cerr << "vssga: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "vssga: error: " << e.what() << '\n';
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,47 @@
+#include "vssga/app/plot/tracking_report.hpp"
+
+#include <fmt/format.h>
+
+#include "vssga/app/plot/plots.hpp"
+#include "vssga/core/atomic_file.hpp"
+
+namespace vssga::app {
+
+void write_tracking_report(const std::filesystem::path& dir, const std::string& prefix,
+                           const std::vector<sim::TraceSample>& samples, sim::PathPlane plane,
+                           const std::string& title) {
+  std::string csv =
+      "t_s,desired_x_m,desired_y_m,desired_z_m,actual_x_m,actual_y_m,actual_z_m,error_x_m,"
+      "error_y_m,error_z_m,q1,q2,q3,q4,q5,q6,qd1,qd2,qd3,qd4,qd5,qd6,tau1,tau2,tau3,tau4,tau5,"
+      "tau6\n";
+  for (const sim::TraceSample& s : samples) {
+    const sim::Vector3 e = s.desired_m - s.actual_m;
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}", s.t_s, s.desired_m.x(), s.desired_m.y(),
+                       s.desired_m.z(), s.actual_m.x(), s.actual_m.y(), s.actual_m.z(), e.x(),
+                       e.y(), e.z());
+    for (const auto* v : {&s.q, &s.qd, &s.tau}) {
+      for (int j = 0; j < 6; ++j) csv += fmt::format(",{}", (*v)[j]);
+    }
+    csv += '\n';
+  }
+  const std::filesystem::path csv_path = dir / (prefix + "trajectory.csv");
+  core::write_file_atomically(csv_path, csv);
+
+  const int lateral_column = plane == sim::PathPlane::XZ ? 4 : 3;  // gnuplot columns are 1-based
+  const char* lateral_name = plane == sim::PathPlane::XZ ? "z" : "y";
+  const std::string data = gnuplot_quote(csv_path);
+  render_plot(dir, prefix + "path",
+              fmt::format("set datafile separator ','\nset title '{}: desired vs actual path'\n"
+                          "set xlabel 'x [m]'\nset ylabel '{} [m]'\nset grid\nset key top right\n"
+                          "plot {} using 2:{} with lines lw 2 title 'desired', '' using 5:{} "
+                          "with lines dt 2 lw 2 title 'actual'",
+                          title, lateral_name, data, lateral_column, lateral_column + 3));
+  render_plot(dir, prefix + "error",
+              fmt::format("set datafile separator ','\nset title '{}: position error'\n"
+                          "set xlabel 't [s]'\nset ylabel '|e| [m]'\nset grid\nset format y '%g'\n"
+                          "plot {} using 1:(sqrt($8**2+$9**2+$10**2)) with lines lw 2 "
+                          "title '|p_r - p|'",
+                          title, data));
+}
+
+}  // namespace vssga::app

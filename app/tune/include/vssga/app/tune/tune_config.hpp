@@ -1,0 +1,105 @@
+#pragma once
+/// The effective configuration of a tuning run: every field of docs/METHOD.md with its
+/// default (Table 1), read from and written to TOML. The thread count is not part of it:
+/// results do not depend on it.
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "vssga/app/io/integer_range.hpp"
+#include "vssga/app/io/toml_schema.hpp"
+#include "vssga/ga/ga_config.hpp"
+#include "vssga/sim/simulator.hpp"
+
+namespace vssga::app {
+
+/// The ranges of the integer settings, checked here and by the flags that set them.
+inline constexpr IntegerRange kPopulationRange{2, ga::GaConfig::kMaxPopulation};
+inline constexpr IntegerRange kGenerationsRange{1, ga::GaConfig::kMaxGenerations};
+/// A VSS window or narrowed period longer than the longest run would never end.
+inline constexpr IntegerRange kVssGenerationsRange{1, ga::GaConfig::kMaxGenerations};
+inline constexpr IntegerRange kGeneBitsRange{1, ga::SearchSpace::kMaxBits};
+inline constexpr IntegerRange kSubstepsRange{1, sim::SimulationConfig::kMaxSubsteps};
+
+struct TuneConfig {
+  /// Upper bound on population * (generations + 1), the evaluations of one case: what the
+  /// evaluation cache and the checkpoint hold, so it bounds the memory of a run.
+  static constexpr std::int64_t kMaxEvaluations = 1'000'000;
+
+  // [run]
+  std::vector<int> cases{1, 2, 3, 4};
+  std::uint64_t seed = 1;
+  // [ga]
+  std::int64_t population = 100;
+  std::int64_t generations = 200;
+  std::int64_t elites = 6;
+  std::int64_t tournament_size = 2;
+  double crossover_probability = 0.875;
+  double swap_probability = 0.5;
+  double mutation_probability = 0.01;
+  // [gains]: Kv and Kp search spaces, gene widths, manual gains and the initial box
+  double kv_min = 50, kv_max = 220, kp_min = 1000, kp_max = 35000;
+  std::int64_t kv_bits = 8, kp_bits = 16;
+  double manual_kv = 200, manual_kp = 10000;
+  double initial_kv_half_width = 20, initial_kp_half_width = 5000;
+  // [vss]
+  bool vss = true;
+  std::int64_t window_generations = 10;
+  std::int64_t narrowed_generations = 10;
+  double vss_kv_half_width = 50, vss_kp_half_width = 10000;
+  double relative_tolerance = 0;
+  // [simulation]
+  double servo_period_s = 1e-3;
+  std::int64_t substeps = 1;
+  std::string integrator = "rk4";
+  std::string friction = "full";
+  std::string error = "position";
+  double divergence_bound_m = 0.1;
+  double max_condition_number = 1e8;
+  double penalty = 1e3;
+  bool enforce_joint_limits = false;
+  std::string initial_configuration = "run";
+  // [trajectory] (the case sets plane and wave number)
+  std::array<double, 3> start_m{0.28, -0.15, 0.0};
+  std::array<double, 3> end_m{0.78, -0.15, 0.0};
+  double total_time_s = 5.0;
+  double ramp_time_s = 1.0;
+  double sample_period_s = 0.01;
+  double amplitude_m = 0.1;
+  std::string phase_reference = "start";
+  // [model_error] of the controller's model
+  double mass_scale = 1.0, inertia_scale = 1.0, payload_kg = 0.0;
+
+  /// Range-checks every field (core::InputError naming "section.key"), then checks that the
+  /// run can start: the controller model with its model error, and for every case a path
+  /// inside the workspace and clear of singularities (field "trajectory", prefixed with the
+  /// case when there are several).
+  void validate() const;
+};
+
+/// Parses TOML text; unknown sections and keys are refused with the nearest valid name
+/// suggested, wrong types and out-of-range values named. Missing keys keep their defaults.
+[[nodiscard]] TuneConfig parse_tune_config(const std::string& toml_text, const std::string& source);
+
+/// Every `[section] key` of the configuration, in field order (what to_toml writes): the
+/// schema that tune --config, --print-config and the sweep axes share.
+[[nodiscard]] const std::vector<TomlKey>& tune_config_keys();
+
+/// The configuration as a TOML table (every field, typed values), for readers of single
+/// values such as the sweep's results columns.
+[[nodiscard]] toml::table to_toml_table(const TuneConfig& config);
+
+/// The configuration as TOML (every field, deterministic text: the config hash is its hash).
+[[nodiscard]] std::string to_toml(const TuneConfig& config);
+
+/// FNV-1a 64 of `to_toml(config)`, as 16 hex digits.
+[[nodiscard]] std::string config_hash(const TuneConfig& config);
+
+/// The GA settings of the configuration (12 genes: Kv1..Kv6 then Kp1..Kp6).
+[[nodiscard]] ga::GaConfig make_ga_config(const TuneConfig& config);
+[[nodiscard]] sim::SimulationConfig make_simulation_config(const TuneConfig& config);
+[[nodiscard]] sim::TrajectoryConfig make_trajectory_config(const TuneConfig& config, int case_number);
+
+}  // namespace vssga::app

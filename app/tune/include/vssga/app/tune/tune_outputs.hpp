@@ -1,0 +1,30 @@
+#pragma once
+/// The files of a tuning run (every one written to a temporary name and renamed):
+/// per case `history.csv`, `transitions.csv`, `best.json`, `timing.csv` (wall time: the only
+/// non-deterministic file) and plots; per run `summary.md` and `summary.csv`.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "vssga/app/tune/tune_config.hpp"
+#include "vssga/ga/ga_state.hpp"
+
+namespace vssga::app {
+
+/// history.csv, transitions.csv, timing.csv of a case directory.
+void write_history_files(const std::filesystem::path& case_dir, const ga::GaState& state);
+
+/// best.json: Ev, kp, kv, diverged, seed, generations, evaluations, version, config hash.
+void write_best_json(const std::filesystem::path& case_dir, const ga::GaState& state,
+                     const TuneConfig& config, int case_number, const std::string& hash);
+
+/// Convergence plot (best Ev per generation, NARROWED generations shaded) and the gains plot
+/// (best Kv_i against Kp_i with the critical damping curve Kv = 2 sqrt(Kp)).
+void write_tune_plots(const std::filesystem::path& case_dir, const ga::GaState& state,
+                      int case_number);
+
+/// summary.md and summary.csv from the best.json of every case of the run (Table 2 layout).
+void write_summary(const std::filesystem::path& run_dir, const TuneConfig& config);
+
+}  // namespace vssga::app

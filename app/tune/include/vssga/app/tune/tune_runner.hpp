@@ -1,0 +1,31 @@
+#pragma once
+/// Runs the cases of a tuning configuration into an output directory, one generation at a
+/// time with a checkpoint after each, so a killed run resumes to identical files.
+
+#include <filesystem>
+#include <optional>
+
+#include "vssga/app/io/integer_range.hpp"
+#include "vssga/app/io/stop_token.hpp"
+#include "vssga/app/tune/tune_config.hpp"
+
+namespace vssga::app {
+
+/// Evaluator threads a command accepts (0: all cores); results never depend on it.
+inline constexpr IntegerRange kThreadsRange{0, 1024};
+
+struct TuneRunOptions {
+  std::size_t threads = 0;  ///< 0: all cores
+  /// Polled between generations: finish the generation, checkpoint, return 130.
+  StopToken stop;
+  bool quiet = false;
+  /// Test hook: stop (as on SIGINT) after this generation of the first unfinished case.
+  std::optional<int> stop_after_generation;
+};
+
+/// Exit status of a run: 0 when every case finished, 130 when stopped (options.stop, or the
+/// test hook) after writing a checkpoint.
+int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
+               const TuneRunOptions& options);
+
+}  // namespace vssga::app

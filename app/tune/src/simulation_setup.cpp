@@ -1,0 +1,45 @@
+#include "vssga/app/tune/simulation_setup.hpp"
+
+#include <fmt/format.h>
+
+#include "vssga/core/error.hpp"
+
+namespace vssga::app {
+
+sim::Integrator parse_integrator(const std::string& word, const std::string& argument) {
+  if (word == "rk4") return sim::Integrator::Rk4;
+  if (word == "euler") return sim::Integrator::SemiImplicitEuler;
+  throw core::InputError(argument, "rk4 or euler", fmt::format("\"{}\"", word));
+}
+
+sim::FrictionMode parse_friction(const std::string& word, const std::string& argument) {
+  if (word == "full") return sim::FrictionMode::Full;
+  if (word == "viscous") return sim::FrictionMode::Viscous;
+  if (word == "none") return sim::FrictionMode::None;
+  throw core::InputError(argument, "full, viscous or none", fmt::format("\"{}\"", word));
+}
+
+sim::ErrorMeasure parse_error_measure(const std::string& word, const std::string& argument) {
+  if (word == "position") return sim::ErrorMeasure::Position;
+  if (word == "pose") return sim::ErrorMeasure::Pose;
+  throw core::InputError(argument, "position or pose", fmt::format("\"{}\"", word));
+}
+
+const char* to_word(sim::Integrator integrator) noexcept {
+  return integrator == sim::Integrator::Rk4 ? "rk4" : "euler";
+}
+
+const char* to_word(sim::FrictionMode mode) noexcept {
+  switch (mode) {
+    case sim::FrictionMode::Full: return "full";
+    case sim::FrictionMode::Viscous: return "viscous";
+    case sim::FrictionMode::None: return "none";
+  }
+  return "full";
+}
+
+const char* to_word(sim::ErrorMeasure measure) noexcept {
+  return measure == sim::ErrorMeasure::Position ? "position" : "pose";
+}
+
+}  // namespace vssga::app

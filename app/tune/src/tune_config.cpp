@@ -1,0 +1,383 @@
+#include "vssga/app/tune/tune_config.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+
+#include "vssga/app/io/fnv1a.hpp"
+#include "vssga/app/io/toml_schema.hpp"
+#include "vssga/app/tune/simulation_setup.hpp"
+#include "vssga/core/error.hpp"
+#include "vssga/sim/inverse_kinematics.hpp"
+#include "vssga/sim/puma560.hpp"
+
+namespace vssga::app {
+namespace {
+
+using core::InputError;
+
+/// One TOML key bound to a field: how to read it and how to print it.
+struct Field {
+  std::string section, key;
+  std::function<void(const toml::node&, const std::string&)> read;
+  std::function<std::string()> write;
+  /// The value as a TOML node (to_toml_table).
+  std::function<void(toml::table&)> put;
+};
+
+double read_double(const toml::node& node, const std::string& name) {
+  if (const auto v = node.as_floating_point()) return v->get();
+  if (const auto v = node.as_integer()) return static_cast<double>(v->get());
+  throw InputError(name, "a number", toml_type_name(node));
+}
+
+std::int64_t read_integer(const toml::node& node, const std::string& name) {
+  if (const auto v = node.as_integer()) return v->get();
+  throw InputError(name, "an integer", toml_type_name(node));
+}
+
+std::string number_text(double value) {
+  std::string text = fmt::format("{}", value);
+  if (text.find_first_of(".eEn") == std::string::npos) text += ".0";  // keep it a TOML float
+  return text;
+}
+
+/// Sets table[section][key] = value, creating the section.
+template <typename T>
+void put(toml::table& table, const std::string& section, const std::string& key, T value) {
+  if (!table.contains(section)) table.insert(section, toml::table{});
+  table[section].as_table()->insert_or_assign(key, std::move(value));
+}
+
+std::vector<Field> fields(TuneConfig& c) {
+  std::vector<Field> out;
+  const auto add_double = [&](const char* section, const char* key, double& field) {
+    out.push_back({section, key,
+                   [&field](const toml::node& n, const std::string& name) {
+                     field = read_double(n, name);
+                   },
+                   [&field] { return number_text(field); },
+                   [section, key, &field](toml::table& t) { put(t, section, key, field); }});
+  };
+  const auto add_integer = [&](const char* section, const char* key, std::int64_t& field) {
+    out.push_back({section, key,
+                   [&field](const toml::node& n, const std::string& name) {
+                     field = read_integer(n, name);
+                   },
+                   [&field] { return std::to_string(field); },
+                   [section, key, &field](toml::table& t) { put(t, section, key, field); }});
+  };
+  const auto add_bool = [&](const char* section, const char* key, bool& field) {
+    out.push_back({section, key,
+                   [&field](const toml::node& n, const std::string& name) {
+                     const auto v = n.as_boolean();
+                     if (!v) throw InputError(name, "true or false", toml_type_name(n));
+                     field = v->get();
+                   },
+                   [&field] { return std::string(field ? "true" : "false"); },
+                   [section, key, &field](toml::table& t) { put(t, section, key, field); }});
+  };
+  const auto add_string = [&](const char* section, const char* key, std::string& field) {
+    out.push_back({section, key,
+                   [&field](const toml::node& n, const std::string& name) {
+                     const auto v = n.as_string();
+                     if (!v) throw InputError(name, "a string", toml_type_name(n));
+                     field = v->get();
+                   },
+                   [&field] { return fmt::format("\"{}\"", field); },
+                   [section, key, &field](toml::table& t) { put(t, section, key, field); }});
+  };
+  const auto add_point = [&](const char* section, const char* key, std::array<double, 3>& field) {
+    out.push_back({section, key,
+                   [&field](const toml::node& n, const std::string& name) {
+                     const auto* array = n.as_array();
+                     if (!array || array->size() != 3) {
+                       throw InputError(name, "an array of 3 numbers (x, y, z) [m]",
+                                        array ? fmt::format("{} items", array->size()) : toml_type_name(n));
+                     }
+                     for (std::size_t i = 0; i < 3; ++i) field[i] = read_double(*array->get(i), name);
+                   },
+                   [&field] {
+                     return fmt::format("[{}, {}, {}]", number_text(field[0]), number_text(field[1]),
+                                        number_text(field[2]));
+                   },
+                   [section, key, &field](toml::table& t) {
+                     put(t, section, key, toml::array{field[0], field[1], field[2]});
+                   }});
+  };
+  out.push_back({"run", "cases",
+                 [&c](const toml::node& n, const std::string& name) {
+                   const auto* array = n.as_array();
+                   if (!array) throw InputError(name, "an array of case numbers", toml_type_name(n));
+                   c.cases.clear();
+                   for (const toml::node& item : *array) {
+                     // Range-check before narrowing: 4294967297 must not become case 1.
+                     const std::int64_t v = read_integer(item, name);
+                     if (v < 1 || v > 4) {
+                       throw InputError(name, "case numbers 1, 2, 3 or 4", std::to_string(v));
+                     }
+                     c.cases.push_back(static_cast<int>(v));
+                   }
+                 },
+                 [&c] { return fmt::format("[{}]", fmt::join(c.cases, ", ")); },
+                 [&c](toml::table& t) {
+                   toml::array cases;
+                   for (const int k : c.cases) cases.push_back(k);
+                   put(t, "run", "cases", std::move(cases));
+                 }});
+  out.push_back({"run", "seed",
+                 [&c](const toml::node& n, const std::string& name) {
+                   const std::int64_t v = read_integer(n, name);
+                   if (v < 0) throw InputError(name, "a seed >= 0", std::to_string(v));
+                   c.seed = static_cast<std::uint64_t>(v);
+                 },
+                 [&c] { return std::to_string(c.seed); },
+                 [&c](toml::table& t) {
+                   put(t, "run", "seed", static_cast<std::int64_t>(c.seed));
+                 }});
+  add_integer("ga", "population", c.population);
+  add_integer("ga", "generations", c.generations);
+  add_integer("ga", "elites", c.elites);
+  add_integer("ga", "tournament_size", c.tournament_size);
+  add_double("ga", "crossover_probability", c.crossover_probability);
+  add_double("ga", "swap_probability", c.swap_probability);
+  add_double("ga", "mutation_probability", c.mutation_probability);
+  add_double("gains", "kv_min", c.kv_min);
+  add_double("gains", "kv_max", c.kv_max);
+  add_double("gains", "kp_min", c.kp_min);
+  add_double("gains", "kp_max", c.kp_max);
+  add_integer("gains", "kv_bits", c.kv_bits);
+  add_integer("gains", "kp_bits", c.kp_bits);
+  add_double("gains", "manual_kv", c.manual_kv);
+  add_double("gains", "manual_kp", c.manual_kp);
+  add_double("gains", "initial_kv_half_width", c.initial_kv_half_width);
+  add_double("gains", "initial_kp_half_width", c.initial_kp_half_width);
+  add_bool("vss", "enabled", c.vss);
+  add_integer("vss", "window_generations", c.window_generations);
+  add_integer("vss", "narrowed_generations", c.narrowed_generations);
+  add_double("vss", "kv_half_width", c.vss_kv_half_width);
+  add_double("vss", "kp_half_width", c.vss_kp_half_width);
+  add_double("vss", "relative_tolerance", c.relative_tolerance);
+  add_double("simulation", "servo_period_s", c.servo_period_s);
+  add_integer("simulation", "substeps", c.substeps);
+  add_string("simulation", "integrator", c.integrator);
+  add_string("simulation", "friction", c.friction);
+  add_string("simulation", "error", c.error);
+  add_double("simulation", "divergence_bound_m", c.divergence_bound_m);
+  add_double("simulation", "max_condition_number", c.max_condition_number);
+  add_double("simulation", "penalty", c.penalty);
+  add_bool("simulation", "enforce_joint_limits", c.enforce_joint_limits);
+  add_string("simulation", "initial_configuration", c.initial_configuration);
+  add_point("trajectory", "start_m", c.start_m);
+  add_point("trajectory", "end_m", c.end_m);
+  add_double("trajectory", "total_time_s", c.total_time_s);
+  add_double("trajectory", "ramp_time_s", c.ramp_time_s);
+  add_double("trajectory", "sample_period_s", c.sample_period_s);
+  add_double("trajectory", "amplitude_m", c.amplitude_m);
+  add_string("trajectory", "phase_reference", c.phase_reference);
+  add_double("model_error", "mass_scale", c.mass_scale);
+  add_double("model_error", "inertia_scale", c.inertia_scale);
+  add_double("model_error", "payload_kg", c.payload_kg);
+  return out;
+}
+
+void require(bool ok, const std::string& field, const std::string& expected, const std::string& found) {
+  if (!ok) throw InputError(field, expected, found);
+}
+
+}  // namespace
+
+void TuneConfig::validate() const {
+  require(!cases.empty(), "run.cases", "at least one case", "an empty list");
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const int c = cases[i];
+    require(c >= 1 && c <= 4, "run.cases", "case numbers 1, 2, 3 or 4", std::to_string(c));
+    require(std::find(cases.begin(), cases.begin() + static_cast<std::ptrdiff_t>(i), c) ==
+                cases.begin() + static_cast<std::ptrdiff_t>(i),
+            "run.cases", "distinct case numbers", fmt::format("case {} twice", c));
+  }
+  // The configuration is stored as TOML, whose integers are signed 64-bit.
+  require(seed <= static_cast<std::uint64_t>(INT64_MAX), "run.seed",
+          fmt::format("a seed in 0..{}", INT64_MAX), std::to_string(seed));
+  kGeneBitsRange.check(kv_bits, "gains.kv_bits");
+  kGeneBitsRange.check(kp_bits, "gains.kp_bits");
+  require(kv_min > 0 && std::isfinite(kv_min), "gains.kv_min", "a finite gain > 0",
+          core::format_number(kv_min));
+  require(kv_max > kv_min && std::isfinite(kv_max), "gains.kv_max",
+          fmt::format("a finite gain > kv_min = {}", kv_min), core::format_number(kv_max));
+  require(kp_min > 0 && std::isfinite(kp_min), "gains.kp_min", "a finite gain > 0",
+          core::format_number(kp_min));
+  require(kp_max > kp_min && std::isfinite(kp_max), "gains.kp_max",
+          fmt::format("a finite gain > kp_min = {}", kp_min), core::format_number(kp_max));
+  require(manual_kv >= kv_min && manual_kv <= kv_max, "gains.manual_kv",
+          fmt::format("a gain in [kv_min, kv_max] = [{}, {}]", kv_min, kv_max),
+          core::format_number(manual_kv));
+  require(manual_kp >= kp_min && manual_kp <= kp_max, "gains.manual_kp",
+          fmt::format("a gain in [kp_min, kp_max] = [{}, {}]", kp_min, kp_max),
+          core::format_number(manual_kp));
+  const auto half_width = [](double h, const char* field, bool zero_allowed) {
+    require(std::isfinite(h) && (zero_allowed ? h >= 0 : h > 0), field,
+            zero_allowed ? "a finite half-width >= 0" : "a finite half-width > 0",
+            core::format_number(h));
+  };
+  half_width(initial_kv_half_width, "gains.initial_kv_half_width", true);
+  half_width(initial_kp_half_width, "gains.initial_kp_half_width", true);
+  half_width(vss_kv_half_width, "vss.kv_half_width", false);
+  half_width(vss_kp_half_width, "vss.kp_half_width", false);
+  require(relative_tolerance >= 0 && relative_tolerance < 1, "vss.relative_tolerance",
+          "a value in [0, 1)", core::format_number(relative_tolerance));
+  kPopulationRange.check(population, "ga.population");
+  kGenerationsRange.check(generations, "ga.generations");
+  // Bounded memory: the evaluation cache and the checkpoint grow with the evaluations of a
+  // case (at most about 1.5 KiB each at the peak of a checkpoint write, docs/RELIABILITY.md).
+  require(population * (generations + 1) <= kMaxEvaluations, "ga.population * (ga.generations + 1)",
+          fmt::format("at most {} evaluations per case (memory: up to 1.5 KiB each)", kMaxEvaluations),
+          fmt::format("{} * {} = {}", population, generations + 1, population * (generations + 1)));
+  require(elites >= 0 && elites + 1 < population, "ga.elites",
+          fmt::format("0 <= elites < population - 1 = {}", population - 1), std::to_string(elites));
+  require(tournament_size >= 1 && tournament_size <= population, "ga.tournament_size",
+          fmt::format("1..population = 1..{}", population), std::to_string(tournament_size));
+  kVssGenerationsRange.check(window_generations, "vss.window_generations");
+  kVssGenerationsRange.check(narrowed_generations, "vss.narrowed_generations");
+  kSubstepsRange.check(substeps, "simulation.substeps");
+  (void)parse_integrator(integrator, "simulation.integrator");
+  (void)parse_friction(friction, "simulation.friction");
+  (void)parse_error_measure(error, "simulation.error");
+  (void)sim::parse_arm_configuration(initial_configuration, "simulation.initial_configuration");
+  require(phase_reference == "start" || phase_reference == "origin", "trajectory.phase_reference",
+          "start or origin", fmt::format("\"{}\"", phase_reference));
+  // The GA and simulator validate the rest with their own field names.
+  make_ga_config(*this).validate("ga.");
+  const sim::SimulationConfig simulation = make_simulation_config(*this);
+  for (const int c : cases) simulation.validate(make_trajectory_config(*this, c));
+  // Finally what only a simulator knows: the controller's model (model_error) and, for every
+  // case, a path the arm can follow (inverse kinematics along it). Checked here, before a
+  // run creates a single file, rather than half-way through a run.
+  const sim::RobotModel controller_model =
+      sim::puma560().with_model_error(mass_scale, inertia_scale, payload_kg);
+  for (const int c : cases) {
+    try {
+      (void)sim::Simulator(sim::puma560(), controller_model, make_trajectory_config(*this, c),
+                           simulation);
+    } catch (const InputError& e) {
+      if (cases.size() == 1) throw;
+      throw InputError(fmt::format("case {}: {}", c, e.what()));
+    }
+  }
+}
+
+TuneConfig parse_tune_config(const std::string& toml_text, const std::string& source) {
+  const toml::table table = parse_toml(toml_text, source);
+  check_known_keys(table, tune_config_keys(), "");
+  TuneConfig config;
+  std::vector<Field> known = fields(config);
+  for (Field& f : known) {
+    if (const toml::node* value = table[f.section][f.key].node()) {
+      f.read(*value, f.section + "." + f.key);
+    }
+  }
+  config.validate();
+  return config;
+}
+
+const std::vector<TomlKey>& tune_config_keys() {
+  static const std::vector<TomlKey> keys = [] {
+    TuneConfig defaults;
+    std::vector<TomlKey> out;
+    for (const Field& f : fields(defaults)) out.push_back({f.section, f.key});
+    return out;
+  }();
+  return keys;
+}
+
+toml::table to_toml_table(const TuneConfig& config) {
+  TuneConfig copy = config;
+  toml::table table;
+  for (const Field& f : fields(copy)) f.put(table);
+  return table;
+}
+
+std::string to_toml(const TuneConfig& config) {
+  TuneConfig copy = config;
+  std::string out = "# vssga tune configuration (every field; defaults are the method's)\n";
+  std::string current;
+  for (const Field& f : fields(copy)) {
+    if (f.section != current) {
+      out += fmt::format("{}[{}]\n", current.empty() ? "" : "\n", f.section);
+      current = f.section;
+    }
+    out += fmt::format("{} = {}\n", f.key, f.write());
+  }
+  return out;
+}
+
+std::string config_hash(const TuneConfig& config) { return fnv1a_64_hex(to_toml(config)); }
+
+ga::GaConfig make_ga_config(const TuneConfig& c) {
+  ga::GaConfig g;
+  g.population = static_cast<std::size_t>(std::max<std::int64_t>(c.population, 0));
+  g.elites = static_cast<std::size_t>(std::max<std::int64_t>(c.elites, 0));
+  g.tournament_size = static_cast<std::size_t>(std::max<std::int64_t>(c.tournament_size, 0));
+  g.crossover_probability = c.crossover_probability;
+  g.swap_probability = c.swap_probability;
+  g.mutation_probability = c.mutation_probability;
+  g.generations = static_cast<int>(std::clamp<std::int64_t>(c.generations, -1, INT32_MAX));
+  g.seed = c.seed;
+  std::vector<ga::Interval> intervals;
+  std::vector<int> bits;
+  for (int i = 0; i < 6; ++i) {
+    intervals.push_back({c.kv_min, c.kv_max});
+    bits.push_back(static_cast<int>(c.kv_bits));
+  }
+  for (int i = 0; i < 6; ++i) {
+    intervals.push_back({c.kp_min, c.kp_max});
+    bits.push_back(static_cast<int>(c.kp_bits));
+  }
+  g.space = ga::SearchSpace(intervals, bits);
+  g.initial_center.assign(6, c.manual_kv);
+  g.initial_center.resize(12, c.manual_kp);
+  g.initial_half_widths.assign(6, c.initial_kv_half_width);
+  g.initial_half_widths.resize(12, c.initial_kp_half_width);
+  g.stagnation.enabled = c.vss;
+  g.stagnation.window_generations = static_cast<int>(c.window_generations);
+  g.stagnation.narrowed_generations = static_cast<int>(c.narrowed_generations);
+  g.stagnation.half_widths.assign(6, c.vss_kv_half_width);
+  g.stagnation.half_widths.resize(12, c.vss_kp_half_width);
+  g.stagnation.relative_tolerance = c.relative_tolerance;
+  return g;
+}
+
+sim::SimulationConfig make_simulation_config(const TuneConfig& c) {
+  sim::SimulationConfig s;
+  s.servo_period_s = c.servo_period_s;
+  s.substeps = static_cast<int>(std::clamp<std::int64_t>(c.substeps, -1, 100000));
+  s.integrator = parse_integrator(c.integrator, "simulation.integrator");
+  s.plant_friction = parse_friction(c.friction, "simulation.friction");
+  s.error_measure = parse_error_measure(c.error, "simulation.error");
+  s.divergence_bound_m = c.divergence_bound_m;
+  s.max_condition_number = c.max_condition_number;
+  s.penalty = c.penalty;
+  s.enforce_joint_limits = c.enforce_joint_limits;
+  s.initial_configuration =
+      sim::parse_arm_configuration(c.initial_configuration, "simulation.initial_configuration");
+  return s;
+}
+
+sim::TrajectoryConfig make_trajectory_config(const TuneConfig& c, int case_number) {
+  sim::TrajectoryConfig t = sim::case_trajectory(case_number);
+  t.start_m = sim::Vector3(c.start_m[0], c.start_m[1], c.start_m[2]);
+  t.end_m = sim::Vector3(c.end_m[0], c.end_m[1], c.end_m[2]);
+  t.total_time_s = c.total_time_s;
+  t.ramp_time_s = c.ramp_time_s;
+  t.sample_period_s = c.sample_period_s;
+  t.amplitude_m = c.amplitude_m;
+  t.phase_reference =
+      c.phase_reference == "origin" ? sim::PhaseReference::Origin : sim::PhaseReference::Start;
+  return t;
+}
+
+}  // namespace vssga::app

@@ -1,0 +1,141 @@
+#include "vssga/app/io/text_file.hpp"
+#include "vssga/app/io/run_layout.hpp"
+#include "vssga/app/tune/tune_outputs.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+
+#include "vssga/app/plot/plots.hpp"
+#include "vssga/app/tune/robot_source.hpp"
+#include "vssga/core/atomic_file.hpp"
+
+namespace vssga::app {
+
+namespace {
+const char* kAxes[6] = {"1", "2", "3", "4", "5", "6"};
+}
+
+void write_history_files(const std::filesystem::path& case_dir, const ga::GaState& state) {
+  std::string history =
+      "generation,best_ev,pop_best_ev,pop_mean_ev,pop_median_ev,pop_worst_ev,vss_state";
+  for (const char* kind : {"kv", "kp"}) {
+    for (const char* axis : kAxes) history += fmt::format(",{}{}", kind, axis);
+  }
+  history += ",evaluations,cache_hits,diverged";
+  for (const char* kind : {"kv", "kp"}) {
+    for (const char* axis : kAxes) history += fmt::format(",{0}{1}_lo,{0}{1}_hi", kind, axis);
+  }
+  history += '\n';
+  std::string timing = "generation,wall_time_s,evaluations_per_s\n";
+  for (const ga::GenerationRecord& r : state.history) {
+    history += fmt::format("{},{},{},{},{},{},{}", r.generation, r.best_cost, r.pop_best,
+                           r.pop_mean, r.pop_median, r.pop_worst, ga::to_string(r.vss_state));
+    for (const double v : r.best_x) history += fmt::format(",{}", v);
+    history += fmt::format(",{},{},{}", r.evaluations, r.cache_hits, r.penalized);
+    for (const ga::Interval& i : r.space.intervals()) history += fmt::format(",{},{}", i.lo, i.hi);
+    history += '\n';
+    const double rate = r.wall_time_s > 0 ? static_cast<double>(r.evaluations) / r.wall_time_s : 0;
+    timing += fmt::format("{},{:.6f},{:.2f}\n", r.generation, r.wall_time_s, rate);
+  }
+  core::write_file_atomically(case_dir / layout::kHistory, history);
+  core::write_file_atomically(case_dir / layout::kTiming, timing);
+
+  std::string transitions = "generation,from,to";
+  for (const char* kind : {"kv", "kp"}) {
+    for (const char* axis : kAxes) transitions += fmt::format(",{0}{1}_lo,{0}{1}_hi", kind, axis);
+  }
+  transitions += '\n';
+  for (const ga::Transition& t : state.transitions) {
+    transitions += fmt::format("{},{},{}", t.generation, ga::to_string(t.from), ga::to_string(t.to));
+    for (const ga::Interval& i : t.space_after.intervals()) transitions += fmt::format(",{},{}", i.lo, i.hi);
+    transitions += '\n';
+  }
+  core::write_file_atomically(case_dir / layout::kTransitions, transitions);
+}
+
+void write_best_json(const std::filesystem::path& case_dir, const ga::GaState& state,
+                     const TuneConfig& config, int case_number, const std::string& hash) {
+  const std::vector<double>& x = state.best.x;
+  nlohmann::ordered_json j;
+  j["case"] = case_number;
+  j["Ev"] = state.best.result.cost;
+  j["kp"] = std::vector<double>(x.begin() + 6, x.end());
+  j["kv"] = std::vector<double>(x.begin(), x.begin() + 6);
+  j["diverged"] = state.best.result.penalized;
+  j["found_in_generation"] = state.best.generation;
+  j["seed"] = config.seed;
+  j["generations"] = state.next_generation - 1;
+  j["evaluations"] = state.evaluations;
+  j["cache_hits"] = state.cache_hits;
+  j["vss"] = config.vss;
+  j["version"] = VSSGA_VERSION_STRING;
+  j["config_hash"] = hash;
+  core::write_file_atomically(case_dir / layout::kBest, j.dump(2) + "\n");
+}
+
+void write_tune_plots(const std::filesystem::path& case_dir, const ga::GaState& state,
+                      int case_number) {
+  double lo = 1e300, hi = -1e300;
+  for (const ga::GenerationRecord& r : state.history) {
+    lo = std::min(lo, r.best_cost);
+    hi = std::max(hi, r.best_cost);
+  }
+  const double margin = std::max(1e-12, (hi - lo) * 0.05);
+  const std::string data = gnuplot_quote(case_dir / layout::kHistory);
+  render_plot(case_dir, "convergence",
+              fmt::format("set datafile separator ','\nset title 'case {}: best Ev per generation "
+                          "(shaded: NARROWED search space)'\nset xlabel 'generation'\n"
+                          "set ylabel 'best Ev'\nset grid\nset yrange [{}:{}]\n"
+                          "set style fill transparent solid 0.25 noborder\nset boxwidth 1\n"
+                          "plot {} every ::1 using 1:(strcol(7) eq 'narrowed' ? {} : 1/0) with boxes "
+                          "lc rgb '#9999ff' title 'NARROWED', '' every ::1 using 1:2 with steps lw 2 "
+                          "lc rgb '#cc0000' title 'best Ev'",
+                          case_number, lo - margin, hi + margin, data, hi + margin));
+  std::string points;
+  for (int i = 0; i < 6; ++i) {
+    points += fmt::format("{} {} {}\n", state.best.x[static_cast<std::size_t>(i) + 6],
+                          state.best.x[static_cast<std::size_t>(i)], i + 1);
+  }
+  render_plot(case_dir, "gains",
+              fmt::format("set title 'case {}: best gains (below the curve: under-damped)'\n"
+                          "set xlabel 'Kp_i'\nset ylabel 'Kv_i'\nset grid\nset xrange [0:36000]\n"
+                          "set yrange [0:400]\nset key top left\n"
+                          "$best << EOD\n{}EOD\n"
+                          "plot 2*sqrt(x) lw 2 title 'critical damping Kv = 2 sqrt(Kp)', "
+                          "$best using 1:2 with points pt 7 ps 1.5 title 'best (Kp_i, Kv_i)', "
+                          "$best using 1:2:(sprintf('%d', $3)) with labels offset 1,1 notitle",
+                          case_number, points));
+}
+
+void write_summary(const std::filesystem::path& run_dir, const TuneConfig& config) {
+  std::string md = "# vssga tune: best Ev per case\n\n| case | Ev | diverged | generations | "
+                   "evaluations | Kv | Kp |\n|---|---|---|---|---|---|---|\n";
+  std::string csv = "case,Ev,diverged,generations,evaluations";
+  for (const char* kind : {"kv", "kp"}) {
+    for (const char* axis : kAxes) csv += fmt::format(",{}{}", kind, axis);
+  }
+  csv += '\n';
+  for (const int c : config.cases) {
+    const auto path = layout::case_dir(run_dir, c) / layout::kBest;
+    const nlohmann::json best = nlohmann::json::parse(read_text_file(path.string(), "summary", kMaxRunFileBytes));
+    const auto kv = best["kv"].get<std::vector<double>>();
+    const auto kp = best["kp"].get<std::vector<double>>();
+    md += fmt::format("| {} | {:.6g} | {} | {} | {} | {:.1f} | {:.0f} |\n", c, best["Ev"].get<double>(),
+                      best["diverged"].get<bool>() ? "yes" : "no", best["generations"].get<int>(),
+                      best["evaluations"].get<std::size_t>(), fmt::join(kv, ", "), fmt::join(kp, ", "));
+    csv += fmt::format("{},{},{},{},{}", c, best["Ev"].get<double>(),
+                       best["diverged"].get<bool>() ? 1 : 0, best["generations"].get<int>(),
+                       best["evaluations"].get<std::size_t>());
+    for (const double v : kv) csv += fmt::format(",{}", v);
+    for (const double v : kp) csv += fmt::format(",{}", v);
+    csv += '\n';
+  }
+  md += fmt::format("\nSeed {}, population {}, generations {}, VSS {}. Configuration: config.toml.\n",
+                    config.seed, config.population, config.generations, config.vss ? "on" : "off");
+  core::write_file_atomically(run_dir / layout::kSummaryMarkdown, md);
+  core::write_file_atomically(run_dir / layout::kSummaryCsv, csv);
+}
+
+}  // namespace vssga::app

@@ -1,0 +1,174 @@
+#include "vssga/app/tune/tune_runner.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "vssga/app/io/duration.hpp"
+#include "vssga/app/io/run_layout.hpp"
+#include "vssga/app/io/text_file.hpp"
+#include "vssga/app/tune/checkpoint.hpp"
+#include "vssga/app/tune/progress_display.hpp"
+#include "vssga/app/tune/gain_tuning_problem.hpp"
+#include "vssga/app/io/output_directory.hpp"
+#include "vssga/app/tune/robot_source.hpp"
+#include "vssga/app/plot/tracking_report.hpp"
+#include "vssga/app/tune/tune_outputs.hpp"
+#include "vssga/core/atomic_file.hpp"
+#include "vssga/core/batch_evaluator.hpp"
+#include "vssga/core/contained_problem.hpp"
+#include "vssga/core/error.hpp"
+#include "vssga/ga/genetic_algorithm.hpp"
+#include "vssga/sim/puma560.hpp"
+
+namespace vssga::app {
+namespace {
+
+/// A finished case's best.json must come from this configuration; anything else in the
+/// directory (an edited config.toml, a copied case) would be silently mixed in otherwise.
+void check_finished_case(const std::filesystem::path& best_path, const std::string& hash) {
+  const std::string name = best_path.string();
+  nlohmann::json best;
+  try {
+    best = nlohmann::json::parse(read_text_file(name, "--resume", kMaxInputFileBytes));
+  } catch (const nlohmann::json::exception& e) {
+    throw core::InputError(name, "the best.json of a finished case", e.what());
+  }
+  const std::string found = best.is_object() && best.value("config_hash", nlohmann::json()).is_string()
+                                ? best["config_hash"].get<std::string>()
+                                : std::string("none");
+  if (found != hash) {
+    throw core::InputError(name, fmt::format("a case of this configuration (hash {})", hash),
+                           fmt::format("hash {}", found));
+  }
+}
+
+}  // namespace
+
+int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
+               const TuneRunOptions& options) {
+  const std::string hash = config_hash(config);
+  std::filesystem::create_directories(run_dir);
+  // One process per run directory; under the lock, any temporary file is a leftover of a
+  // killed run (never read: only complete files are renamed into place) and is removed.
+  const DirectoryLock lock(run_dir, "run directory", layout::kLock, "run directory");
+  core::remove_temporary_files(run_dir);
+  core::write_file_atomically(run_dir / layout::kConfig, to_toml(config));
+  const std::size_t threads = options.threads == 0 ? core::default_thread_count() : options.threads;
+  const sim::SimulationConfig sim_config = make_simulation_config(config);
+  const sim::RobotModel controller_model =
+      sim::puma560().with_model_error(config.mass_scale, config.inertia_scale, config.payload_kg);
+
+  ProgressDisplay display(stderr, options.quiet);
+  for (std::size_t case_index = 0; case_index < config.cases.size(); ++case_index) {
+    const int case_number = config.cases[case_index];
+    const std::size_t cases_after = config.cases.size() - case_index - 1;
+    const std::filesystem::path case_dir = layout::case_dir(run_dir, case_number);
+    std::filesystem::create_directories(case_dir);
+    core::remove_temporary_files(case_dir);
+    if (std::filesystem::exists(case_dir / layout::kBest)) {
+      check_finished_case(case_dir / layout::kBest, hash);
+      // Killed between best.json and the removal of the checkpoint: finish that step.
+      std::filesystem::remove(case_dir / layout::kCheckpoint);
+      display.message(fmt::format("case {}: already finished, skipped", case_number));
+      continue;
+    }
+    auto simulator = std::make_shared<const sim::Simulator>(
+        sim::puma560(), controller_model, make_trajectory_config(config, case_number), sim_config);
+    const GainTuningProblem simulation_problem(simulator);
+    // An evaluation that throws or returns a non-finite Ev gets the penalty (and counts as
+    // diverged) instead of ending the run; the first one is logged with its gains.
+    const core::ContainedProblem problem(
+        simulation_problem, sim_config.penalty, [case_number](const core::EvaluationFailure& f) {
+          spdlog::error("case {}: an evaluation failed and was given the penalty (further "
+                        "failures are counted, not logged): Kv = [{}], Kp = [{}]: {}",
+                        case_number, fmt::join(f.x.begin(), f.x.begin() + 6, ", "),
+                        fmt::join(f.x.begin() + 6, f.x.end(), ", "), f.cause);
+        });
+    core::BatchEvaluator evaluator(problem, threads);
+    const ga::GeneticAlgorithm algorithm(make_ga_config(config), problem, evaluator);
+    const auto checkpoint = case_dir / layout::kCheckpoint;
+
+    ga::GaState state;
+    if (std::filesystem::exists(checkpoint)) {
+      state = read_checkpoint(checkpoint, hash);
+      try {
+        algorithm.check_compatible(state);
+      } catch (const std::invalid_argument& e) {
+        throw core::InputError(fmt::format("checkpoint {}", checkpoint.string()),
+                               "a GA state of this configuration", e.what());
+      }
+      display.message(fmt::format("case {}: resuming after generation {}", case_number,
+                                  state.next_generation - 1));
+    } else {
+      state = algorithm.initialize();
+      write_checkpoint(checkpoint, state, hash);
+    }
+    double elapsed_s = 0;
+    int generations_timed = 0;
+    const auto report = [&](const ga::GenerationRecord& r) {
+      elapsed_s += r.wall_time_s;
+      ++generations_timed;
+      ProgressSample sample;
+      sample.case_number = case_number;
+      sample.generation = r.generation;
+      sample.generations = config.generations;
+      sample.best_ev = r.best_cost;
+      sample.vss_state = r.vss_state;
+      sample.evaluations_per_s =
+          r.wall_time_s > 0 ? static_cast<double>(r.evaluations) / r.wall_time_s : 0;
+      // Estimates from this session's generations (a resumed case has no earlier timings).
+      const double per_generation = elapsed_s / generations_timed;
+      sample.case_eta_s = (config.generations - r.generation) * per_generation;
+      sample.job_eta_s = sample.case_eta_s + static_cast<double>(cases_after) *
+                                                 (config.generations + 1) * per_generation;
+      display.update(sample);
+    };
+    while (true) {
+      const bool hook = options.stop_after_generation &&
+                        state.next_generation - 1 >= *options.stop_after_generation;
+      if (options.stop.stop_requested() || hook) {
+        display.close_line();
+        write_history_files(case_dir, state);
+        if (problem.failures() > 0) {
+          spdlog::warn("case {}: {} evaluations failed in this session and were given the penalty",
+                       case_number, problem.failures());
+        }
+        if (!options.quiet) spdlog::warn("stopped after generation {} of case {}; resume with: vssga tune --resume {}",
+                     state.next_generation - 1, case_number, run_dir.string());
+        return 130;
+      }
+      if (algorithm.finished(state)) break;
+      algorithm.step(state, report);
+      write_checkpoint(checkpoint, state, hash);
+    }
+    display.close_line();
+    write_history_files(case_dir, state);
+    write_tune_plots(case_dir, state, case_number);
+    // Tracking of the best gains, for the plots (and the CSV behind them).
+    TraceRecorder recorder;
+    sim::SimulationWorkspace ws;
+    (void)simulator->run(gains_from_point(state.best.x), ws, &recorder);
+    write_tracking_report(case_dir, "best_", recorder.samples(),
+                          simulator->trajectory().config().plane,
+                          fmt::format("case {} best gains", case_number));
+    // best.json last: its presence marks the case finished.
+    write_best_json(case_dir, state, config, case_number, hash);
+    std::filesystem::remove(checkpoint);
+    if (problem.failures() > 0) {
+      spdlog::warn("case {}: {} evaluations failed (exception or non-finite Ev) and were given "
+                   "the penalty {}", case_number, problem.failures(), sim_config.penalty);
+    }
+    display.finish_case(fmt::format("case {}: best Ev {:.6f} after {} evaluations ({} cache hits)",
+                                    case_number, state.best.result.cost, state.evaluations,
+                                    state.cache_hits));
+  }
+  write_summary(run_dir, config);
+  return 0;
+}
+
+}  // namespace vssga::app
