@@ -1,11 +1,11 @@
 // vssga: gain tuning of a resolved acceleration controller by a variable-search-space GA.
 // main() parses the command line, runs one command, and turns every error into one line on
 // stderr and a non-zero exit status: 2 for bad input, 1 for a failure while running.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <csignal>
 #include <exception>
 #include <iostream>
@@ -23,10 +23,11 @@ int main(int argc, char** argv) {
   // Data on stdout (JSON, CSV, TOML, reports), every log line and warning on stderr: a
   // command's output stays parseable whatever it logs.
   spdlog::set_default_logger(spdlog::stderr_logger_mt("vssga"));
-  CLI::App app{"vssga: fine gain tuning of a model-based robot servo controller with a "
-               "variable-search-space genetic algorithm"};
-  app.set_version_flag("--version", std::string(VSSGA_VERSION_STRING) + " (" +
-                                        VSSGA_FLAVOUR_NAME + " build)");
+  CLI::App app{
+      "vssga: fine gain tuning of a model-based robot servo controller with a "
+      "variable-search-space genetic algorithm"};
+  app.set_version_flag("--version",
+                       std::string(VSSGA_VERSION_STRING) + " (" + VSSGA_FLAVOUR_NAME + " build)");
   app.require_subcommand(1);
   vssga::app::register_dynamics_command(app);
   vssga::app::register_simulate_command(app);
@@ -46,7 +47,8 @@ int main(int argc, char** argv) {
         names += (names.empty() ? "" : ", ") + command->get_name();
       }
       if (!known) {
-        throw vssga::core::InputError(argv[1], fmt::format("a command ({})", names), "an unknown command");
+        throw vssga::core::InputError(argv[1], fmt::format("a command ({})", names),
+                                      "an unknown command");
       }
     }
     app.parse(argc, argv);

@@ -5,11 +5,11 @@
 // BM_CheckpointRead: read and verify the same file (what a resume pays once).
 // Run: build/default/bench/bench_checkpoint --benchmark_min_time=1
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
-#include <unistd.h>
 
 #include "vssga/app/tune/checkpoint.hpp"
 #include "vssga/core/rng_streams.hpp"
@@ -51,7 +51,8 @@ ga::GaState synthetic_state(std::size_t cache_entries, int generations) {
     s.population.push_back({ga::Genome::from_string(genome), point(), {uniform(), false}});
   }
   s.best = {point(), {uniform(), false}, generations / 2};
-  while (s.cache.size() < cache_entries) s.cache.emplace(ga::cache_key(point()), core::EvaluationResult{uniform(), false});
+  while (s.cache.size() < cache_entries)
+    s.cache.emplace(ga::cache_key(point()), core::EvaluationResult{uniform(), false});
   for (int g = 0; g <= generations; ++g) {
     ga::GenerationRecord r;
     r.generation = g;
@@ -68,7 +69,8 @@ ga::GaState synthetic_state(std::size_t cache_entries, int generations) {
 }
 
 fs::path scratch_file() {
-  return fs::temp_directory_path() / ("vssga-bench-checkpoint-" + std::to_string(::getpid()) + ".vck");
+  return fs::temp_directory_path() /
+         ("vssga-bench-checkpoint-" + std::to_string(::getpid()) + ".vck");
 }
 
 void BM_CheckpointWrite(benchmark::State& st) {
@@ -78,8 +80,13 @@ void BM_CheckpointWrite(benchmark::State& st) {
   st.counters["bytes"] = static_cast<double>(fs::file_size(path));
   fs::remove(path);
 }
-BENCHMARK(BM_CheckpointWrite)->ArgName("cache_entries")->Arg(1000)->Arg(10000)->Arg(20000)
-    ->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CheckpointWrite)
+    ->ArgName("cache_entries")
+    ->Arg(1000)
+    ->Arg(10000)
+    ->Arg(20000)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_CheckpointRead(benchmark::State& st) {
   const ga::GaState state = synthetic_state(static_cast<std::size_t>(st.range(0)), 200);
@@ -88,7 +95,10 @@ void BM_CheckpointRead(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(app::read_checkpoint(path, "0123456789abcdef"));
   fs::remove(path);
 }
-BENCHMARK(BM_CheckpointRead)->ArgName("cache_entries")->Arg(20000)->UseRealTime()
+BENCHMARK(BM_CheckpointRead)
+    ->ArgName("cache_entries")
+    ->Arg(20000)
+    ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

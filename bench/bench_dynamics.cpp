@@ -1,5 +1,6 @@
 // Per-call cost of the kinematics and dynamics kernels, each including its trigonometry.
-// Run: build/default/bench/bench_dynamics --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// Run: build/default/bench/bench_dynamics --benchmark_repetitions=5
+// --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include "bench_states.hpp"

@@ -1,6 +1,7 @@
 // Cost of the closed loop: one whole 5 s evaluation (5000 servo steps at 1 ms) on one thread,
 // with RK4 and with semi-implicit Euler; a servo step is the evaluation time / 5000.
-// Run: build/default/bench/bench_simulation --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+// Run: build/default/bench/bench_simulation --benchmark_repetitions=3
+// --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include "vssga/sim/puma560.hpp"
@@ -21,9 +22,9 @@ void BM_Evaluation(benchmark::State& st, sim::Integrator integrator) {
     benchmark::DoNotOptimize(outcome.ev);
   }
   // Seconds per servo step (controller + plant integration over one period).
-  st.counters["s_per_servo_step"] =
-      benchmark::Counter(static_cast<double>(simulator.servo_steps()),
-                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  st.counters["s_per_servo_step"] = benchmark::Counter(
+      static_cast<double>(simulator.servo_steps()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   st.SetItemsProcessed(st.iterations());
 }
 BENCHMARK_CAPTURE(BM_Evaluation, rk4, sim::Integrator::Rk4)->Unit(benchmark::kMillisecond);

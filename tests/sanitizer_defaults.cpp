@@ -14,9 +14,12 @@ VSSGA_SANITIZER_OPTION_FUNCTION const char* __ubsan_default_options() {
   return "print_stacktrace=1:halt_on_error=1:exitcode=66";
 }
 
-VSSGA_SANITIZER_OPTION_FUNCTION const char* __lsan_default_options() { return "exitcode=66"; }
+VSSGA_SANITIZER_OPTION_FUNCTION const char* __lsan_default_options() {
+  return "exitcode=66";
+}
 
 // The suppressions cover frames of Debian's uninstrumented libtbb only (docs/RELIABILITY.md).
 VSSGA_SANITIZER_OPTION_FUNCTION const char* __tsan_default_options() {
-  return "halt_on_error=1:exitcode=66:second_deadlock_stack=1:suppressions=" VSSGA_TSAN_SUPPRESSIONS;
+  return "halt_on_error=1:exitcode=66:second_deadlock_stack=1:"
+         "suppressions=" VSSGA_TSAN_SUPPRESSIONS;
 }

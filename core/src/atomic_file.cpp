@@ -98,8 +98,7 @@ bool is_temporary_file_name(std::string_view name) noexcept {
     return false;
   }
   const std::string_view digits = name.substr(marker + 5);
-  return !digits.empty() &&
-         digits.find_first_not_of("0123456789") == std::string_view::npos;
+  return !digits.empty() && digits.find_first_not_of("0123456789") == std::string_view::npos;
 }
 
 std::size_t remove_temporary_files(const std::filesystem::path& dir) noexcept {
@@ -107,8 +106,8 @@ std::size_t remove_temporary_files(const std::filesystem::path& dir) noexcept {
   std::error_code ec;
   for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     std::error_code entry_ec;
-    if (is_temporary_file_name(it->path().filename().string()) &&
-        it->is_regular_file(entry_ec) && std::filesystem::remove(it->path(), entry_ec)) {
+    if (is_temporary_file_name(it->path().filename().string()) && it->is_regular_file(entry_ec) &&
+        std::filesystem::remove(it->path(), entry_ec)) {
       ++removed;
     }
   }

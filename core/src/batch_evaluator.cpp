@@ -2,9 +2,9 @@
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>
-#include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -35,8 +35,10 @@
 #ifdef VSSGA_TSAN
 #include <sanitizer/tsan_interface.h>
 // The address only names a synchronisation object: nothing is written through it.
-#define VSSGA_HAPPENS_BEFORE(address) __tsan_release(const_cast<void*>(static_cast<const void*>(address)))
-#define VSSGA_HAPPENS_AFTER(address) __tsan_acquire(const_cast<void*>(static_cast<const void*>(address)))
+#define VSSGA_HAPPENS_BEFORE(address) \
+  __tsan_release(const_cast<void*>(static_cast<const void*>(address)))
+#define VSSGA_HAPPENS_AFTER(address) \
+  __tsan_acquire(const_cast<void*>(static_cast<const void*>(address)))
 #else
 #define VSSGA_HAPPENS_BEFORE(address) ((void)(address))
 #define VSSGA_HAPPENS_AFTER(address) ((void)(address))
@@ -227,7 +229,8 @@ void BatchEvaluator::evaluate(std::span<const double> points, std::span<Evaluati
         void* address;
         ~SlotRelease() { VSSGA_HAPPENS_BEFORE(address); }
       } const slot_release{&workspace};
-      const EvaluationResult result = impl.problem->evaluate(points.subspan(i * dim, dim), workspace);
+      const EvaluationResult result =
+          impl.problem->evaluate(points.subspan(i * dim, dim), workspace);
       if (!std::isfinite(result.cost)) {
         throw std::runtime_error(
             fmt::format("the problem returned a non-finite cost ({})", result.cost));

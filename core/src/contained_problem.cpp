@@ -20,7 +20,8 @@ void ContainedProblem::contain(std::span<const double> x, std::string cause) con
   // fetch_add returns the previous count: exactly one thread sees 0, whatever the schedule.
   if (failures_.fetch_add(1) == 0 && on_first_failure_) {
     try {
-      on_first_failure_(EvaluationFailure{std::vector<double>(x.begin(), x.end()), std::move(cause)});
+      on_first_failure_(
+          EvaluationFailure{std::vector<double>(x.begin(), x.end()), std::move(cause)});
     } catch (...) {
       // A failing report (a logger that throws) must not undo the containment.
     }

@@ -17,9 +17,15 @@ std::string one_line(std::string_view text, std::size_t limit) {
   for (; i < text.size() && out.size() < limit; ++i) {
     const auto c = static_cast<unsigned char>(text[i]);
     switch (c) {
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (c < 0x20 || c == 0x7f) {
           out += fmt::format("\\x{:02x}", c);
@@ -47,6 +53,8 @@ InputError::InputError(std::string_view field, std::string_view expected, std::s
 
 InputError::InputError(const std::string& message) : std::runtime_error(one_line(message, 2000)) {}
 
-std::string format_number(double value) { return fmt::format("{}", value); }
+std::string format_number(double value) {
+  return fmt::format("{}", value);
+}
 
 }  // namespace vssga::core

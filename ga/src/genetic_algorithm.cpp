@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <numeric>
 #include <optional>
@@ -134,7 +134,8 @@ void GeneticAlgorithm::check_compatible(const GaState& state) const {
   const auto finite = [](std::span<const double> values) {
     return std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
   };
-  if (!std::isfinite(state.best.result.cost) || !finite(state.best.x)) fail("best-so-far not finite");
+  if (!std::isfinite(state.best.result.cost) || !finite(state.best.x))
+    fail("best-so-far not finite");
   for (const Individual& ind : state.population) {
     if (ind.genome.size() != config_.space.total_bits()) fail("genome length");
     if (ind.x.size() != config_.space.dimension()) fail("individual dimension");

@@ -7,9 +7,9 @@
 namespace vssga::sim {
 
 Vector3 orientation_error(const Matrix3& rotation, const Matrix3& rotation_ref) {
-  return 0.5 * (rotation.col(0).cross(rotation_ref.col(0)) +
-                rotation.col(1).cross(rotation_ref.col(1)) +
-                rotation.col(2).cross(rotation_ref.col(2)));
+  return 0.5 *
+         (rotation.col(0).cross(rotation_ref.col(0)) + rotation.col(1).cross(rotation_ref.col(1)) +
+          rotation.col(2).cross(rotation_ref.col(2)));
 }
 
 ResolvedAccelerationController::ResolvedAccelerationController(RobotModel model,

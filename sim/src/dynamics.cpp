@@ -13,10 +13,14 @@ inline Vector3 to_child(const RobotModel& model, const JointTrig& trig, std::siz
   // The right-angle twists give the same values as the general formula with their exact
   // cos/sin (0, +-1), without the multiplications.
   switch (model.twist(j)) {
-    case TwistKind::Zero: return {x, y, v.z()};
-    case TwistKind::PlusHalfPi: return {x, v.z(), -y};
-    case TwistKind::MinusHalfPi: return {x, -v.z(), y};
-    case TwistKind::General: break;
+    case TwistKind::Zero:
+      return {x, y, v.z()};
+    case TwistKind::PlusHalfPi:
+      return {x, v.z(), -y};
+    case TwistKind::MinusHalfPi:
+      return {x, -v.z(), y};
+    case TwistKind::General:
+      break;
   }
   const double ca = model.cos_alpha(j);
   const double sa = model.sin_alpha(j);
@@ -28,9 +32,18 @@ inline Vector3 to_parent(const RobotModel& model, const JointTrig& trig, std::si
                          const Vector3& v) {
   double y, z;
   switch (model.twist(j)) {
-    case TwistKind::Zero: y = v.y(); z = v.z(); break;
-    case TwistKind::PlusHalfPi: y = -v.z(); z = v.y(); break;
-    case TwistKind::MinusHalfPi: y = v.z(); z = -v.y(); break;
+    case TwistKind::Zero:
+      y = v.y();
+      z = v.z();
+      break;
+    case TwistKind::PlusHalfPi:
+      y = -v.z();
+      z = v.y();
+      break;
+    case TwistKind::MinusHalfPi:
+      y = v.z();
+      z = -v.y();
+      break;
     default: {
       const double ca = model.cos_alpha(j);
       const double sa = model.sin_alpha(j);
@@ -71,8 +84,8 @@ JointVector friction_torque(const RobotModel& model, const JointVector& qd, Fric
   return tau;
 }
 
-JointVector rigid_body_torque(const RobotModel& model, const JointTrig& trig,
-                              const JointVector& qd, const JointVector& qdd, bool with_gravity) {
+JointVector rigid_body_torque(const RobotModel& model, const JointTrig& trig, const JointVector& qd,
+                              const JointVector& qdd, bool with_gravity) {
   // Link-frame recursive Newton-Euler (Luh, Walker and Paul), as in Corke's rne_dh: quantities
   // of link j in frame j; gravity enters as an upward acceleration of the base.
   std::array<Vector3, kJointCount> force;   // m * COM acceleration
@@ -97,8 +110,8 @@ JointVector rigid_body_torque(const RobotModel& model, const JointTrig& trig,
     const Vector3 com_accel =
         omega_dot.cross(link.com_m) + omega.cross(omega.cross(link.com_m)) + accel;
     force[j] = link.mass_kg * com_accel;
-    moment[j] = link_inertia_times(model, j, omega_dot) +
-                omega.cross(link_inertia_times(model, j, omega));
+    moment[j] =
+        link_inertia_times(model, j, omega_dot) + omega.cross(link_inertia_times(model, j, omega));
   }
 
   JointVector tau;
@@ -116,8 +129,7 @@ JointVector rigid_body_torque(const RobotModel& model, const JointTrig& trig,
     f = f_child + force[jj];
     n = n_child + p_star.cross(f_child) + lever_com.cross(force[jj]) + moment[jj];
     // Joint axis z_{j-1} in frame-j axes is the third row of R_j: (0, sin alpha, cos alpha).
-    tau[static_cast<Eigen::Index>(jj)] =
-        model.sin_alpha(jj) * n.y() + model.cos_alpha(jj) * n.z();
+    tau[static_cast<Eigen::Index>(jj)] = model.sin_alpha(jj) * n.y() + model.cos_alpha(jj) * n.z();
   }
   return tau;
 }

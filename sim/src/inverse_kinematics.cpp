@@ -25,8 +25,9 @@ void require_puma_structure(const RobotModel& model) {
   constexpr double kTol = 1e-12;
   for (std::size_t j = 0; j < kJointCount; ++j) {
     if (std::abs(model.link(j).alpha_rad - expected_alpha[j]) > kTol) {
-      throw InputError("robot", "a PUMA-like arm for inverse kinematics (alpha = pi/2, 0, "
-                                "-pi/2, pi/2, -pi/2, 0)",
+      throw InputError("robot",
+                       "a PUMA-like arm for inverse kinematics (alpha = pi/2, 0, "
+                       "-pi/2, pi/2, -pi/2, 0)",
                        fmt::format("links[{}].alpha = {}", j, model.link(j).alpha_rad));
     }
   }
@@ -59,19 +60,34 @@ ArmConfiguration parse_arm_configuration(std::string_view code, std::string_view
   if (code.size() != 3) throw bad();
   ArmConfiguration c;
   switch (code[0]) {
-    case 'r': c.arm = ArmConfiguration::Arm::Right; break;
-    case 'l': c.arm = ArmConfiguration::Arm::Left; break;
-    default: throw bad();
+    case 'r':
+      c.arm = ArmConfiguration::Arm::Right;
+      break;
+    case 'l':
+      c.arm = ArmConfiguration::Arm::Left;
+      break;
+    default:
+      throw bad();
   }
   switch (code[1]) {
-    case 'u': c.elbow = ArmConfiguration::Elbow::Up; break;
-    case 'd': c.elbow = ArmConfiguration::Elbow::Down; break;
-    default: throw bad();
+    case 'u':
+      c.elbow = ArmConfiguration::Elbow::Up;
+      break;
+    case 'd':
+      c.elbow = ArmConfiguration::Elbow::Down;
+      break;
+    default:
+      throw bad();
   }
   switch (code[2]) {
-    case 'n': c.wrist = ArmConfiguration::Wrist::NoFlip; break;
-    case 'f': c.wrist = ArmConfiguration::Wrist::Flip; break;
-    default: throw bad();
+    case 'n':
+      c.wrist = ArmConfiguration::Wrist::NoFlip;
+      break;
+    case 'f':
+      c.wrist = ArmConfiguration::Wrist::Flip;
+      break;
+    default:
+      throw bad();
   }
   return c;
 }
@@ -98,9 +114,8 @@ ArmConfiguration configuration_of(const RobotModel& model, const JointVector& q)
   ArmConfiguration c;
   c.arm = u >= 0 ? ArmConfiguration::Arm::Right : ArmConfiguration::Arm::Left;
   c.elbow = bend * (u >= 0 ? 1.0 : -1.0) < 0 ? ArmConfiguration::Elbow::Up
-                                              : ArmConfiguration::Elbow::Down;
-  c.wrist = std::sin(theta5) >= 0 ? ArmConfiguration::Wrist::NoFlip
-                                  : ArmConfiguration::Wrist::Flip;
+                                             : ArmConfiguration::Elbow::Down;
+  c.wrist = std::sin(theta5) >= 0 ? ArmConfiguration::Wrist::NoFlip : ArmConfiguration::Wrist::Flip;
   return c;
 }
 
@@ -116,8 +131,7 @@ JointVector inverse_kinematics(const RobotModel& model, const Matrix4& pose,
   const Matrix4& tool = model.tool();
   const Matrix3 tool_rotation = tool.topLeftCorner<3, 3>();
   const Matrix3 rotation_6 = pose.topLeftCorner<3, 3>() * tool_rotation.transpose();
-  const Vector3 position_6 =
-      pose.block<3, 1>(0, 3) - rotation_6 * tool.block<3, 1>(0, 3);
+  const Vector3 position_6 = pose.block<3, 1>(0, 3) - rotation_6 * tool.block<3, 1>(0, 3);
 
   const double d1 = model.link(0).d_m;
   const double a2 = model.link(1).a_m;
@@ -132,9 +146,10 @@ JointVector inverse_kinematics(const RobotModel& model, const Matrix4& pose,
   // Joint 1: the shoulder offset d3 keeps the arm plane at distance d3 from the base z axis.
   const double radius = std::hypot(wrist.x(), wrist.y());
   if (radius < std::abs(d3) || radius == 0.0) {
-    throw InputError("pose", fmt::format("a wrist centre at least |d3| = {} m from the base z "
-                                         "axis",
-                                         std::abs(d3)),
+    throw InputError("pose",
+                     fmt::format("a wrist centre at least |d3| = {} m from the base z "
+                                 "axis",
+                                 std::abs(d3)),
                      describe_pose(pose.block<3, 1>(0, 3)));
   }
   const double gamma = std::asin(d3 / radius);

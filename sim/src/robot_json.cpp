@@ -22,8 +22,10 @@ std::string kind_of(const json& value) {
 /// file can nest arrays a million deep (dump recurses) or hold megabytes.
 std::string describe(const json& value) {
   const auto plural = [](std::size_t n) { return n == 1 ? "" : "s"; };
-  if (value.is_array()) return fmt::format("an array of {} item{}", value.size(), plural(value.size()));
-  if (value.is_object()) return fmt::format("an object of {} key{}", value.size(), plural(value.size()));
+  if (value.is_array())
+    return fmt::format("an array of {} item{}", value.size(), plural(value.size()));
+  if (value.is_object())
+    return fmt::format("an object of {} key{}", value.size(), plural(value.size()));
   return fmt::format("{} ({})", kind_of(value), value.dump());  // a scalar: short, flat
 }
 
@@ -54,9 +56,9 @@ double number_field(const json& object, const char* key, const std::string& path
 template <int N>
 Eigen::Matrix<double, N, 1> vector_at(const json& value, const std::string& path) {
   if (!value.is_array() || value.size() != static_cast<std::size_t>(N)) {
-    throw InputError(path, fmt::format("an array of {} numbers", N),
-                     value.is_array() ? fmt::format("an array of {}", value.size())
-                                      : describe(value));
+    throw InputError(
+        path, fmt::format("an array of {} numbers", N),
+        value.is_array() ? fmt::format("an array of {}", value.size()) : describe(value));
   }
   Eigen::Matrix<double, N, 1> out;
   for (int i = 0; i < N; ++i) out[i] = number_at(value[i], fmt::format("{}[{}]", path, i));
@@ -67,8 +69,7 @@ template <int N>
 Eigen::Matrix<double, N, N> matrix_at(const json& value, const std::string& path) {
   if (!value.is_array() || value.size() != static_cast<std::size_t>(N)) {
     throw InputError(path, fmt::format("a {}x{} array of rows", N, N),
-                     value.is_array() ? fmt::format("{} rows", value.size())
-                                      : describe(value));
+                     value.is_array() ? fmt::format("{} rows", value.size()) : describe(value));
   }
   Eigen::Matrix<double, N, N> out;
   for (int r = 0; r < N; ++r) {
@@ -85,8 +86,7 @@ LinkParameters parse_link(const json& value, std::size_t j) {
   const auto path = [&](const char* key) { return fmt::format("{}.{}", base, key); };
   if (const auto it = value.find("joint_type"); it != value.end()) {
     if (!it->is_string() || it->get<std::string>() != "revolute") {
-      throw InputError(path("joint_type"), "\"revolute\" (the only supported joint)",
-                       brief(*it));
+      throw InputError(path("joint_type"), "\"revolute\" (the only supported joint)", brief(*it));
     }
   }
   LinkParameters p;
@@ -130,8 +130,7 @@ RobotModel robot_model_from_json(std::string_view json_text) {
   const json& links = require(document, "links", "links");
   if (!links.is_array() || links.size() != kJointCount) {
     throw InputError("links", "an array of exactly 6 links",
-                     links.is_array() ? fmt::format("{} links", links.size())
-                                      : describe(links));
+                     links.is_array() ? fmt::format("{} links", links.size()) : describe(links));
   }
   std::array<LinkParameters, kJointCount> parameters;
   for (std::size_t j = 0; j < kJointCount; ++j) parameters[j] = parse_link(links[j], j);
@@ -140,8 +139,8 @@ RobotModel robot_model_from_json(std::string_view json_text) {
   if (const auto it = document.find("gravity"); it != document.end()) {
     const std::string path = "gravity.physical_acceleration_of_gravity_in_base_frame";
     if (!it->is_object()) throw InputError("gravity", "an object", brief(*it));
-    gravity = vector_at<3>(require(*it, "physical_acceleration_of_gravity_in_base_frame", path),
-                           path);
+    gravity =
+        vector_at<3>(require(*it, "physical_acceleration_of_gravity_in_base_frame", path), path);
   }
   Matrix4 tool = Matrix4::Identity();
   if (const auto it = document.find("tool"); it != document.end()) {

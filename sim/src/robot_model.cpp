@@ -24,12 +24,20 @@ void require_finite(double value, const std::string& field) {
 }
 
 void validate_link(std::size_t j, const LinkParameters& p) {
-  const double scalars[] = {p.a_m, p.alpha_rad, p.d_m, p.offset_rad, p.mass_kg,
-                            p.motor_inertia_kgm2, p.gear_ratio, p.viscous_friction_nms,
-                            p.coulomb_positive_nm, p.coulomb_negative_nm, p.q_min_rad,
+  const double scalars[] = {p.a_m,
+                            p.alpha_rad,
+                            p.d_m,
+                            p.offset_rad,
+                            p.mass_kg,
+                            p.motor_inertia_kgm2,
+                            p.gear_ratio,
+                            p.viscous_friction_nms,
+                            p.coulomb_positive_nm,
+                            p.coulomb_negative_nm,
+                            p.q_min_rad,
                             p.q_max_rad};
-  const char* names[] = {"a", "alpha", "d", "offset", "m", "Jm", "G", "B", "Tc_pos",
-                         "Tc_neg", "qlim[0]", "qlim[1]"};
+  const char* names[] = {"a", "alpha", "d",      "offset", "m",       "Jm",
+                         "G", "B",     "Tc_pos", "Tc_neg", "qlim[0]", "qlim[1]"};
   for (std::size_t i = 0; i < std::size(scalars); ++i) {
     require_finite(scalars[i], link_field(j, names[i]));
   }
@@ -84,8 +92,9 @@ void validate_tool(const Matrix4& tool) {
   const double orthogonality = (rotation.transpose() * rotation - Matrix3::Identity()).norm();
   if (orthogonality > 1e-9 || std::abs(rotation.determinant() - 1.0) > 1e-9 ||
       tool.row(3) != Eigen::RowVector4d(0, 0, 0, 1)) {
-    throw InputError("tool", "a rigid homogeneous transform (orthonormal rotation, last row "
-                             "0 0 0 1)",
+    throw InputError("tool",
+                     "a rigid homogeneous transform (orthonormal rotation, last row "
+                     "0 0 0 1)",
                      fmt::format("rotation orthogonality error {}", orthogonality));
   }
 }

@@ -13,7 +13,9 @@ namespace {
 
 using core::InputError;
 
-bool all_finite(const JointVector& v) noexcept { return v.allFinite(); }
+bool all_finite(const JointVector& v) noexcept {
+  return v.allFinite();
+}
 
 Matrix4 pose_of(const DesiredMotion& m) {
   Matrix4 pose = Matrix4::Identity();
@@ -26,11 +28,16 @@ Matrix4 pose_of(const DesiredMotion& m) {
 
 const char* to_string(DivergenceReason reason) noexcept {
   switch (reason) {
-    case DivergenceReason::None: return "none";
-    case DivergenceReason::NonFiniteState: return "non-finite state";
-    case DivergenceReason::ErrorBound: return "position error above the bound";
-    case DivergenceReason::SingularJacobian: return "near-singular Jacobian";
-    case DivergenceReason::JointLimit: return "joint limit";
+    case DivergenceReason::None:
+      return "none";
+    case DivergenceReason::NonFiniteState:
+      return "non-finite state";
+    case DivergenceReason::ErrorBound:
+      return "position error above the bound";
+    case DivergenceReason::SingularJacobian:
+      return "near-singular Jacobian";
+    case DivergenceReason::JointLimit:
+      return "joint limit";
   }
   return "unknown";
 }
@@ -43,10 +50,10 @@ void SimulationConfig::validate(const TrajectoryConfig& trajectory) const {
   }
   const double ratio = trajectory.sample_period_s / servo_period_s;
   if (!(ratio >= 1) || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
-    throw InputError("simulation.servo_period_s",
-                     fmt::format("a period that divides the sample period {} s",
-                                 trajectory.sample_period_s),
-                     core::format_number(servo_period_s));
+    throw InputError(
+        "simulation.servo_period_s",
+        fmt::format("a period that divides the sample period {} s", trajectory.sample_period_s),
+        core::format_number(servo_period_s));
   }
   if (substeps < 1 || substeps > kMaxSubsteps) {
     throw InputError("simulation.substeps", fmt::format("an integer in 1..{}", kMaxSubsteps),
@@ -56,12 +63,12 @@ void SimulationConfig::validate(const TrajectoryConfig& trajectory) const {
   // for days: 10^7 integrator steps is 2000 times the method's run and about a minute of CPU.
   const double integrator_steps = trajectory.total_time_s / servo_period_s * substeps;
   if (!(integrator_steps <= kMaxIntegratorSteps)) {
-    throw InputError("simulation.servo_period_s",
-                     fmt::format("at most {} integrator steps per run (total_time_s / "
-                                 "servo_period_s * substeps)",
-                                 kMaxIntegratorSteps),
-                     fmt::format("{} ({:.3g} steps)", core::format_number(servo_period_s),
-                                 integrator_steps));
+    throw InputError(
+        "simulation.servo_period_s",
+        fmt::format("at most {} integrator steps per run (total_time_s / "
+                    "servo_period_s * substeps)",
+                    kMaxIntegratorSteps),
+        fmt::format("{} ({:.3g} steps)", core::format_number(servo_period_s), integrator_steps));
   }
   if (!(divergence_bound_m > 0) || !std::isfinite(divergence_bound_m)) {
     throw InputError("simulation.divergence_bound_m", "a finite bound > 0 m",
@@ -72,8 +79,7 @@ void SimulationConfig::validate(const TrajectoryConfig& trajectory) const {
                      core::format_number(max_condition_number));
   }
   if (!(penalty > 0) || !std::isfinite(penalty)) {
-    throw InputError("simulation.penalty", "a finite penalty > 0",
-                     core::format_number(penalty));
+    throw InputError("simulation.penalty", "a finite penalty > 0", core::format_number(penalty));
   }
 }
 
@@ -90,8 +96,8 @@ Simulator::Simulator(RobotModel plant, RobotModel controller_model, TrajectoryCo
       static_cast<std::size_t>(std::lround(trajectory.sample_period_s / config.servo_period_s));
   servo_steps_ = samples * steps_per_sample_;
   try {
-    initial_q_ = inverse_kinematics(plant_, pose_of(trajectory_.at(0.0)),
-                                    config.initial_configuration);
+    initial_q_ =
+        inverse_kinematics(plant_, pose_of(trajectory_.at(0.0)), config.initial_configuration);
   } catch (const InputError& e) {
     if (e.field() != "pose") throw;  // e.g. "robot": an arm the solver does not handle
     const Vector3 p = trajectory_.at(0.0).position_m;
@@ -156,8 +162,7 @@ double Simulator::joint_limit_excursion(const JointVector& q) const noexcept {
     double best = INFINITY;
     for (int turns = -2; turns <= 2; ++turns) {
       const double shifted = value + turns * kTwoPi;
-      const double outside =
-          std::max({link.q_min_rad - shifted, shifted - link.q_max_rad, 0.0});
+      const double outside = std::max({link.q_min_rad - shifted, shifted - link.q_max_rad, 0.0});
       best = std::min(best, outside);
     }
     worst = std::max(worst, best);
@@ -177,8 +182,7 @@ void Simulator::integrate(JointVector& q, JointVector& qd, const JointVector& ta
     }
     const JointVector a1 = forward_dynamics(plant_, q, qd, tau, plant_options_, ws);
     const JointVector v2 = qd + (h / 2) * a1;
-    const JointVector a2 =
-        forward_dynamics(plant_, q + (h / 2) * qd, v2, tau, plant_options_, ws);
+    const JointVector a2 = forward_dynamics(plant_, q + (h / 2) * qd, v2, tau, plant_options_, ws);
     const JointVector v3 = qd + (h / 2) * a2;
     const JointVector a3 = forward_dynamics(plant_, q + (h / 2) * v2, v3, tau, plant_options_, ws);
     const JointVector v4 = qd + h * a3;
@@ -195,8 +199,8 @@ SimulationOutcome Simulator::run(const Gains& gains, SimulationWorkspace& ws,
   JointVector qd = JointVector::Zero();
   JointVector tau = JointVector::Zero();
   const double period = config_.servo_period_s;
-  double error_sum = 0;       // sum of ||e(k)|| (the measure chosen for Ev)
-  double square_sum = 0;      // sum of ||e_position(k)||^2
+  double error_sum = 0;   // sum of ||e(k)|| (the measure chosen for Ev)
+  double square_sum = 0;  // sum of ||e_position(k)||^2
 
   out.max_joint_limit_excursion_rad = joint_limit_excursion(q);
   if (trace != nullptr) {
@@ -249,8 +253,7 @@ SimulationOutcome Simulator::run(const Gains& gains, SimulationWorkspace& ws,
     const double position_norm = position_error.norm();
     double measure = position_norm;
     if (config_.error_measure == ErrorMeasure::Pose) {
-      const Vector3 rotation_error =
-          orientation_error(dyn.frames.ee_rotation, desired.orientation);
+      const Vector3 rotation_error = orientation_error(dyn.frames.ee_rotation, desired.orientation);
       measure = std::sqrt(position_error.squaredNorm() + rotation_error.squaredNorm());
     }
     error_sum += measure;

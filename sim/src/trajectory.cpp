@@ -50,8 +50,10 @@ ScalarMotion Profile414::at(double t) const noexcept {
 
 void TrajectoryConfig::validate() const {
   for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(start_m[i])) throw InputError("trajectory.start_m", "finite numbers", "a non-finite value");
-    if (!std::isfinite(end_m[i])) throw InputError("trajectory.end_m", "finite numbers", "a non-finite value");
+    if (!std::isfinite(start_m[i]))
+      throw InputError("trajectory.start_m", "finite numbers", "a non-finite value");
+    if (!std::isfinite(end_m[i]))
+      throw InputError("trajectory.end_m", "finite numbers", "a non-finite value");
   }
   (void)Profile414(start_m.x(), end_m.x(), total_time_s, ramp_time_s);
   if (!(sample_period_s > 0) || !(sample_period_s <= total_time_s)) {
@@ -62,9 +64,10 @@ void TrajectoryConfig::validate() const {
   const double ratio = total_time_s / sample_period_s;
   // sample_count() is an int and the path check solves IK at every sample: bound the count.
   if (!(ratio <= kMaxSamples)) {
-    throw InputError("trajectory.sample_period_s",
-                     fmt::format("at most {} samples (total_time_s / sample_period_s)", kMaxSamples),
-                     fmt::format("{} ({:.3g} samples)", core::format_number(sample_period_s), ratio));
+    throw InputError(
+        "trajectory.sample_period_s",
+        fmt::format("at most {} samples (total_time_s / sample_period_s)", kMaxSamples),
+        fmt::format("{} ({:.3g} samples)", core::format_number(sample_period_s), ratio));
   }
   if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
     throw InputError("trajectory.sample_period_s",
@@ -94,10 +97,22 @@ TrajectoryConfig case_trajectory(int case_number) {
   constexpr double kPi = std::numbers::pi;
   TrajectoryConfig config;
   switch (case_number) {
-    case 1: config.plane = PathPlane::XZ; config.wave_number_rad_per_m = 10 * kPi; break;
-    case 2: config.plane = PathPlane::XZ; config.wave_number_rad_per_m = 20 * kPi; break;
-    case 3: config.plane = PathPlane::XY; config.wave_number_rad_per_m = 10 * kPi; break;
-    case 4: config.plane = PathPlane::XY; config.wave_number_rad_per_m = 20 * kPi; break;
+    case 1:
+      config.plane = PathPlane::XZ;
+      config.wave_number_rad_per_m = 10 * kPi;
+      break;
+    case 2:
+      config.plane = PathPlane::XZ;
+      config.wave_number_rad_per_m = 20 * kPi;
+      break;
+    case 3:
+      config.plane = PathPlane::XY;
+      config.wave_number_rad_per_m = 10 * kPi;
+      break;
+    case 4:
+      config.plane = PathPlane::XY;
+      config.wave_number_rad_per_m = 20 * kPi;
+      break;
     default:
       throw InputError("case", "a case number 1, 2, 3 or 4", std::to_string(case_number));
   }

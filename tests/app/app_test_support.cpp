@@ -33,7 +33,8 @@ app::TuneConfig small_config() {
 std::vector<std::string> files_under(const std::filesystem::path& dir) {
   std::vector<std::string> out;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(dir)) {
-    if (entry.is_regular_file()) out.push_back(std::filesystem::relative(entry.path(), dir).string());
+    if (entry.is_regular_file())
+      out.push_back(std::filesystem::relative(entry.path(), dir).string());
   }
   std::sort(out.begin(), out.end());
   return out;

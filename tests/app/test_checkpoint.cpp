@@ -48,16 +48,12 @@ TEST_CASE("checkpoint: a truncated or corrupted file is detected") {
   const auto path = interrupted_run(scratch);
   const std::string hash = app::config_hash(test::small_config());
   const std::string text = test::file_text(path);
-  {
-    std::ofstream(path, std::ios::binary | std::ios::trunc) << text.substr(0, text.size() / 2);
-  }
+  { std::ofstream(path, std::ios::binary | std::ios::trunc) << text.substr(0, text.size() / 2); }
   CHECK_THROWS_WITH_AS((void)app::read_checkpoint(path, hash),
                        doctest::Contains("the file is truncated or corrupted"), core::InputError);
   std::string flipped = text;
   flipped[text.size() - 10] = flipped[text.size() - 10] == '1' ? '2' : '1';
-  {
-    std::ofstream(path, std::ios::binary | std::ios::trunc) << flipped;
-  }
+  { std::ofstream(path, std::ios::binary | std::ios::trunc) << flipped; }
   CHECK_THROWS_WITH_AS((void)app::read_checkpoint(path, hash),
                        doctest::Contains("the file is truncated or corrupted"), core::InputError);
 }

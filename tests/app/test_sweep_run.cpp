@@ -11,10 +11,10 @@
 #include <string>
 
 #include "app_test_support.hpp"
+#include "tiny_sweep.hpp"
 #include "vssga/app/report/sweep_report.hpp"
 #include "vssga/app/sweep/sweep_runner.hpp"
 #include "vssga/app/sweep/sweep_spec.hpp"
-#include "tiny_sweep.hpp"
 #include "vssga/core/error.hpp"
 
 namespace {

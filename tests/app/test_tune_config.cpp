@@ -53,13 +53,17 @@ TEST_CASE("tune config: population <= elites + 1 is refused") {
 }
 
 TEST_CASE("tune config: a probability outside [0, 1] is refused") {
-  CHECK(error_of("[ga]\nmutation_probability = 1.5\n").starts_with("ga.mutation_probability: expected"));
-  CHECK(error_of("[ga]\ncrossover_probability = -0.1\n").starts_with("ga.crossover_probability: expected"));
+  CHECK(error_of("[ga]\nmutation_probability = 1.5\n")
+            .starts_with("ga.mutation_probability: expected"));
+  CHECK(error_of("[ga]\ncrossover_probability = -0.1\n")
+            .starts_with("ga.crossover_probability: expected"));
 }
 
 TEST_CASE("tune config: bits outside 1..32 are refused") {
-  CHECK(error_of("[gains]\nkp_bits = 0\n") == "gains.kp_bits: expected an integer in 1..32, found 0");
-  CHECK(error_of("[gains]\nkv_bits = 33\n") == "gains.kv_bits: expected an integer in 1..32, found 33");
+  CHECK(error_of("[gains]\nkp_bits = 0\n") ==
+        "gains.kp_bits: expected an integer in 1..32, found 0");
+  CHECK(error_of("[gains]\nkv_bits = 33\n") ==
+        "gains.kv_bits: expected an integer in 1..32, found 33");
 }
 
 TEST_CASE("tune config: an empty search interval is refused") {
@@ -68,7 +72,8 @@ TEST_CASE("tune config: an empty search interval is refused") {
 }
 
 TEST_CASE("tune config: generations < 1 and huge values are refused") {
-  CHECK(error_of("[ga]\ngenerations = 0\n") == "ga.generations: expected an integer in 1..10000000, found 0");
+  CHECK(error_of("[ga]\ngenerations = 0\n") ==
+        "ga.generations: expected an integer in 1..10000000, found 0");
   CHECK(error_of("[ga]\npopulation = 1000000000\n") ==
         "ga.population: expected an integer in 2..1000000, found 1000000000");
 }
@@ -82,5 +87,6 @@ TEST_CASE("tune config: wrong types and malformed TOML are named") {
   CHECK(error_of("[simulation]\nservo_period_s = 0.003\n") ==
         "simulation.servo_period_s: expected a period that divides the sample period 0.01 s, "
         "found 0.003");
-  CHECK(error_of("[run]\ncases = [5]\n") == "run.cases: expected case numbers 1, 2, 3 or 4, found 5");
+  CHECK(error_of("[run]\ncases = [5]\n") ==
+        "run.cases: expected case numbers 1, 2, 3 or 4, found 5");
 }

@@ -47,7 +47,8 @@ TEST_CASE("tune determinism: 1, 2 and 4 threads and a repeat give identical file
   const auto one = scratch.path() / "t1";
   REQUIRE(run(config, one, 1) == 0);
   for (const auto& [run_name, threads] : {std::pair{"t2", 2}, {"t4", 4}, {"t1-repeat", 1}}) {
-    const char* name = run_name;  // INFO captures by reference, and clang 14 cannot capture a binding
+    const char* name =
+        run_name;  // INFO captures by reference, and clang 14 cannot capture a binding
     INFO("run " << name);
     const auto dir = scratch.path() / name;
     REQUIRE(run(config, dir, static_cast<std::size_t>(threads)) == 0);
@@ -75,8 +76,8 @@ TEST_CASE("tune golden: the shipped golden run is reproduced exactly (portable b
     return;
   }
   const std::filesystem::path golden = std::filesystem::path(VSSGA_GOLDEN_DIR) / "small";
-  const app::TuneConfig config = app::parse_tune_config(
-      test::file_text(golden / "config.toml"), (golden / "config.toml").string());
+  const app::TuneConfig config = app::parse_tune_config(test::file_text(golden / "config.toml"),
+                                                        (golden / "config.toml").string());
   test::ScratchDir scratch("golden");
   REQUIRE(run(config, scratch.path(), 2) == 0);
   int checked = 0;

@@ -6,6 +6,7 @@
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <toml++/toml.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,7 +16,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
-#include <toml++/toml.h>
 
 #include "vssga/app/tune/checkpoint.hpp"
 #include "vssga/app/tune/tune_config.hpp"
@@ -31,10 +31,13 @@ std::string RunResult::describe() const {
   return fmt::format("exit {}", status);
 }
 
-std::string vssga_binary() { return VSSGA_BINARY; }
+std::string vssga_binary() {
+  return VSSGA_BINARY;
+}
 
 bool has_sanitizer_report(const std::string& err) {
-  return err.find("Sanitizer") != std::string::npos || err.find("runtime error:") != std::string::npos;
+  return err.find("Sanitizer") != std::string::npos ||
+         err.find("runtime error:") != std::string::npos;
 }
 
 namespace {
@@ -49,9 +52,9 @@ std::vector<std::string> environment_with(const std::vector<std::string>& overri
   for (char** e = environ; *e != nullptr; ++e) {
     const std::string entry(*e);
     const std::string name = entry.substr(0, entry.find('='));
-    const bool replaced = std::any_of(overrides.begin(), overrides.end(), [&](const std::string& o) {
-      return o.substr(0, o.find('=')) == name;
-    });
+    const bool replaced =
+        std::any_of(overrides.begin(), overrides.end(),
+                    [&](const std::string& o) { return o.substr(0, o.find('=')) == name; });
     if (!replaced) env.push_back(entry);
   }
   env.insert(env.end(), overrides.begin(), overrides.end());
@@ -97,10 +100,12 @@ Process::Process(const std::vector<std::string>& args, const RunOptions& options
   posix_spawnattr_setsigmask(&attributes, &none);
   posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
   start_ = std::chrono::steady_clock::now();
-  const int error = posix_spawn(&pid_, c_argv[0], &actions, &attributes, c_argv.data(), c_env.data());
+  const int error =
+      posix_spawn(&pid_, c_argv[0], &actions, &attributes, c_argv.data(), c_env.data());
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attributes);
-  if (error != 0) throw std::runtime_error(fmt::format("posix_spawn {}: {}", c_argv[0], std::strerror(error)));
+  if (error != 0)
+    throw std::runtime_error(fmt::format("posix_spawn {}: {}", c_argv[0], std::strerror(error)));
 }
 
 Process::~Process() {
@@ -121,7 +126,8 @@ bool Process::poll(bool block_until_deadline) {
     const pid_t done = ::wait4(pid_, &status, WNOHANG, &usage);
     if (done == pid_) {
       reaped_ = true;
-      result_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+      result_.seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
       result_.max_rss_kib = usage.ru_maxrss;
       if (WIFEXITED(status)) result_.status = WEXITSTATUS(status);
       if (WIFSIGNALED(status)) result_.signal = WTERMSIG(status);
@@ -133,14 +139,17 @@ bool Process::poll(bool block_until_deadline) {
       ::kill(pid_, SIGKILL);
       ::waitpid(pid_, &status, 0);
       reaped_ = true;
-      result_.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+      result_.seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
       return true;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
 }
 
-bool Process::running() { return !poll(false); }
+bool Process::running() {
+  return !poll(false);
+}
 
 void Process::send(int signal) const {
   if (!reaped_) ::kill(pid_, signal);
@@ -166,8 +175,8 @@ TempTree::TempTree(const std::string& name) : path_(unique_path(name)) {
 TempTree::~TempTree() {
   std::error_code ec;
   // Tests make directories read-only; give the owner its rights back before removing.
-  for (auto it = fs::recursive_directory_iterator(path_, ec); !ec && it != fs::recursive_directory_iterator();
-       it.increment(ec)) {
+  for (auto it = fs::recursive_directory_iterator(path_, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
     fs::permissions(it->path(), fs::perms::owner_all, fs::perm_options::add, ec);
   }
   fs::remove_all(path_, ec);
@@ -199,7 +208,8 @@ std::vector<std::string> files_in(const fs::path& dir) {
 namespace {
 
 bool ends_with(const std::string& text, std::string_view suffix) {
-  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return text.size() >= suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 /// Why the file is not complete, or empty when it is.
@@ -208,7 +218,8 @@ std::string check_file(const fs::path& path, const std::string& config_hash) {
   const std::string text = read_file(path);
   const std::string extension = path.extension().string();
   try {
-    if (name == ".vssga.lock" || name == ".sweep.lock") return text.empty() ? "" : "a lock file with content";
+    if (name == ".vssga.lock" || name == ".sweep.lock")
+      return text.empty() ? "" : "a lock file with content";
     if (extension == ".json") {
       const nlohmann::json parsed = nlohmann::json::parse(text);
       (void)parsed;
@@ -224,13 +235,15 @@ std::string check_file(const fs::path& path, const std::string& config_hash) {
       std::getline(lines, line);
       const auto columns = std::count(line.begin(), line.end(), ',');
       while (std::getline(lines, line)) {
-        if (std::count(line.begin(), line.end(), ',') != columns) return "a CSV row of another width";
+        if (std::count(line.begin(), line.end(), ',') != columns)
+          return "a CSV row of another width";
       }
     } else if (extension == ".md") {
       if (text.empty() || text.back() != '\n') return "a Markdown file without its final newline";
     } else if (extension == ".png") {
       // Signature first, the IEND chunk (and its CRC) last.
-      if (text.rfind("\x89PNG", 0) != 0 || !ends_with(text, std::string("IEND\xae\x42\x60\x82", 8))) {
+      if (text.rfind("\x89PNG", 0) != 0 ||
+          !ends_with(text, std::string("IEND\xae\x42\x60\x82", 8))) {
         return "a PNG without its signature or IEND chunk";
       }
     } else if (extension == ".svg") {

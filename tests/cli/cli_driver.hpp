@@ -15,12 +15,12 @@ namespace vssga::test {
 
 /// How a child process ended.
 struct RunResult {
-  int status = -1;          ///< exit status, or -1 when killed by a signal
-  int signal = 0;           ///< the signal that killed it, 0 when it exited
-  bool timed_out = false;   ///< still running at the deadline (then killed with SIGKILL)
-  std::string out, err;     ///< everything it wrote to stdout and stderr
-  double seconds = 0;       ///< wall time
-  long max_rss_kib = 0;     ///< peak resident set size (getrusage of the child)
+  int status = -1;         ///< exit status, or -1 when killed by a signal
+  int signal = 0;          ///< the signal that killed it, 0 when it exited
+  bool timed_out = false;  ///< still running at the deadline (then killed with SIGKILL)
+  std::string out, err;    ///< everything it wrote to stdout and stderr
+  double seconds = 0;      ///< wall time
+  long max_rss_kib = 0;    ///< peak resident set size (getrusage of the child)
 
   /// "exit 2", "signal 9", "timed out": for failure messages.
   [[nodiscard]] std::string describe() const;
@@ -97,7 +97,6 @@ class TempTree {
 [[nodiscard]] std::vector<std::string> incomplete_files(const std::filesystem::path& dir);
 
 /// A small tuning configuration (TOML): one case, a short trajectory, a few generations.
-[[nodiscard]] std::string tiny_tune_config(int population = 12, int generations = 8,
-                                           int seed = 3);
+[[nodiscard]] std::string tiny_tune_config(int population = 12, int generations = 8, int seed = 3);
 
 }  // namespace vssga::test

@@ -16,9 +16,9 @@
 #include <string>
 #include <thread>
 
-#include "vssga/app/tune/checkpoint.hpp"
 #include "cli_driver.hpp"
 #include "tiny_sweep.hpp"
+#include "vssga/app/tune/checkpoint.hpp"
 #include "vssga/app/tune/tune_config.hpp"
 #include "vssga/core/rng_streams.hpp"
 
@@ -30,8 +30,9 @@ using std::chrono::milliseconds;
 
 /// Files that must be equal between runs: all but timing.csv (wall time), pictures and the lock.
 bool deterministic(const std::string& relative) {
-  return relative.find("timing.csv") == std::string::npos && relative.find(".png") == std::string::npos &&
-         relative.find(".svg") == std::string::npos && relative.find(".vssga.lock") == std::string::npos;
+  return relative.find("timing.csv") == std::string::npos &&
+         relative.find(".png") == std::string::npos && relative.find(".svg") == std::string::npos &&
+         relative.find(".vssga.lock") == std::string::npos;
 }
 
 /// The same files pass `keep` in both directories, with the same bytes; returns how many were
@@ -65,7 +66,8 @@ std::vector<std::string> resume_args(const fs::path& dir) {
 }
 
 /// Waits until `path` exists or the process ends; false on timeout.
-bool wait_for(const fs::path& path, test::Process& process, milliseconds timeout = milliseconds(60'000)) {
+bool wait_for(const fs::path& path, test::Process& process,
+              milliseconds timeout = milliseconds(60'000)) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (std::chrono::steady_clock::now() < deadline) {
     if (fs::exists(path)) return true;
@@ -83,7 +85,8 @@ bool temporary_leftovers(const fs::path& dir) {
 }
 
 /// A finished reference run of `config_text` in dir/name.
-fs::path reference_run(const test::TempTree& dir, const std::string& name, const std::string& config_text) {
+fs::path reference_run(const test::TempTree& dir, const std::string& name,
+                       const std::string& config_text) {
   const fs::path config = dir.write(name + ".toml", config_text);
   const test::RunResult r = test::run_vssga(tune_args(config, dir.path() / name));
   REQUIRE_MESSAGE(r.status == 0, r.describe() << ": " << r.err);
@@ -120,7 +123,8 @@ struct KillTally {
 /// time) until a start finishes; after every start every file on disk must be complete, and
 /// after every episode `compare(dir)` checks the results and no temporary file may be left.
 /// As many episodes as it takes to inject `kills_wanted` kills.
-KillTally kill_episodes(const test::TempTree& dir, std::uint64_t seed, int kills_wanted, double run_s,
+KillTally kill_episodes(const test::TempTree& dir, std::uint64_t seed, int kills_wanted,
+                        double run_s,
                         const std::function<std::vector<std::string>(const fs::path&)>& args_of,
                         const std::function<void(const fs::path&)>& compare) {
   core::Rng rng(seed);  // seeded: the same kill moments on every run of the test
@@ -159,7 +163,8 @@ KillTally kill_episodes(const test::TempTree& dir, std::uint64_t seed, int kills
     }
     compare(killed);
     for (const std::string& f : test::files_in(killed)) {
-      CHECK_MESSAGE(f.find(".tmp-") == std::string::npos, "left over: " << f);  // a resume removes them
+      CHECK_MESSAGE(f.find(".tmp-") == std::string::npos,
+                    "left over: " << f);  // a resume removes them
     }
   }
   return tally;
@@ -187,13 +192,15 @@ bool wait_until_taken(pid_t pid, int signal, milliseconds timeout = milliseconds
 
 }  // namespace
 
-TEST_CASE("faults: kill -9 at random moments, then resume: never a half-written file, same results") {
+TEST_CASE(
+    "faults: kill -9 at random moments, then resume: never a half-written file, same results") {
   test::TempTree dir("kill");
   const std::string config_text = test::tiny_tune_config(12, 8);
   const fs::path config = dir.write("c.toml", config_text);
   const auto start = std::chrono::steady_clock::now();
   const fs::path whole = reference_run(dir, "whole", config_text);
-  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double run_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const auto args_of = [&](const fs::path& killed) {
     // Killed before config.toml existed: start again (the directory holds only the lock).
@@ -202,8 +209,9 @@ TEST_CASE("faults: kill -9 at random moments, then resume: never a half-written 
     args.push_back("--force");
     return args;
   };
-  const KillTally t = kill_episodes(dir, 20240613, 10, run_s, args_of,
-                                    [&](const fs::path& killed) { check_same_results(whole, killed); });
+  const KillTally t = kill_episodes(dir, 20240613, 10, run_s, args_of, [&](const fs::path& killed) {
+    check_same_results(whole, killed);
+  });
   MESSAGE("kill -9 faults injected: " << t.kills << " in " << t.episodes << " runs (" << t.starts
                                       << " starts; an uninterrupted run takes " << run_s << " s)");
 }
@@ -222,29 +230,34 @@ bool sweep_deterministic(const std::string& relative) {
 
 }  // namespace
 
-TEST_CASE("faults: kill -9 of a sweep at random moments, then the same command again: never a half-written file, same results") {
+TEST_CASE(
+    "faults: kill -9 of a sweep at random moments, then the same command again: never a "
+    "half-written file, same results") {
   test::TempTree dir("sweep-kill");
   const fs::path spec = dir.write("sweep.toml", kTinySweep);
   const auto sweep_args = [&](const fs::path& out) {
-    return std::vector<std::string>{"sweep", "--config", spec.string(), "--out", out.string(),
-                                    "--quiet", "--threads", "2"};
+    return std::vector<std::string>{"sweep",      "--config", spec.string(), "--out",
+                                    out.string(), "--quiet",  "--threads",   "2"};
   };
   const fs::path whole = dir.path() / "whole";
   const auto start = std::chrono::steady_clock::now();
   const test::RunResult reference = test::run_vssga(sweep_args(whole));
   REQUIRE_MESSAGE(reference.status == 0, reference.describe() << ": " << reference.err);
-  const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double run_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   REQUIRE(fs::exists(whole / "results_deterministic.csv"));
-  const KillTally t = kill_episodes(dir, 20261213, 6, run_s, sweep_args, [&](const fs::path& killed) {
-    check_same_results(whole, killed, sweep_deterministic);
-  });
-  MESSAGE("kill -9 faults injected into a sweep: " << t.kills << " in " << t.episodes << " sweeps ("
-                                                   << t.starts << " starts; an uninterrupted sweep takes "
-                                                   << run_s << " s)");
+  const KillTally t = kill_episodes(
+      dir, 20261213, 6, run_s, sweep_args,
+      [&](const fs::path& killed) { check_same_results(whole, killed, sweep_deterministic); });
+  MESSAGE("kill -9 faults injected into a sweep: "
+          << t.kills << " in " << t.episodes << " sweeps (" << t.starts
+          << " starts; an uninterrupted sweep takes " << run_s << " s)");
 }
 
-TEST_CASE("faults: a sweep killed before it wrote its plan is resumed by the same command, its leftovers removed") {
+TEST_CASE(
+    "faults: a sweep killed before it wrote its plan is resumed by the same command, its leftovers "
+    "removed") {
   // What a kill -9 at the very start of a sweep leaves (found by the kill campaign above):
   // the lock, a complete or a half-written copy of the sweep file, an empty runs/.
   test::TempTree dir("sweep-early-kill");
@@ -265,18 +278,20 @@ TEST_CASE("faults: a sweep killed before it wrote its plan is resumed by the sam
   const fs::path foreign = dir.path() / "foreign";
   fs::create_directories(foreign);
   std::ofstream(foreign / "notes.txt") << "mine";
-  const test::RunResult refused = test::run_vssga(
-      {"sweep", "--config", spec.string(), "--out", foreign.string(), "--quiet"});
+  const test::RunResult refused =
+      test::run_vssga({"sweep", "--config", spec.string(), "--out", foreign.string(), "--quiet"});
   CHECK(refused.status == 2);
   CHECK(refused.err.find("(not empty, no plan.csv)") != std::string::npos);
 }
 
-TEST_CASE("faults: SIGINT and SIGTERM stop a sweep with exit 130, and the same command again finishes it with the same results") {
+TEST_CASE(
+    "faults: SIGINT and SIGTERM stop a sweep with exit 130, and the same command again finishes it "
+    "with the same results") {
   test::TempTree dir("sweep-signals");
   const fs::path spec = dir.write("sweep.toml", kTinySweep);
   const auto sweep_args = [&](const fs::path& out) {
-    return std::vector<std::string>{"sweep", "--config", spec.string(), "--out", out.string(),
-                                    "--quiet", "--threads", "1", "--jobs", "1"};
+    return std::vector<std::string>{"sweep",   "--config",  spec.string(), "--out",  out.string(),
+                                    "--quiet", "--threads", "1",           "--jobs", "1"};
   };
   const fs::path whole = dir.path() / "whole";
   REQUIRE(test::run_vssga(sweep_args(whole)).status == 0);
@@ -285,7 +300,8 @@ TEST_CASE("faults: SIGINT and SIGTERM stop a sweep with exit 130, and the same c
     const fs::path out = dir.path() / fmt::format("stopped-{}", signal);
     test::Process process(sweep_args(out));
     // Stopped while its first run is under way: that run has a checkpoint and no result.
-    REQUIRE(wait_for(out / "runs" / "0000-case1-seed1-vss_on" / "case1" / "checkpoint.vck", process));
+    REQUIRE(
+        wait_for(out / "runs" / "0000-case1-seed1-vss_on" / "case1" / "checkpoint.vck", process));
     process.send(signal);
     const test::RunResult r = process.wait();
     INFO(r.describe() << ": " << r.err);
@@ -296,7 +312,8 @@ TEST_CASE("faults: SIGINT and SIGTERM stop a sweep with exit 130, and the same c
     CHECK(test::read_file(out / "results_deterministic.csv") ==
           test::read_file(whole / "results_deterministic.csv"));
     for (const std::string& f : test::files_in(whole)) {
-      if (f.find("history.csv") == std::string::npos && f.find("best.json") == std::string::npos) continue;
+      if (f.find("history.csv") == std::string::npos && f.find("best.json") == std::string::npos)
+        continue;
       INFO("file " << f);
       CHECK(test::read_file(out / f) == test::read_file(whole / f));
     }
@@ -353,11 +370,14 @@ TEST_CASE("faults: a second SIGINT exits at once, the last checkpoint intact") {
   CHECK(r.status == 130);
   CHECK(r.err.find("second interrupt: exiting now") != std::string::npos);
   CHECK(test::incomplete_files(out).empty());
-  const std::string hash = app::config_hash(app::parse_tune_config(test::read_file(out / "config.toml"), "c"));
+  const std::string hash =
+      app::config_hash(app::parse_tune_config(test::read_file(out / "config.toml"), "c"));
   CHECK_NOTHROW((void)app::read_checkpoint(out / "case1" / "checkpoint.vck", hash));
 }
 
-TEST_CASE("faults: a full disk stops the run naming the file, and resumed with space gives the same results") {
+TEST_CASE(
+    "faults: a full disk stops the run naming the file, and resumed with space gives the same "
+    "results") {
   test::TempTree dir("full-disk");
   const std::string config_text = test::tiny_tune_config(12, 8);
   const fs::path whole = reference_run(dir, "whole", config_text);
@@ -431,11 +451,15 @@ TEST_CASE("faults: an output directory that cannot be written is refused before 
   const fs::path out = ro / "run";
   const test::RunResult r = test::run_vssga(tune_args(config, out));
   CHECK(r.status == 2);
-  CHECK(r.err == fmt::format("vssga: error: --out: expected a directory that can be created, found \"{}\" ({})\n",
-                             out.string(), reason));
+  CHECK(r.err ==
+        fmt::format(
+            "vssga: error: --out: expected a directory that can be created, found \"{}\" ({})\n",
+            out.string(), reason));
 }
 
-TEST_CASE("faults: a second process on a running directory is refused, and after kill -9 the lock is gone") {
+TEST_CASE(
+    "faults: a second process on a running directory is refused, and after kill -9 the lock is "
+    "gone") {
   test::TempTree dir("lock");
   const fs::path config = dir.write("c.toml", test::tiny_tune_config(200, 50));
   const fs::path out = dir.path() / "run";
@@ -443,19 +467,22 @@ TEST_CASE("faults: a second process on a running directory is refused, and after
   REQUIRE(wait_for(out / "case1" / "checkpoint.vck", first));
   const test::RunResult second = test::run_vssga(resume_args(out));
   CHECK(second.status == 2);
-  CHECK(second.err == fmt::format("vssga: error: run directory: expected a run directory that no other "
-                                  "vssga process is using, found \"{}\" is locked by a running vssga "
-                                  "(Resource temporarily unavailable)\n",
-                                  out.string()));
+  CHECK(second.err ==
+        fmt::format("vssga: error: run directory: expected a run directory that no other "
+                    "vssga process is using, found \"{}\" is locked by a running vssga "
+                    "(Resource temporarily unavailable)\n",
+                    out.string()));
   first.send(SIGKILL);
   CHECK(first.wait().signal == SIGKILL);
   // The kernel dropped the lock with the process: a resume is accepted (and stopped at once).
-  const test::RunResult third =
-      test::run_vssga({"tune", "--resume", out.string(), "--quiet", "--stop-after-generation", "0"});
+  const test::RunResult third = test::run_vssga(
+      {"tune", "--resume", out.string(), "--quiet", "--stop-after-generation", "0"});
   CHECK_MESSAGE(third.status == 130, third.err);
 }
 
-TEST_CASE("faults: checkpoints of another version or configuration, truncated or corrupted, are refused") {
+TEST_CASE(
+    "faults: checkpoints of another version or configuration, truncated or corrupted, are "
+    "refused") {
   test::TempTree dir("checkpoints");
   const fs::path config = dir.write("c.toml", test::tiny_tune_config(12, 8));
   const fs::path run = dir.path() / "run";
@@ -478,10 +505,12 @@ TEST_CASE("faults: checkpoints of another version or configuration, truncated or
 
   SUBCASE("another version") {
     std::string text = original;
-    text.replace(text.find(VSSGA_VERSION_STRING), std::string(VSSGA_VERSION_STRING).size(), "0.0.9");
+    text.replace(text.find(VSSGA_VERSION_STRING), std::string(VSSGA_VERSION_STRING).size(),
+                 "0.0.9");
     const test::RunResult r = resume_with(text);
     CHECK(r.status == 2);
-    CHECK(first_line(r.err) == name + "expected a checkpoint of version " VSSGA_VERSION_STRING ", found 0.0.9");
+    CHECK(first_line(r.err) == name + "expected a checkpoint of version " VSSGA_VERSION_STRING
+                                      ", found 0.0.9");
   }
   SUBCASE("another configuration (config.toml edited)") {
     std::string edited = config_toml;
@@ -491,11 +520,12 @@ TEST_CASE("faults: checkpoints of another version or configuration, truncated or
     const test::RunResult r = test::run_vssga(resume_args(run));
     CHECK(r.status == 2);
     CHECK(first_line(r.err) ==
-          fmt::format("{}expected a checkpoint of this configuration (hash {}), found hash {}", name, new_hash, hash));
+          fmt::format("{}expected a checkpoint of this configuration (hash {}), found hash {}",
+                      name, new_hash, hash));
   }
   SUBCASE("truncated at any length") {
-    for (const std::size_t length : {std::size_t{0}, std::size_t{10}, header.size(), header.size() + 1,
-                                     original.size() / 2, original.size() - 2}) {
+    for (const std::size_t length : {std::size_t{0}, std::size_t{10}, header.size(),
+                                     header.size() + 1, original.size() / 2, original.size() - 2}) {
       INFO("length " << length);
       const test::RunResult r = resume_with(original.substr(0, length));
       CHECK(r.status == 2);
@@ -529,19 +559,22 @@ TEST_CASE("faults: checkpoints of another version or configuration, truncated or
     state["population"][0]["result"][0] = "7ff8000000000000";  // NaN
     const test::RunResult r = resume_with(app::checkpoint_file_text(state.dump(), hash));
     CHECK(r.status == 2);
-    CHECK(first_line(r.err) == name + "expected a GA state of this configuration, found GaState does "
-                                      "not fit the GA configuration: individual not finite");
+    CHECK(first_line(r.err) == name +
+                                   "expected a GA state of this configuration, found GaState does "
+                                   "not fit the GA configuration: individual not finite");
     nlohmann::json small = nlohmann::json::parse(body);
     small["population"].erase(0);
     const test::RunResult s = resume_with(app::checkpoint_file_text(small.dump(), hash));
     CHECK(s.status == 2);
-    CHECK(first_line(s.err) == name + "expected a GA state of this configuration, found GaState does "
-                                      "not fit the GA configuration: population size");
+    CHECK(first_line(s.err) == name +
+                                   "expected a GA state of this configuration, found GaState does "
+                                   "not fit the GA configuration: population size");
     nlohmann::json typed = nlohmann::json::parse(body);
     typed["next_generation"] = 1e300;
     const test::RunResult t = resume_with(app::checkpoint_file_text(typed.dump(), hash));
     CHECK(t.status == 2);
-    CHECK(first_line(t.err) == name + "expected a complete GA state, found expected an integer, found number");
+    CHECK(first_line(t.err) ==
+          name + "expected a complete GA state, found expected an integer, found number");
   }
   SUBCASE("a finished case of another configuration") {
     std::ofstream(checkpoint, std::ios::binary | std::ios::trunc) << original;
@@ -552,9 +585,10 @@ TEST_CASE("faults: checkpoints of another version or configuration, truncated or
     const test::RunResult r = test::run_vssga(resume_args(run));
     CHECK(r.status == 2);
     CHECK(first_line(r.err) ==
-          fmt::format("vssga: error: {}: expected a case of this configuration (hash {}), found hash {}",
-                      (run / "case1" / "best.json").string(),
-                      app::config_hash(app::parse_tune_config(edited, "c")), hash));
+          fmt::format(
+              "vssga: error: {}: expected a case of this configuration (hash {}), found hash {}",
+              (run / "case1" / "best.json").string(),
+              app::config_hash(app::parse_tune_config(edited, "c")), hash));
   }
 }
 
@@ -564,7 +598,8 @@ TEST_CASE("faults: without gnuplot a run still finishes, with a warning, and the
   const fs::path whole = reference_run(dir, "whole", config_text);
   const fs::path config = dir.write("c.toml", config_text);
   const fs::path out = dir.path() / "bare";
-  const test::RunResult r = test::run_vssga(tune_args(config, out), with_environment({"PATH=/nonexistent"}));
+  const test::RunResult r =
+      test::run_vssga(tune_args(config, out), with_environment({"PATH=/nonexistent"}));
   CHECK_MESSAGE(r.status == 0, r.describe() << ": " << r.err);
   CHECK(r.err.find("not rendered") != std::string::npos);  // warnings go to stderr
   check_same_results(whole, out);
@@ -582,10 +617,12 @@ TEST_CASE("faults: memory stays within the documented bound (up to 1.5 KiB per e
   const auto peak_rss_kib = [&](int population) {
     const fs::path config = dir.write(
         fmt::format("c{}.toml", population),
-        fmt::format("[run]\ncases = [1]\n[ga]\npopulation = {}\ngenerations = 4\n"
-                    "[trajectory]\ntotal_time_s = 0.1\nramp_time_s = 0.05\nsample_period_s = 0.002\n",
-                    population));
-    const test::RunResult r = test::run_vssga(tune_args(config, dir.path() / fmt::format("run{}", population)));
+        fmt::format(
+            "[run]\ncases = [1]\n[ga]\npopulation = {}\ngenerations = 4\n"
+            "[trajectory]\ntotal_time_s = 0.1\nramp_time_s = 0.05\nsample_period_s = 0.002\n",
+            population));
+    const test::RunResult r =
+        test::run_vssga(tune_args(config, dir.path() / fmt::format("run{}", population)));
     REQUIRE_MESSAGE(r.status == 0, r.err);
     return static_cast<double>(r.max_rss_kib);
   };

@@ -73,10 +73,9 @@ TEST_CASE("write_file_atomically replaces an existing file, empty content includ
 TEST_CASE("write_file_atomically names the path and the system error for a missing directory") {
   const TempDir dir;
   const fs::path target = dir.path() / "missing" / "out.txt";
-  const std::string expected =
-      fmt::format("cannot write '{}': creating '{}' failed: No such file or directory",
-                  target.string(),
-                  (target.parent_path() / fmt::format(".out.txt.tmp-{}", ::getpid())).string());
+  const std::string expected = fmt::format(
+      "cannot write '{}': creating '{}' failed: No such file or directory", target.string(),
+      (target.parent_path() / fmt::format(".out.txt.tmp-{}", ::getpid())).string());
   CHECK_THROWS_WITH_AS(write_file_atomically(target, "x"), expected.c_str(), InputError);
 }
 
@@ -107,9 +106,9 @@ TEST_CASE("write_file_atomically: the temporary file is hidden and recognised as
   CHECK(is_temporary_file_name(".best.png.tmp-1"));
   CHECK_FALSE(is_temporary_file_name("checkpoint.vck.tmp-12345"));  // not hidden
   CHECK_FALSE(is_temporary_file_name(".vssga.lock"));
-  CHECK_FALSE(is_temporary_file_name(".x.tmp-"));                  // no pid
+  CHECK_FALSE(is_temporary_file_name(".x.tmp-"));  // no pid
   CHECK_FALSE(is_temporary_file_name(".x.tmp-12a"));
-  CHECK_FALSE(is_temporary_file_name(".tmp-12"));                  // no name
+  CHECK_FALSE(is_temporary_file_name(".tmp-12"));  // no name
   CHECK_FALSE(is_temporary_file_name("history.csv"));
 }
 

@@ -64,7 +64,8 @@ TEST_CASE("contained problem: out of memory and non-std exceptions are not penal
   CHECK(problem.failures() == 0);
 }
 
-TEST_CASE("contained problem: a NaN report names the value, and a throwing reporter changes nothing") {
+TEST_CASE(
+    "contained problem: a NaN report names the value, and a throwing reporter changes nothing") {
   const FaultyProblem faulty;
   std::string cause;
   const ContainedProblem problem(faulty, 5.0, [&](const EvaluationFailure& f) {
@@ -74,12 +75,13 @@ TEST_CASE("contained problem: a NaN report names the value, and a throwing repor
   auto ws = problem.make_workspace();
   CHECK(problem.evaluate(std::vector<double>{2, 0}, *ws) == EvaluationResult{5, true});
   CHECK(cause == "non-finite cost (nan)");
-  CHECK_THROWS_WITH_AS(ContainedProblem(faulty, std::nan("")), "penalty: expected a finite cost, found nan",
-                       InputError);
+  CHECK_THROWS_WITH_AS(ContainedProblem(faulty, std::nan("")),
+                       "penalty: expected a finite cost, found nan", InputError);
 }
 
-TEST_CASE("contained problem: in a parallel batch, failures are contained and results do not depend "
-          "on the thread count") {
+TEST_CASE(
+    "contained problem: in a parallel batch, failures are contained and results do not depend "
+    "on the thread count") {
   const FaultyProblem faulty;
   std::vector<double> points;
   for (int i = 0; i < 200; ++i) {

@@ -24,7 +24,8 @@ TEST_CASE("input error: control characters are escaped, so a message is one line
 TEST_CASE("input error: a huge value is cut, never inside a UTF-8 character") {
   const InputError e("key", "something", std::string(100000, 'x'));
   const std::string message = e.what();
-  CHECK(message == "key: expected something, found " + std::string(300, 'x') + "... (99700 more bytes)");
+  CHECK(message ==
+        "key: expected something, found " + std::string(300, 'x') + "... (99700 more bytes)");
   // 299 ASCII bytes, then a two-byte character that would straddle the cut.
   const InputError u("key", "something", std::string(299, 'a') + "\xc3\xa9" + "tail");
   CHECK(std::string(u.what()) ==

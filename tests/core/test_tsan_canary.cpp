@@ -22,7 +22,7 @@ class RacyProblem final : public EvaluationProblem {
   }
   EvaluationResult evaluate(std::span<const double> x, EvaluationWorkspace&) const override {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));  // let every worker join in
-    last_x = x[0];  // the race
+    last_x = x[0];                                              // the race
     return {x[0], false};
   }
   mutable double last_x = 0;

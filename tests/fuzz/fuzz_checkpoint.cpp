@@ -3,8 +3,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "vssga/app/tune/checkpoint.hpp"
 #include "fuzz_targets.hpp"
+#include "vssga/app/tune/checkpoint.hpp"
 #include "vssga/app/tune/tune_config.hpp"
 #include "vssga/core/batch_evaluator.hpp"
 #include "vssga/core/error.hpp"
@@ -37,7 +37,8 @@ struct Setup {
   ga::GeneticAlgorithm algorithm;
 
   explicit Setup(app::TuneConfig c)
-      : config(std::move(c)), hash(app::config_hash(config)),
+      : config(std::move(c)),
+        hash(app::config_hash(config)),
         algorithm(app::make_ga_config(config), problem, evaluator) {}
 };
 

@@ -1,7 +1,7 @@
 #include <string_view>
 
-#include "vssga/app/cli/cli_values.hpp"
 #include "fuzz_targets.hpp"
+#include "vssga/app/cli/cli_values.hpp"
 #include "vssga/core/error.hpp"
 
 namespace vssga::fuzz {

@@ -19,7 +19,8 @@ int tune_config(const std::uint8_t* data, std::size_t size) {
   // Accepted: what vssga writes back (config.toml of the run) must read back the same.
   try {
     const app::TuneConfig again = app::parse_tune_config(app::to_toml(config), "round-trip");
-    if (app::config_hash(again) != app::config_hash(config)) fail("tune_config", "round trip changed the hash");
+    if (app::config_hash(again) != app::config_hash(config))
+      fail("tune_config", "round trip changed the hash");
   } catch (const std::exception& e) {
     fail("tune_config", e.what());
   }

@@ -24,7 +24,8 @@ int replay(const char* name, Target target) {
     if (!fs::is_directory(dir)) continue;
     std::vector<fs::path> files;
     for (const auto& entry : fs::directory_iterator(dir)) {
-      if (entry.is_regular_file() && entry.path().filename() != "README.md") files.push_back(entry.path());
+      if (entry.is_regular_file() && entry.path().filename() != "README.md")
+        files.push_back(entry.path());
     }
     std::sort(files.begin(), files.end());
     for (const fs::path& file : files) {
@@ -42,7 +43,15 @@ int replay(const char* name, Target target) {
 
 }  // namespace
 
-TEST_CASE("fuzz replay: tune_config") { CHECK(replay("tune_config", vssga::fuzz::tune_config) >= 5); }
-TEST_CASE("fuzz replay: robot_file") { CHECK(replay("robot_file", vssga::fuzz::robot_file) >= 5); }
-TEST_CASE("fuzz replay: checkpoint") { CHECK(replay("checkpoint", vssga::fuzz::checkpoint) >= 3); }
-TEST_CASE("fuzz replay: cli_values") { CHECK(replay("cli_values", vssga::fuzz::cli_values) >= 5); }
+TEST_CASE("fuzz replay: tune_config") {
+  CHECK(replay("tune_config", vssga::fuzz::tune_config) >= 5);
+}
+TEST_CASE("fuzz replay: robot_file") {
+  CHECK(replay("robot_file", vssga::fuzz::robot_file) >= 5);
+}
+TEST_CASE("fuzz replay: checkpoint") {
+  CHECK(replay("checkpoint", vssga::fuzz::checkpoint) >= 3);
+}
+TEST_CASE("fuzz replay: cli_values") {
+  CHECK(replay("cli_values", vssga::fuzz::cli_values) >= 5);
+}

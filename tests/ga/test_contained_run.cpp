@@ -78,12 +78,16 @@ TEST_CASE("check_compatible: an edited state is refused before step() uses it") 
                          std::invalid_argument);
     CHECK_THROWS_AS(algorithm.step(state), std::invalid_argument);
   };
-  refused([](ga::GaState& s) { s.population[3].result.cost = std::nan(""); }, "individual not finite");
+  refused([](ga::GaState& s) { s.population[3].result.cost = std::nan(""); },
+          "individual not finite");
   refused([](ga::GaState& s) { s.population[0].x[2] = INFINITY; }, "individual not finite");
   refused([](ga::GaState& s) { s.best.result.cost = std::nan(""); }, "best-so-far not finite");
-  refused([](ga::GaState& s) { s.cache.begin()->second.cost = std::nan(""); }, "cached cost not finite");
-  refused([](ga::GaState& s) { s.stagnation.stagnant_generations = INT32_MAX; }, "stagnation monitor state");
-  refused([](ga::GaState& s) { s.history.clear(); }, "history length (one record per generation run)");
+  refused([](ga::GaState& s) { s.cache.begin()->second.cost = std::nan(""); },
+          "cached cost not finite");
+  refused([](ga::GaState& s) { s.stagnation.stagnant_generations = INT32_MAX; },
+          "stagnation monitor state");
+  refused([](ga::GaState& s) { s.history.clear(); },
+          "history length (one record per generation run)");
   refused([](ga::GaState& s) { s.population.pop_back(); }, "population size");
   refused([](ga::GaState& s) { s.next_generation = 0; }, "not initialised (next_generation < 1)");
 }

@@ -59,7 +59,8 @@ TEST_CASE("properties: RNE(q, qd, qdd) = M(q) qdd + h(q, qd)") {
   const sim::DynamicsOptions no_friction{true, true, sim::FrictionMode::None};
   for (int k = 0; k < kStates; ++k) {
     const State s = random_state(rng);
-    const JointVector rne = sim::inverse_dynamics(sim::puma560(), s.q, s.qd, s.qdd, no_friction, ws);
+    const JointVector rne =
+        sim::inverse_dynamics(sim::puma560(), s.q, s.qd, s.qdd, no_friction, ws);
     const JointVector composed = sim::mass_matrix(sim::puma560(), s.q, true, ws) * s.qdd +
                                  sim::bias_torque(sim::puma560(), s.q, s.qd, ws);
     test::check_close(rne, composed, 1e-10, "RNE vs M qdd + h");
@@ -69,7 +70,8 @@ TEST_CASE("properties: RNE(q, qd, qdd) = M(q) qdd + h(q, qd)") {
 TEST_CASE("properties: FD(ID(qdd)) = qdd to 1e-10, with and without friction") {
   test::TestRng rng(13);
   sim::DynamicsWorkspace ws;
-  for (const auto mode : {sim::FrictionMode::Full, sim::FrictionMode::Viscous, sim::FrictionMode::None}) {
+  for (const auto mode :
+       {sim::FrictionMode::Full, sim::FrictionMode::Viscous, sim::FrictionMode::None}) {
     const sim::DynamicsOptions options{true, true, mode};
     for (int k = 0; k < kStates; ++k) {
       const State s = random_state(rng);
@@ -94,8 +96,8 @@ TEST_CASE("properties: the Jacobian equals central finite differences of FK") {
       const sim::KinematicFrames fp = frames_at(plus), fm = frames_at(minus);
       numeric.block<3, 1>(0, j) = (fp.ee_position - fm.ee_position) / (2 * h);
       // Angular velocity from dR/dq R^T (skew-symmetric to first order).
-      const sim::Matrix3 skew = (fp.ee_rotation - fm.ee_rotation) / (2 * h) *
-                                frames_at(q).ee_rotation.transpose();
+      const sim::Matrix3 skew =
+          (fp.ee_rotation - fm.ee_rotation) / (2 * h) * frames_at(q).ee_rotation.transpose();
       numeric.block<3, 1>(3, j) = sim::Vector3(skew(2, 1), skew(0, 2), skew(1, 0));
     }
     test::check_close(jacobian, numeric, 1e-7, "J vs finite differences");
@@ -119,8 +121,8 @@ TEST_CASE("properties: end_effector_velocity equals J qd") {
   for (int k = 0; k < kStates; ++k) {
     const JointVector q = rng.within_limits(sim::puma560());
     const JointVector qd = rng.joint_vector(-2, 2);
-    test::check_close(sim::end_effector_velocity(frames_at(q), qd), JointVector(jacobian_at(q) * qd),
-                      1e-14, "v vs J qd");
+    test::check_close(sim::end_effector_velocity(frames_at(q), qd),
+                      JointVector(jacobian_at(q) * qd), 1e-14, "v vs J qd");
   }
 }
 

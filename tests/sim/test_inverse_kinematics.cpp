@@ -24,7 +24,9 @@ sim::KinematicFrames frames_at(const JointVector& q) {
   return frames;
 }
 
-double angle_difference(double a, double b) { return std::abs(std::remainder(a - b, 2 * kPi)); }
+double angle_difference(double a, double b) {
+  return std::abs(std::remainder(a - b, 2 * kPi));
+}
 
 /// A state well away from the shoulder, elbow and wrist singularities, where the configuration
 /// is well defined.
@@ -46,8 +48,8 @@ TEST_CASE("IK: IK(FK(q)) = q in the configuration of q") {
     if (!well_conditioned(q)) continue;
     ++tested;
     const sim::ArmConfiguration configuration = sim::configuration_of(sim::puma560(), q);
-    const JointVector solved =
-        sim::inverse_kinematics(sim::puma560(), sim::end_effector_pose(frames_at(q)), configuration);
+    const JointVector solved = sim::inverse_kinematics(
+        sim::puma560(), sim::end_effector_pose(frames_at(q)), configuration);
     for (int j = 0; j < 6; ++j) {
       INFO("sample " << k << " joint " << j << " configuration " << sim::to_string(configuration));
       CHECK(angle_difference(solved[j], q[j]) < 1e-9);
@@ -73,8 +75,8 @@ TEST_CASE("IK: the method's start pose in configuration run gives the published 
   sim::Matrix4 pose = sim::Matrix4::Identity();
   pose.topLeftCorner<3, 3>() << 0, 0, 1, 0, 1, 0, -1, 0, 0;  // Ry(pi/2)
   pose.block<3, 1>(0, 3) << 0.28, -0.15, 0.0;
-  const JointVector q = sim::inverse_kinematics(sim::puma560(), pose,
-                                                sim::parse_arm_configuration("run", "c"));
+  const JointVector q =
+      sim::inverse_kinematics(sim::puma560(), pose, sim::parse_arm_configuration("run", "c"));
   JointVector expected;
   expected << 0.0002, 1.2424, 2.2777, 0.0002, 1.1922, -0.0001;
   // The published values are rounded to 4 decimals.
@@ -90,9 +92,8 @@ TEST_CASE("IK: an unreachable pose is refused with the position") {
                         "found position (2, 0, 0) m"),
       core::InputError);
   pose.block<3, 1>(0, 3) << 0.05, 0.0, 0.3;
-  CHECK_THROWS_WITH_AS(
-      (void)sim::inverse_kinematics(sim::puma560(), pose, sim::ArmConfiguration{}),
-      doctest::Contains("from the base z axis"), core::InputError);
+  CHECK_THROWS_WITH_AS((void)sim::inverse_kinematics(sim::puma560(), pose, sim::ArmConfiguration{}),
+                       doctest::Contains("from the base z axis"), core::InputError);
 }
 
 TEST_CASE("IK: configuration codes are parsed strictly") {

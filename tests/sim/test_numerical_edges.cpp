@@ -52,7 +52,8 @@ TEST_CASE("edges: gains at the corners of the search space give finite Ev or a c
   // The method's space: Kv in [50, 220], Kp in [1000, 35000] on every axis.
   test::TestRng rng(4096);
   for (const int number : {1, 3}) {
-    for (const sim::Integrator integrator : {sim::Integrator::Rk4, sim::Integrator::SemiImplicitEuler}) {
+    for (const sim::Integrator integrator :
+         {sim::Integrator::Rk4, sim::Integrator::SemiImplicitEuler}) {
       sim::SimulationConfig config;
       config.integrator = integrator;
       const sim::Simulator simulator(sim::puma560(), sim::puma560(), short_case(number), config);
@@ -75,7 +76,8 @@ TEST_CASE("edges: gains at the corners of the search space give finite Ev or a c
         diverged += out.diverged ? 1 : 0;
       }
       CHECK(runs == 32);
-      MESSAGE("case " << number << std::string(integrator == sim::Integrator::Rk4 ? " rk4" : " euler") << ": "
+      MESSAGE("case " << number
+                      << std::string(integrator == sim::Integrator::Rk4 ? " rk4" : " euler") << ": "
                       << diverged << " of 32 corners diverged");
     }
   }
@@ -88,8 +90,9 @@ TEST_CASE("edges: gains far outside the space (1e-300 .. 1e300) diverge cleanly,
   for (const double kv : {1e-300, 1e-9, 1e6, 1e150, 1e300}) {
     for (const double kp : {1e-300, 1e-9, 1e9, 1e150, 1e300}) {
       INFO("kv " << kv << ", kp " << kp);
-      check_clean(simulator.run(gains_of(sim::Vector6::Constant(kv), sim::Vector6::Constant(kp)), ws),
-                  config);
+      check_clean(
+          simulator.run(gains_of(sim::Vector6::Constant(kv), sim::Vector6::Constant(kp)), ws),
+          config);
     }
   }
 }
@@ -101,17 +104,22 @@ TEST_CASE("edges: exactly zero joint velocity gets no Coulomb torque, and finite
   for (const double zero : {0.0, -0.0}) {
     const sim::JointVector qd = sim::JointVector::Constant(zero);
     CHECK(sim::friction_torque(model, qd, sim::FrictionMode::Full) == sim::JointVector::Zero());
-    const sim::JointVector tau = sim::inverse_dynamics(model, q, qd, sim::JointVector::Zero(), {}, ws);
+    const sim::JointVector tau =
+        sim::inverse_dynamics(model, q, qd, sim::JointVector::Zero(), {}, ws);
     CHECK(tau.allFinite());
     CHECK(sim::forward_dynamics(model, q, qd, tau, {}, ws).allFinite());
   }
   // The smallest velocities either side of zero already get the full Coulomb torque.
   const double tiny = std::numeric_limits<double>::denorm_min();
-  const sim::JointVector up = sim::friction_torque(model, sim::JointVector::Constant(tiny), sim::FrictionMode::Full);
-  const sim::JointVector down = sim::friction_torque(model, sim::JointVector::Constant(-tiny), sim::FrictionMode::Full);
+  const sim::JointVector up =
+      sim::friction_torque(model, sim::JointVector::Constant(tiny), sim::FrictionMode::Full);
+  const sim::JointVector down =
+      sim::friction_torque(model, sim::JointVector::Constant(-tiny), sim::FrictionMode::Full);
   for (int j = 0; j < 6; ++j) {
-    CHECK(up[j] == doctest::Approx(model.actuator(static_cast<std::size_t>(j)).coulomb_positive_nm));
-    CHECK(down[j] == doctest::Approx(model.actuator(static_cast<std::size_t>(j)).coulomb_negative_nm));
+    CHECK(up[j] ==
+          doctest::Approx(model.actuator(static_cast<std::size_t>(j)).coulomb_positive_nm));
+    CHECK(down[j] ==
+          doctest::Approx(model.actuator(static_cast<std::size_t>(j)).coulomb_negative_nm));
   }
 }
 

@@ -51,8 +51,8 @@ void check_state(const json& state, const std::string& label) {
                     from_json<6, 1>(state["friction"]), kTolerance, label + " friction");
   test::check_close(sim::JointVector(model.armature_kgm2().cwiseProduct(qdd)),
                     from_json<6, 1>(state["rotor_torque"]), kTolerance, label + " rotor");
-  test::check_close(sim::mass_matrix(model, q, false, ws), from_json<6, 6>(state["M"]),
-                    kTolerance, label + " M");
+  test::check_close(sim::mass_matrix(model, q, false, ws), from_json<6, 6>(state["M"]), kTolerance,
+                    label + " M");
   test::check_close(sim::mass_matrix(model, q, true, ws), from_json<6, 6>(state["M_full"]),
                     kTolerance, label + " M_full");
   test::check_close(sim::coriolis_torque(model, q, qd, ws), from_json<6, 1>(state["coriolis"]),
@@ -62,14 +62,13 @@ void check_state(const json& state, const std::string& label) {
 
   sim::compute_joint_trig(model, q, ws.trig);
   sim::forward_kinematics(model, ws.trig, ws.frames);
-  test::check_close(sim::end_effector_pose(ws.frames), from_json<4, 4>(state["pose"]),
-                    kTolerance, label + " pose");
+  test::check_close(sim::end_effector_pose(ws.frames), from_json<4, 4>(state["pose"]), kTolerance,
+                    label + " pose");
   sim::Matrix6 jacobian;
   sim::geometric_jacobian(ws.frames, jacobian);
-  test::check_close(jacobian, from_json<6, 6>(state["jacobian"]), kTolerance,
-                    label + " jacobian");
-  test::check_close(sim::jacobian_dot_times_qd(ws.frames, qd),
-                    from_json<6, 1>(state["jdot_qd"]), kTolerance, label + " jdot_qd");
+  test::check_close(jacobian, from_json<6, 6>(state["jacobian"]), kTolerance, label + " jacobian");
+  test::check_close(sim::jacobian_dot_times_qd(ws.frames, qd), from_json<6, 1>(state["jdot_qd"]),
+                    kTolerance, label + " jdot_qd");
 }
 
 }  // namespace

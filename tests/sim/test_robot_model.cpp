@@ -57,10 +57,16 @@ TEST_CASE("robot model: joint-side actuator terms match the derived values of th
   for (std::size_t j = 0; j < sim::kJointCount; ++j) {
     const json& derived = doc["links"][j]["derived"];
     const sim::JointActuator& act = sim::puma560().actuator(j);
-    CHECK(act.armature_kgm2 == doctest::Approx(derived["motor_inertia_joint_side_Jm_G2"].get<double>()).epsilon(1e-12));
-    CHECK(act.viscous_nms == doctest::Approx(derived["viscous_joint_side_B_G2"].get<double>()).epsilon(1e-12));
-    CHECK(act.coulomb_positive_nm == doctest::Approx(derived["coulomb_joint_side_pos_absG_Tc_pos"].get<double>()).epsilon(1e-12));
-    CHECK(act.coulomb_negative_nm == doctest::Approx(derived["coulomb_joint_side_neg_absG_Tc_neg"].get<double>()).epsilon(1e-12));
+    CHECK(act.armature_kgm2 ==
+          doctest::Approx(derived["motor_inertia_joint_side_Jm_G2"].get<double>()).epsilon(1e-12));
+    CHECK(act.viscous_nms ==
+          doctest::Approx(derived["viscous_joint_side_B_G2"].get<double>()).epsilon(1e-12));
+    CHECK(act.coulomb_positive_nm ==
+          doctest::Approx(derived["coulomb_joint_side_pos_absG_Tc_pos"].get<double>())
+              .epsilon(1e-12));
+    CHECK(act.coulomb_negative_nm ==
+          doctest::Approx(derived["coulomb_joint_side_neg_absG_Tc_neg"].get<double>())
+              .epsilon(1e-12));
   }
 }
 
@@ -108,7 +114,8 @@ TEST_CASE("robot file: inertia that is not positive semi-definite is refused") {
 TEST_CASE("robot file: qlim with lower >= upper is refused") {
   json doc = puma_document();
   doc["links"][0]["qlim"] = {1.0, 1.0};
-  CHECK(load_error(doc) == "links[0].qlim (joint 1): expected lower limit < upper limit, found [1, 1]");
+  CHECK(load_error(doc) ==
+        "links[0].qlim (joint 1): expected lower limit < upper limit, found [1, 1]");
 }
 
 TEST_CASE("robot file: malformed JSON is refused with the parser's position") {
@@ -127,7 +134,9 @@ TEST_CASE("robot file: malformed JSON is refused with the parser's position") {
 TEST_CASE("robot file: a non-revolute joint is refused") {
   json doc = puma_document();
   doc["links"][4]["joint_type"] = "prismatic";
-  CHECK(load_error(doc) == "links[4].joint_type: expected \"revolute\" (the only supported joint), found \"prismatic\"");
+  CHECK(
+      load_error(doc) ==
+      "links[4].joint_type: expected \"revolute\" (the only supported joint), found \"prismatic\"");
 }
 
 TEST_CASE("robot model: model error scales masses and inertias and adds a payload") {

@@ -96,7 +96,8 @@ TEST_CASE("simulation: semi-implicit Euler converges to RK4 about linearly in th
     const std::vector<sim::Vector3> euler = positions(sim::Integrator::SemiImplicitEuler, substeps);
     REQUIRE(euler.size() == reference.size());
     double gap = 0;
-    for (std::size_t k = 0; k < euler.size(); ++k) gap = std::max(gap, (euler[k] - reference[k]).norm());
+    for (std::size_t k = 0; k < euler.size(); ++k)
+      gap = std::max(gap, (euler[k] - reference[k]).norm());
     gaps.push_back(gap);
   }
   INFO("gaps " << gaps[0] << " " << gaps[1] << " " << gaps[2]);
@@ -128,7 +129,9 @@ TEST_CASE("simulation: Kp 35000, Kv 220 at a 10 ms servo period diverges with th
   CHECK(out.stop_time_s < 5.0);
 }
 
-TEST_CASE("simulation: the start pose lies outside the joint-3 limit, so enforcing limits diverges at once") {
+TEST_CASE(
+    "simulation: the start pose lies outside the joint-3 limit, so enforcing limits diverges at "
+    "once") {
   const sim::SimulationOutcome free_run = simulate(1, {});
   CHECK(free_run.max_joint_limit_excursion_rad ==
         doctest::Approx(4.5 * 3.141592653589793 / 180).epsilon(0.05));
@@ -164,9 +167,10 @@ TEST_CASE("simulation: a whole run allocates nothing") {
 TEST_CASE("simulation: a path out of reach is refused before simulating, with time and pose") {
   sim::TrajectoryConfig far = sim::case_trajectory(1);
   far.end_m = {1.5, -0.15, 0.0};
-  CHECK_THROWS_WITH_AS(sim::Simulator(sim::puma560(), sim::puma560(), far, {}),
-                       doctest::Contains("trajectory: expected a path inside the workspace, found t = "),
-                       core::InputError);
+  CHECK_THROWS_WITH_AS(
+      sim::Simulator(sim::puma560(), sim::puma560(), far, {}),
+      doctest::Contains("trajectory: expected a path inside the workspace, found t = "),
+      core::InputError);
 }
 
 TEST_CASE("simulation: bad settings are named") {

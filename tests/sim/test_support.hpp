@@ -1,6 +1,6 @@
 #pragma once
-/// Shared helpers of the sim tests: the robot file and reference data of the project, deterministic random states, and
-/// tolerance checks that print the offending entry.
+/// Shared helpers of the sim tests: the robot file and reference data of the project, deterministic
+/// random states, and tolerance checks that print the offending entry.
 
 #include <doctest/doctest.h>
 
@@ -25,7 +25,9 @@ inline std::string read_text_file(const std::string& path) {
 }
 
 /// The project's PUMA 560 robot file (sim/data/puma560.json).
-inline std::string robot_file_path() { return VSSGA_ROBOT_FILE; }
+inline std::string robot_file_path() {
+  return VSSGA_ROBOT_FILE;
+}
 
 /// A file of the independent reference data (tests/data/).
 inline std::string reference_path(const std::string& name) {

@@ -55,7 +55,8 @@ TEST_CASE("case paths match the case formulas and their derivatives") {
     for (double t = 0.0; t <= 5.0; t += 0.05) {
       const sim::DesiredMotion m = trajectory.at(t);
       const double u = m.position_m.x() - 0.28;
-      CHECK(m.position_m[lateral] == doctest::Approx(0.1 * std::sin(k * u) + lateral_offset).epsilon(1e-14));
+      CHECK(m.position_m[lateral] ==
+            doctest::Approx(0.1 * std::sin(k * u) + lateral_offset).epsilon(1e-14));
       CHECK(m.position_m[constant_axis] == doctest::Approx(constant_value).epsilon(1e-14));
       if (t > h && t < 5.0 - h) {
         const sim::Vector3 fd_velocity =
@@ -75,14 +76,16 @@ TEST_CASE("case paths match the case formulas and their derivatives") {
 TEST_CASE("trajectory configuration: bad fields are named") {
   sim::TrajectoryConfig config;
   config.sample_period_s = 0.003;
-  CHECK_THROWS_WITH_AS(config.validate(),
-                       "trajectory.sample_period_s: expected a divisor of total_time_s = 5 s, found 0.003",
-                       core::InputError);
+  CHECK_THROWS_WITH_AS(
+      config.validate(),
+      "trajectory.sample_period_s: expected a divisor of total_time_s = 5 s, found 0.003",
+      core::InputError);
   config = {};
   config.ramp_time_s = 3;
-  CHECK_THROWS_WITH_AS(config.validate(),
-                       "trajectory.ramp_time_s: expected a time in (0, total_time_s / 2] = (0, 2.5] s, found 3",
-                       core::InputError);
+  CHECK_THROWS_WITH_AS(
+      config.validate(),
+      "trajectory.ramp_time_s: expected a time in (0, total_time_s / 2] = (0, 2.5] s, found 3",
+      core::InputError);
   CHECK_THROWS_WITH_AS((void)sim::case_trajectory(5),
                        "case: expected a case number 1, 2, 3 or 4, found 5", core::InputError);
 }

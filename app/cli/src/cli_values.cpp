@@ -23,9 +23,8 @@ std::vector<double> parse_number_list(std::string_view text, std::string_view ar
   std::size_t start = 0;
   while (true) {
     const std::size_t comma = text.find(',', start);
-    const std::string_view item =
-        trim(text.substr(start, comma == std::string_view::npos ? std::string_view::npos
-                                                                : comma - start));
+    const std::string_view item = trim(text.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
     const std::size_t position = values.size() + 1;
     if (item.empty()) {
       throw core::InputError(argument, "comma-separated numbers",

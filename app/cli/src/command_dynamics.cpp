@@ -57,9 +57,8 @@ void run_dynamics(const DynamicsArguments& args) {
   const sim::JointVector qdd =
       args.qdd.empty() ? sim::JointVector::Zero() : parse_joint_vector(args.qdd, "--qdd");
 
-  const sim::DynamicsOptions options{true, !args.no_motor,
-                                     args.no_friction ? sim::FrictionMode::None
-                                                      : sim::FrictionMode::Full};
+  const sim::DynamicsOptions options{
+      true, !args.no_motor, args.no_friction ? sim::FrictionMode::None : sim::FrictionMode::Full};
   sim::DynamicsWorkspace ws;
   nlohmann::json out;
   out["tau"] = to_json(sim::inverse_dynamics(model, q, qd, qdd, options, ws));
@@ -82,7 +81,8 @@ void run_dynamics(const DynamicsArguments& args) {
   };
   for (const auto& [key, value] : out.items()) {
     if (!finite(value)) {
-      throw core::InputError("--q/--qd/--qdd", "a state whose dynamics are finite in double precision",
+      throw core::InputError("--q/--qd/--qdd",
+                             "a state whose dynamics are finite in double precision",
                              fmt::format("a non-finite {} (the values overflow)", key));
     }
   }
@@ -98,9 +98,9 @@ void register_dynamics_command(CLI::App& app) {
       "Print tau, M, gravity, coriolis (C(q,qd) qd), friction, pose, jacobian and jdot_qd at a "
       "state as one JSON object (tau = M qdd + coriolis + gravity + friction)");
   auto* q = cmd->add_option("--q", args->q, "joint angles q1..q6 [rad], comma-separated");
-  auto* pose = cmd->add_option("--pose", args->pose,
-                               fmt::format("a named PUMA 560 pose instead of --q: {}",
-                                           sim::puma560_pose_names()));
+  auto* pose = cmd->add_option(
+      "--pose", args->pose,
+      fmt::format("a named PUMA 560 pose instead of --q: {}", sim::puma560_pose_names()));
   q->excludes(pose);
   pose->excludes(q);
   cmd->add_option("--qd", args->qd, "joint velocities [rad/s] (default zeros)");
@@ -110,8 +110,7 @@ void register_dynamics_command(CLI::App& app) {
   cmd->add_option("--robot", args->robot, "robot file (JSON, schema of puma560.json)");
   cmd->callback([args] {
     if (args->q.empty() && args->pose.empty()) {
-      throw core::InputError("--q", "6 comma-separated joint angles (or --pose NAME)",
-                             "nothing");
+      throw core::InputError("--q", "6 comma-separated joint angles (or --pose NAME)", "nothing");
     }
     run_dynamics(*args);
   });

@@ -8,9 +8,9 @@
 
 #include "vssga/app/cli/cli_values.hpp"
 #include "vssga/app/io/output_directory.hpp"
+#include "vssga/app/plot/tracking_report.hpp"
 #include "vssga/app/tune/robot_source.hpp"
 #include "vssga/app/tune/simulation_setup.hpp"
-#include "vssga/app/plot/tracking_report.hpp"
 #include "vssga/core/error.hpp"
 
 namespace vssga::app {
@@ -31,8 +31,10 @@ void run_simulate(const SimulateArguments& args) {
   gains.kp = parse_per_axis(args.kp, "--kp");
   gains.kv = parse_per_axis(args.kv, "--kv");
   for (int i = 0; i < 6; ++i) {
-    if (!(gains.kp[i] > 0)) throw core::InputError("--kp", "gains > 0", core::format_number(gains.kp[i]));
-    if (!(gains.kv[i] > 0)) throw core::InputError("--kv", "gains > 0", core::format_number(gains.kv[i]));
+    if (!(gains.kp[i] > 0))
+      throw core::InputError("--kp", "gains > 0", core::format_number(gains.kp[i]));
+    if (!(gains.kv[i] > 0))
+      throw core::InputError("--kv", "gains > 0", core::format_number(gains.kv[i]));
   }
   sim::SimulationConfig config;
   config.servo_period_s = args.servo_period_s;
@@ -91,13 +93,14 @@ void run_simulate(const SimulateArguments& args) {
             << fmt::format("  max position error = {:.6g} m, RMS = {:.6g} m\n", outcome.max_error_m,
                            outcome.rms_error_m)
             << fmt::format("  diverged: {}{}\n", outcome.diverged ? "yes" : "no",
-                           outcome.diverged ? fmt::format(" ({} at t = {:.3f} s)",
-                                                          sim::to_string(outcome.reason),
-                                                          outcome.stop_time_s)
-                                            : "")
+                           outcome.diverged
+                               ? fmt::format(" ({} at t = {:.3f} s)",
+                                             sim::to_string(outcome.reason), outcome.stop_time_s)
+                               : "")
             << fmt::format("  servo steps: {}, largest joint-limit excursion: {:.4f} rad\n",
                            outcome.steps, outcome.max_joint_limit_excursion_rad);
-  if (!args.out.empty()) std::cout << "  wrote " << out_dir.string() << "/trajectory.csv and plots\n";
+  if (!args.out.empty())
+    std::cout << "  wrote " << out_dir.string() << "/trajectory.csv and plots\n";
 }
 
 }  // namespace
@@ -110,14 +113,17 @@ void register_simulate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--kv", args->kv, "Kv: one value for all six axes or six comma-separated")
       ->capture_default_str();
-  cmd->add_option("--servo-period", args->servo_period_s, "servo period [s]")->capture_default_str();
+  cmd->add_option("--servo-period", args->servo_period_s, "servo period [s]")
+      ->capture_default_str();
   cmd->add_option("--substeps", args->substeps, "integrator steps per servo period")
       ->capture_default_str();
   cmd->add_option("--integrator", args->integrator, "rk4 or euler (semi-implicit)")
       ->capture_default_str();
-  auto* friction = cmd->add_option("--friction", args->friction, "plant friction: full, viscous or none")
-                       ->capture_default_str();
-  cmd->add_flag("--no-friction", args->no_friction, "short for --friction none")->excludes(friction);
+  auto* friction =
+      cmd->add_option("--friction", args->friction, "plant friction: full, viscous or none")
+          ->capture_default_str();
+  cmd->add_flag("--no-friction", args->no_friction, "short for --friction none")
+      ->excludes(friction);
   cmd->add_option("--error", args->error_measure, "error in Ev: position or pose")
       ->capture_default_str();
   cmd->add_flag("--enforce-limits", args->enforce_limits, "stop as diverged beyond a joint limit");

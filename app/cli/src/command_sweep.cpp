@@ -1,4 +1,3 @@
-#include "vssga/app/io/text_file.hpp"
 #include "vssga/app/cli/command_sweep.hpp"
 
 #include <fmt/format.h>
@@ -8,11 +7,12 @@
 #include <filesystem>
 #include <iostream>
 
-#include "vssga/app/tune/robot_source.hpp"
-#include "vssga/app/report/sweep_report.hpp"
 #include "vssga/app/cli/stop_signals.hpp"
+#include "vssga/app/io/text_file.hpp"
+#include "vssga/app/report/sweep_report.hpp"
 #include "vssga/app/sweep/sweep_runner.hpp"
 #include "vssga/app/sweep/sweep_spec.hpp"
+#include "vssga/app/tune/robot_source.hpp"
 #include "vssga/app/tune/tune_runner.hpp"
 #include "vssga/core/error.hpp"
 #ifdef VSSGA_HAVE_MPI
@@ -53,7 +53,8 @@ int run_sweep_command(const SweepArguments& args) {
     throw core::InputError("--mpi", "auto, on or off", fmt::format("\"{}\"", args.mpi));
   }
   if (args.print_plan) {
-    const SweepPlan plan = parse_sweep(read_text_file(args.config, "--config", kMaxInputFileBytes), args.config);
+    const SweepPlan plan =
+        parse_sweep(read_text_file(args.config, "--config", kMaxInputFileBytes), args.config);
     std::cout << plan.plan_csv();
     return 0;
   }

@@ -1,5 +1,3 @@
-#include "vssga/app/io/text_file.hpp"
-#include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/cli/command_tune.hpp"
 
 #include <fmt/chrono.h>
@@ -12,6 +10,8 @@
 
 #include "vssga/app/cli/stop_signals.hpp"
 #include "vssga/app/io/output_directory.hpp"
+#include "vssga/app/io/run_layout.hpp"
+#include "vssga/app/io/text_file.hpp"
 #include "vssga/app/tune/robot_source.hpp"
 #include "vssga/app/tune/tune_runner.hpp"
 #include "vssga/core/error.hpp"
@@ -31,7 +31,8 @@ struct TuneArguments {
 
 std::string default_run_directory() {
   const auto now = std::chrono::system_clock::now();
-  return fmt::format("runs/{:%Y%m%d-%H%M%S}", fmt::localtime(std::chrono::system_clock::to_time_t(now)));
+  return fmt::format("runs/{:%Y%m%d-%H%M%S}",
+                     fmt::localtime(std::chrono::system_clock::to_time_t(now)));
 }
 
 int run_tune(const TuneArguments& args) {
@@ -50,9 +51,8 @@ int run_tune(const TuneArguments& args) {
       throw core::InputError("--resume", "a run directory with config.toml",
                              fmt::format("\"{}\"", args.resume));
     }
-    const TuneConfig config =
-        parse_tune_config(read_text_file(config_path.string(), "--resume", kMaxInputFileBytes),
-                          config_path.string());
+    const TuneConfig config = parse_tune_config(
+        read_text_file(config_path.string(), "--resume", kMaxInputFileBytes), config_path.string());
     return run_tuning(config, dir, options);
   }
 
@@ -82,7 +82,8 @@ int run_tune(const TuneArguments& args) {
                config.vss ? "on" : "off", dir.string());
   const int status = run_tuning(config, dir, options);
   if (status == 0 && !args.quiet) {
-    std::cout << read_text_file((dir / layout::kSummaryMarkdown).string(), "summary", kMaxRunFileBytes);
+    std::cout << read_text_file((dir / layout::kSummaryMarkdown).string(), "summary",
+                                kMaxRunFileBytes);
   }
   return status;
 }
@@ -94,29 +95,38 @@ void register_tune_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "tune", "Tune the 12 gains with the VSS-GA (default: the method's experiment, cases 1-4)");
   std::vector<CLI::Option*> settings;
-  settings.push_back(cmd->add_option("--config", args->config_file, "TOML configuration (see --print-config)"));
-  settings.push_back(cmd->add_flag("--print-config", args->print_config, "print the effective configuration as TOML"));
+  settings.push_back(
+      cmd->add_option("--config", args->config_file, "TOML configuration (see --print-config)"));
+  settings.push_back(cmd->add_flag("--print-config", args->print_config,
+                                   "print the effective configuration as TOML"));
   // Ranges checked by CLI11 before anything runs: a negative value must not wrap around into
   // an unsigned one (--seed -1), and the flag is named rather than the config field.
-  settings.push_back(cmd->add_option("--case", args->cases, "case 1-4 (repeatable)")
-                         ->check(CLI::Range(1, 4)));
+  settings.push_back(
+      cmd->add_option("--case", args->cases, "case 1-4 (repeatable)")->check(CLI::Range(1, 4)));
   settings.push_back(cmd->add_option("--seed", args->seed, "master seed")
                          ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX})));
-  settings.push_back(cmd->add_option("--generations", args->generations, "generations after the initial one")
-                         ->check(CLI::Range(std::int64_t{1}, std::int64_t{10'000'000})));
+  settings.push_back(
+      cmd->add_option("--generations", args->generations, "generations after the initial one")
+          ->check(CLI::Range(std::int64_t{1}, std::int64_t{10'000'000})));
   settings.push_back(cmd->add_option("--population", args->population, "individuals per generation")
                          ->check(CLI::Range(std::int64_t{2}, std::int64_t{1'000'000})));
-  cmd->add_option("--threads", args->threads, "worker threads (0: all cores); results do not depend on it")
+  cmd->add_option("--threads", args->threads,
+                  "worker threads (0: all cores); results do not depend on it")
       ->check(CLI::Range(std::size_t{0}, std::size_t{1024}));
-  settings.push_back(cmd->add_flag("--no-vss", args->no_vss, "the same GA without the variable search space"));
-  settings.push_back(cmd->add_option("--out", args->out, "output directory (default runs/<date>-<time>)"));
-  settings.push_back(cmd->add_flag("--force", args->force, "write into an existing output directory"));
-  auto* resume = cmd->add_option("--resume", args->resume,
-                                 "continue the run in this directory (its config.toml decides everything)");
+  settings.push_back(
+      cmd->add_flag("--no-vss", args->no_vss, "the same GA without the variable search space"));
+  settings.push_back(
+      cmd->add_option("--out", args->out, "output directory (default runs/<date>-<time>)"));
+  settings.push_back(
+      cmd->add_flag("--force", args->force, "write into an existing output directory"));
+  auto* resume =
+      cmd->add_option("--resume", args->resume,
+                      "continue the run in this directory (its config.toml decides everything)");
   for (CLI::Option* option : settings) resume->excludes(option);
   cmd->add_flag("--quiet", args->quiet, "no progress lines");
   cmd->add_option("--stop-after-generation", args->stop_after,
-                  "testing: stop as on Ctrl-C after this generation")->group("");
+                  "testing: stop as on Ctrl-C after this generation")
+      ->group("");
   cmd->callback([args] {
     const int status = run_tune(*args);
     if (status != 0) throw CLI::RuntimeError(status);

@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <iostream>
 
-#include "vssga/app/io/text_file.hpp"
-#include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/cli/command_tune.hpp"
+#include "vssga/app/io/run_layout.hpp"
+#include "vssga/app/io/text_file.hpp"
 #include "vssga/app/tune/robot_source.hpp"
 #include "vssga/app/tune/tune_runner.hpp"
 #include "vssga/core/error.hpp"
@@ -25,10 +25,11 @@ std::vector<std::string> verify_one(const std::filesystem::path& golden, std::si
                                     std::size_t& compared) {
   namespace fs = std::filesystem;
   const fs::path config_path = golden / layout::kConfig;
-  const TuneConfig config =
-      parse_tune_config(read_text_file(config_path.string(), "--golden", kMaxInputFileBytes), config_path.string());
+  const TuneConfig config = parse_tune_config(
+      read_text_file(config_path.string(), "--golden", kMaxInputFileBytes), config_path.string());
   const fs::path scratch =
-      fs::temp_directory_path() / fmt::format("vssga-verify-{}-{}", golden.filename().string(), ::getpid());
+      fs::temp_directory_path() /
+      fmt::format("vssga-verify-{}-{}", golden.filename().string(), ::getpid());
   fs::remove_all(scratch);
   fs::create_directories(scratch);
   TuneRunOptions options;
@@ -43,7 +44,8 @@ std::vector<std::string> verify_one(const std::filesystem::path& golden, std::si
     ++compared;
     const fs::path produced = scratch / relative;
     if (!fs::exists(produced) ||
-        read_text_file(produced.string(), "verify", kMaxRunFileBytes) != read_text_file(entry.path().string(), "verify", kMaxRunFileBytes)) {
+        read_text_file(produced.string(), "verify", kMaxRunFileBytes) !=
+            read_text_file(entry.path().string(), "verify", kMaxRunFileBytes)) {
       differences.push_back(relative.string());
     }
   }
@@ -62,15 +64,18 @@ void register_verify_command(CLI::App& app) {
   cmd->callback([args] {
     namespace fs = std::filesystem;
     if (!fs::is_directory(args->golden)) {
-      throw core::InputError("--golden", "a directory of golden runs", fmt::format("\"{}\"", args->golden));
+      throw core::InputError("--golden", "a directory of golden runs",
+                             fmt::format("\"{}\"", args->golden));
     }
     if (std::string_view(VSSGA_FLAVOUR_NAME) != "portable") {
-      spdlog::warn("golden files hold portable-flavour bits; this {} build may differ in the last bits",
-                   VSSGA_FLAVOUR_NAME);
+      spdlog::warn(
+          "golden files hold portable-flavour bits; this {} build may differ in the last bits",
+          VSSGA_FLAVOUR_NAME);
     }
     std::vector<fs::path> runs;
     for (const auto& entry : fs::directory_iterator(args->golden)) {
-      if (fs::exists(entry.path() / layout::kConfig) && fs::is_directory(entry.path() / "expected")) {
+      if (fs::exists(entry.path() / layout::kConfig) &&
+          fs::is_directory(entry.path() / "expected")) {
         runs.push_back(entry.path());
       }
     }
@@ -84,7 +89,8 @@ void register_verify_command(CLI::App& app) {
       std::size_t compared = 0;
       const std::vector<std::string> differences = verify_one(run, args->threads, compared);
       if (differences.empty()) {
-        std::cout << fmt::format("golden {}: identical ({} files)\n", run.filename().string(), compared);
+        std::cout << fmt::format("golden {}: identical ({} files)\n", run.filename().string(),
+                                 compared);
       } else {
         all_same = false;
         std::cout << fmt::format("golden {}: DIFFERENT: {}\n", run.filename().string(),

@@ -6,15 +6,14 @@
 #include <unistd.h>
 
 #include <cerrno>
-
 #include <system_error>
 
 #include "vssga/core/error.hpp"
 
 namespace vssga::app {
 
-std::filesystem::path prepare_output_directory(const std::string& path,
-                                               const std::string& argument, bool allow_existing) {
+std::filesystem::path prepare_output_directory(const std::string& path, const std::string& argument,
+                                               bool allow_existing) {
   namespace fs = std::filesystem;
   const fs::path dir(path);
   std::error_code ec;
@@ -42,9 +41,9 @@ DirectoryLock::DirectoryLock(const std::filesystem::path& dir, const std::string
   const std::filesystem::path path = dir / lock_name;
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
   if (fd_ < 0) {
-    throw core::InputError(argument, "a directory where vssga can create its lock file",
-                           fmt::format("\"{}\" ({})", path.string(),
-                                       std::system_category().message(errno)));
+    throw core::InputError(
+        argument, "a directory where vssga can create its lock file",
+        fmt::format("\"{}\" ({})", path.string(), std::system_category().message(errno)));
   }
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int error = errno;

@@ -2,7 +2,9 @@
 
 namespace vssga::app::layout {
 
-std::string case_folder(int case_number) { return "case" + std::to_string(case_number); }
+std::string case_folder(int case_number) {
+  return "case" + std::to_string(case_number);
+}
 
 std::filesystem::path case_dir(const std::filesystem::path& run_dir, int case_number) {
   return run_dir / case_folder(case_number);

@@ -20,8 +20,10 @@ namespace vssga::app {
 std::string gnuplot_quote(const std::filesystem::path& path) {
   std::string out = "'";
   for (const char c : path.string()) {
-    if (c == '\'') out += "''";  // gnuplot doubles a quote inside single quotes
-    else out += c;
+    if (c == '\'')
+      out += "''";  // gnuplot doubles a quote inside single quotes
+    else
+      out += c;
   }
   return out + "'";
 }

@@ -1,4 +1,3 @@
-#include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/report/sweep_report.hpp"
 
 #include <fmt/format.h>
@@ -13,11 +12,12 @@
 #include <vector>
 
 #include "vssga/app/io/csv_text.hpp"
-#include "vssga/app/report/mann_whitney.hpp"
-#include "vssga/app/plot/plots.hpp"
-#include "vssga/app/report/quantiles.hpp"
 #include "vssga/app/io/numbers.hpp"
+#include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/io/text_file.hpp"
+#include "vssga/app/plot/plots.hpp"
+#include "vssga/app/report/mann_whitney.hpp"
+#include "vssga/app/report/quantiles.hpp"
 #include "vssga/core/atomic_file.hpp"
 #include "vssga/core/error.hpp"
 
@@ -43,7 +43,8 @@ struct Table {
 Table read_table(const fs::path& path) {
   Table table;
   table.path = path.string();
-  const std::vector<std::string> lines = lines_of(read_text_file(path.string(), "DIR", kMaxRunFileBytes));
+  const std::vector<std::string> lines =
+      lines_of(read_text_file(path.string(), "DIR", kMaxRunFileBytes));
   if (lines.empty()) throw InputError(table.path, "a CSV header", "an empty file");
   table.header = split_fields(lines.front());
   for (std::size_t i = 1; i < lines.size(); ++i) {
@@ -254,7 +255,8 @@ fs::path write_sweep_report(const fs::path& dir) {
   std::string sweep_name;
   if (fs::exists(dir / layout::kSweepFile)) {
     // The [sweep] name, if any, without re-expanding the plan.
-    for (const std::string& line : lines_of(read_text_file((dir / layout::kSweepFile).string(), "DIR", kMaxInputFileBytes))) {
+    for (const std::string& line :
+         lines_of(read_text_file((dir / layout::kSweepFile).string(), "DIR", kMaxInputFileBytes))) {
       if (line.rfind("name", 0) == 0 && line.find('"') != std::string::npos && sweep_name.empty()) {
         const auto a = line.find('"'), b = line.rfind('"');
         if (b > a) sweep_name = line.substr(a + 1, b - a - 1);
@@ -282,7 +284,8 @@ fs::path write_sweep_report(const fs::path& dir) {
     const Table history =
         read_table(layout::case_dir(dir / layout::kRuns / r.id, r.case_number) / layout::kHistory);
     const std::size_t c_best = history.column("best_ev");
-    for (const auto& h : history.rows) r.best_ev_history.push_back(parse_number(h[c_best], history.path));
+    for (const auto& h : history.rows)
+      r.best_ev_history.push_back(parse_number(h[c_best], history.path));
     const fs::path transitions_path =
         layout::case_dir(dir / layout::kRuns / r.id, r.case_number) / layout::kTransitions;
     if (fs::exists(transitions_path)) {

@@ -1,6 +1,4 @@
 // The MPI sweep: rank 0 coordinates, ranks 1..N-1 run. See sweep_mpi.hpp for the contract.
-#include "vssga/app/io/text_file.hpp"
-#include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/sweep/sweep_mpi.hpp"
 
 #include <fmt/format.h>
@@ -15,6 +13,8 @@
 #include <thread>
 
 #include "vssga/app/io/csv_text.hpp"
+#include "vssga/app/io/run_layout.hpp"
+#include "vssga/app/io/text_file.hpp"
 #include "vssga/app/tune/robot_source.hpp"
 #include "vssga/app/tune/tune_runner.hpp"
 #include "vssga/core/batch_evaluator.hpp"

@@ -1,8 +1,3 @@
-#include "vssga/app/io/duration.hpp"
-#include "vssga/app/io/numbers.hpp"
-#include "vssga/app/io/output_directory.hpp"
-#include "vssga/app/io/run_layout.hpp"
-#include "vssga/app/io/text_file.hpp"
 #include "vssga/app/sweep/sweep_runner.hpp"
 
 #include <fcntl.h>
@@ -22,6 +17,11 @@
 #include <thread>
 
 #include "vssga/app/io/csv_text.hpp"
+#include "vssga/app/io/duration.hpp"
+#include "vssga/app/io/numbers.hpp"
+#include "vssga/app/io/output_directory.hpp"
+#include "vssga/app/io/run_layout.hpp"
+#include "vssga/app/io/text_file.hpp"
 #include "vssga/app/tune/robot_source.hpp"
 #include "vssga/app/tune/tune_runner.hpp"
 #include "vssga/core/atomic_file.hpp"
@@ -83,7 +83,8 @@ SweepRow read_run_row(const SweepPlan& plan, const SweepRun& run, const fs::path
   }
   // history.csv: best Ev per generation and the diverged evaluations.
   const fs::path history_path = case_dir / layout::kHistory;
-  const std::vector<std::string> history = lines_of(read_text_file(history_path.string(), "sweep", kMaxRunFileBytes));
+  const std::vector<std::string> history =
+      lines_of(read_text_file(history_path.string(), "sweep", kMaxRunFileBytes));
   if (history.size() < 2)
     throw InputError(history_path.string(), "a header and generations", "no rows");
   const std::vector<std::string> header = split_fields(history.front(), ',');
@@ -109,7 +110,8 @@ SweepRow read_run_row(const SweepPlan& plan, const SweepRun& run, const fs::path
   // timing.csv: wall time per generation (after a resume too: the checkpoint keeps it).
   double wall = 0;
   const fs::path timing_path = case_dir / layout::kTiming;
-  const std::vector<std::string> timing = lines_of(read_text_file(timing_path.string(), "sweep", kMaxRunFileBytes));
+  const std::vector<std::string> timing =
+      lines_of(read_text_file(timing_path.string(), "sweep", kMaxRunFileBytes));
   for (std::size_t i = 1; i < timing.size(); ++i) {
     const std::vector<std::string> f = split_fields(timing[i], ',');
     if (f.size() >= 2) wall += parse_number(f[1], timing_path.string());
@@ -151,7 +153,8 @@ void write_results_files(const fs::path& dir, const SweepPlan& plan,
 }
 
 std::map<std::size_t, SweepRow> read_results_file(const fs::path& path) {
-  const std::vector<std::string> lines = lines_of(read_text_file(path.string(), "results", kMaxRunFileBytes));
+  const std::vector<std::string> lines =
+      lines_of(read_text_file(path.string(), "results", kMaxRunFileBytes));
   if (lines.empty() || lines.front().rfind("run_index,", 0) != 0 ||
       lines.front().substr(lines.front().rfind(',') + 1) != "wall_time_s") {
     throw InputError(path.string(), "a results.csv written by vssga sweep", "another header");
@@ -180,7 +183,8 @@ SweepDirectory::SweepDirectory(const SweepPlan& plan, const std::string& sweep_t
     if (!fs::is_directory(dir_, ec)) {
       throw InputError(argument, "a directory", fmt::format("\"{}\" is a file", dir_.string()));
     }
-    if (!fs::is_empty(dir_, ec) && !fs::exists(dir_ / layout::kPlan) && !killed_before_its_plan(dir_)) {
+    if (!fs::is_empty(dir_, ec) && !fs::exists(dir_ / layout::kPlan) &&
+        !killed_before_its_plan(dir_)) {
       throw InputError(argument, "a new or empty directory, or a sweep directory to resume",
                        fmt::format("\"{}\" (not empty, no plan.csv)", dir_.string()));
     }
@@ -216,14 +220,16 @@ SweepDirectory::SweepDirectory(const SweepPlan& plan, const std::string& sweep_t
     const fs::path case_path = case_dir_of(run_path, run);
     if (fs::exists(case_path / layout::kBest)) {
       const nlohmann::json best = nlohmann::json::parse(
-          read_text_file((case_path / layout::kBest).string(), argument, kMaxRunFileBytes), nullptr, false);
+          read_text_file((case_path / layout::kBest).string(), argument, kMaxRunFileBytes), nullptr,
+          false);
       if (!best.is_discarded() && best.value("config_hash", std::string()) == run.config_hash) {
         progress_[run.index] = RunProgress::Finished;
         rows_[run.index] = read_run_row(plan, run, run_path);
         continue;
       }
     }
-    if (fs::exists(case_path / layout::kCheckpoint)) progress_[run.index] = RunProgress::Checkpointed;
+    if (fs::exists(case_path / layout::kCheckpoint))
+      progress_[run.index] = RunProgress::Checkpointed;
   }
   for (const auto& entry : fs::directory_iterator(dir_ / layout::kRuns)) {
     const std::string name = entry.path().filename().string();
@@ -237,7 +243,6 @@ SweepDirectory::SweepDirectory(const SweepPlan& plan, const std::string& sweep_t
 }
 
 SweepDirectory::~SweepDirectory() = default;
-
 
 fs::path SweepDirectory::run_dir(const SweepRun& run) const {
   return dir_ / layout::kRuns / run.id;
@@ -338,8 +343,8 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, con
         ++outcome.finished;
         busy_s += seconds;
         const nlohmann::json best = nlohmann::json::parse(read_text_file(
-            (layout::case_dir(run_dir, run.config.cases.front()) / layout::kBest).string(),
-            "sweep", kMaxRunFileBytes));
+            (layout::case_dir(run_dir, run.config.cases.front()) / layout::kBest).string(), "sweep",
+            kMaxRunFileBytes));
         outcome.evaluations += best.at("evaluations").get<std::size_t>();
         if (!options.quiet) {
           const double per_run = busy_s / static_cast<double>(done) / static_cast<double>(jobs);

@@ -29,7 +29,8 @@ const std::vector<AxisKey>& axis_keys() {
       std::string name = key;
       if (section == "run" && key == "cases") name = "case";
       if (section == "vss" && key == "enabled") name = "vss";
-      if (section == "vss" && (key == "kv_half_width" || key == "kp_half_width")) name = "vss_" + key;
+      if (section == "vss" && (key == "kv_half_width" || key == "kp_half_width"))
+        name = "vss_" + key;
       out.push_back({name, section, key});
     }
     return out;
@@ -145,10 +146,10 @@ SweepPlan parse_sweep(const std::string& toml_text, const std::string& source) {
   const std::vector<std::string> top = {"sweep", "base", "axes", "runs"};
   for (const std::string& key : keys_in_file_order(file)) {
     if (std::find(top.begin(), top.end(), key) == top.end()) {
-      throw InputError(
-          key,
-          fmt::format("[sweep], [base], [axes] or [[runs]] (did you mean {}?)", nearest_name(key, top)),
-          "an unknown table");
+      throw InputError(key,
+                       fmt::format("[sweep], [base], [axes] or [[runs]] (did you mean {}?)",
+                                   nearest_name(key, top)),
+                       "an unknown table");
     }
   }
   SweepPlan plan;
@@ -177,7 +178,8 @@ SweepPlan parse_sweep(const std::string& toml_text, const std::string& source) {
   std::vector<std::pair<const AxisKey*, std::vector<const toml::node*>>> axes;
   if (const toml::node* node = file.get("axes")) {
     const toml::table* table = node->as_table();
-    if (table == nullptr) throw InputError("axes", "a table of axis = [values]", toml_type_name(*node));
+    if (table == nullptr)
+      throw InputError("axes", "a table of axis = [values]", toml_type_name(*node));
     for (const std::string& name : keys_in_file_order(*table)) {
       const std::string where = "axes." + name;
       const AxisKey& axis = require_axis(name, where);
@@ -227,7 +229,8 @@ SweepPlan parse_sweep(const std::string& toml_text, const std::string& source) {
           std::vector<std::string> names = sweep_axis_names();
           names.push_back("name");
           throw InputError(
-              where, fmt::format("a known axis or name (did you mean {}?)", nearest_name(key, names)),
+              where,
+              fmt::format("a known axis or name (did you mean {}?)", nearest_name(key, names)),
               fmt::format("\"{}\"", key));
         }
         check_scalar(value, where);

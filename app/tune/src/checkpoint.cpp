@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-#include "vssga/app/tune/robot_source.hpp"
 #include "vssga/app/io/fnv1a.hpp"
 #include "vssga/app/io/text_file.hpp"
+#include "vssga/app/tune/robot_source.hpp"
 #include "vssga/core/atomic_file.hpp"
 #include "vssga/core/error.hpp"
 
@@ -22,7 +22,9 @@ using nlohmann::json;
 constexpr const char* kFormat = "vssga-checkpoint-2";
 
 // Doubles travel as the hex of their bit patterns: exact, and NaN-proof.
-std::string bits_of(double v) { return fmt::format("{:016x}", std::bit_cast<std::uint64_t>(v)); }
+std::string bits_of(double v) {
+  return fmt::format("{:016x}", std::bit_cast<std::uint64_t>(v));
+}
 
 /// 16 hex digits exactly (what bits_of writes); anything else is refused.
 std::uint64_t word_of(const json& j) {
@@ -34,23 +36,30 @@ std::uint64_t word_of(const json& j) {
   }
   return value;
 }
-double double_of(const json& j) { return std::bit_cast<double>(word_of(j)); }
+double double_of(const json& j) {
+  return std::bit_cast<double>(word_of(j));
+}
 
 // Integers are read only from JSON integers within range: nlohmann's get<int>() of a float
 // (or of 1e300) is a cast with undefined behaviour.
 int int_of(const json& j) {
-  if (!j.is_number_integer()) throw std::invalid_argument(fmt::format("expected an integer, found {}", j.type_name()));
+  if (!j.is_number_integer())
+    throw std::invalid_argument(fmt::format("expected an integer, found {}", j.type_name()));
   const std::int64_t v = j.get<std::int64_t>();
-  if (v < INT32_MIN || v > INT32_MAX) throw std::invalid_argument(fmt::format("integer {} out of range", v));
+  if (v < INT32_MIN || v > INT32_MAX)
+    throw std::invalid_argument(fmt::format("integer {} out of range", v));
   return static_cast<int>(v);
 }
 std::size_t count_of(const json& j) {
-  if (!j.is_number_unsigned()) throw std::invalid_argument(fmt::format("expected a count, found {}", j.type_name()));
+  if (!j.is_number_unsigned())
+    throw std::invalid_argument(fmt::format("expected a count, found {}", j.type_name()));
   return j.get<std::size_t>();
 }
 const json& array_at(const json& j, const char* key) {
   const json& a = j.at(key);
-  if (!a.is_array()) throw std::invalid_argument(fmt::format("\"{}\": expected an array, found {}", key, a.type_name()));
+  if (!a.is_array())
+    throw std::invalid_argument(
+        fmt::format("\"{}\": expected an array, found {}", key, a.type_name()));
   return a;
 }
 json doubles(std::span<const double> values) {
@@ -59,7 +68,8 @@ json doubles(std::span<const double> values) {
   return out;
 }
 std::vector<double> doubles_of(const json& j) {
-  if (!j.is_array()) throw std::invalid_argument(fmt::format("expected an array, found {}", j.type_name()));
+  if (!j.is_array())
+    throw std::invalid_argument(fmt::format("expected an array, found {}", j.type_name()));
   std::vector<double> out;
   for (const json& v : j) out.push_back(double_of(v));
   return out;
@@ -71,7 +81,8 @@ json space_to_json(const ga::SearchSpace& space) {
     lo.push_back(bits_of(i.lo));
     hi.push_back(bits_of(i.hi));
   }
-  return {{"lo", lo}, {"hi", hi}, {"bits", std::vector<int>(space.bits().begin(), space.bits().end())}};
+  return {
+      {"lo", lo}, {"hi", hi}, {"bits", std::vector<int>(space.bits().begin(), space.bits().end())}};
 }
 ga::SearchSpace space_of(const json& j) {
   const json& lo = array_at(j, "lo");
@@ -79,22 +90,28 @@ ga::SearchSpace space_of(const json& j) {
   const json& bits_json = array_at(j, "bits");
   if (lo.size() != hi.size()) throw std::invalid_argument("space: lo and hi differ in length");
   std::vector<ga::Interval> intervals;
-  for (std::size_t i = 0; i < lo.size(); ++i) intervals.push_back({double_of(lo.at(i)), double_of(hi.at(i))});
+  for (std::size_t i = 0; i < lo.size(); ++i)
+    intervals.push_back({double_of(lo.at(i)), double_of(hi.at(i))});
   std::vector<int> bits;
   for (const json& b : bits_json) bits.push_back(int_of(b));
   return ga::SearchSpace(intervals, bits);
 }
 
-json result_to_json(const core::EvaluationResult& r) { return {bits_of(r.cost), r.penalized}; }
+json result_to_json(const core::EvaluationResult& r) {
+  return {bits_of(r.cost), r.penalized};
+}
 core::EvaluationResult result_of(const json& j) {
   if (!j.is_array() || j.size() != 2) throw std::invalid_argument("a result is [cost, penalized]");
   return {double_of(j.at(0)), j.at(1).get<bool>()};
 }
 
-int state_number(ga::VssState s) { return s == ga::VssState::Normal ? 0 : 1; }
+int state_number(ga::VssState s) {
+  return s == ga::VssState::Normal ? 0 : 1;
+}
 ga::VssState state_of(const json& j) {
   const int v = int_of(j);
-  if (v != 0 && v != 1) throw std::invalid_argument(fmt::format("VSS state {} (expected 0 or 1)", v));
+  if (v != 0 && v != 1)
+    throw std::invalid_argument(fmt::format("VSS state {} (expected 0 or 1)", v));
   return v == 0 ? ga::VssState::Normal : ga::VssState::Narrowed;
 }
 
@@ -121,7 +138,8 @@ void append_hex(std::string& out, std::uint64_t word) {
 void append_cache_text(std::string& out, const ga::EvaluationCache& cache, int dimension) {
   out.reserve(out.size() + cache.size() * (static_cast<std::size_t>(dimension + 1) * 16 + 1));
   for (const auto& [key, result] : cache) {
-    if (key.size() != static_cast<std::size_t>(dimension)) throw std::logic_error("checkpoint: cache keys differ in length");
+    if (key.size() != static_cast<std::size_t>(dimension))
+      throw std::logic_error("checkpoint: cache keys differ in length");
     for (const std::uint64_t word : key) append_hex(out, word);
     append_hex(out, std::bit_cast<std::uint64_t>(result.cost));
     out.push_back(result.penalized ? '1' : '0');
@@ -139,7 +157,8 @@ std::uint64_t word_of_text(std::string_view text) {
 
 ga::EvaluationCache cache_of_text(std::string_view text, int dimension) {
   if (dimension < 0 || dimension > kMaxCacheDimension) {
-    throw std::invalid_argument(fmt::format("cache_dimension {} outside 0..{}", dimension, kMaxCacheDimension));
+    throw std::invalid_argument(
+        fmt::format("cache_dimension {} outside 0..{}", dimension, kMaxCacheDimension));
   }
   ga::EvaluationCache cache;
   if (dimension == 0) {
@@ -148,12 +167,13 @@ ga::EvaluationCache cache_of_text(std::string_view text, int dimension) {
   }
   const std::size_t record = static_cast<std::size_t>(dimension + 1) * 16 + 1;
   if (text.size() % record != 0) {
-    throw std::invalid_argument(fmt::format("cache: {} characters, not a whole number of {}-character records",
-                                            text.size(), record));
+    throw std::invalid_argument(fmt::format(
+        "cache: {} characters, not a whole number of {}-character records", text.size(), record));
   }
   for (std::size_t at = 0; at < text.size(); at += record) {
     ga::CacheKey key(static_cast<std::size_t>(dimension));
-    for (std::size_t w = 0; w < key.size(); ++w) key[w] = word_of_text(text.substr(at + 16 * w, 16));
+    for (std::size_t w = 0; w < key.size(); ++w)
+      key[w] = word_of_text(text.substr(at + 16 * w, 16));
     const double cost = std::bit_cast<double>(word_of_text(text.substr(at + record - 17, 16)));
     const char flag = text[at + record - 1];
     if (flag != '0' && flag != '1') {
@@ -170,23 +190,32 @@ ga::EvaluationCache cache_of_text(std::string_view text, int dimension) {
 json state_to_json(const ga::GaState& s) {
   json population = json::array();
   for (const ga::Individual& ind : s.population) {
-    population.push_back({{"genome", ind.genome.to_string()}, {"x", doubles(ind.x)},
+    population.push_back({{"genome", ind.genome.to_string()},
+                          {"x", doubles(ind.x)},
                           {"result", result_to_json(ind.result)}});
   }
   json history = json::array();
   for (const ga::GenerationRecord& r : s.history) {
-    history.push_back({{"generation", r.generation}, {"best_cost", bits_of(r.best_cost)},
-                       {"best_x", doubles(r.best_x)}, {"pop_best", bits_of(r.pop_best)},
-                       {"pop_mean", bits_of(r.pop_mean)}, {"pop_median", bits_of(r.pop_median)},
-                       {"pop_worst", bits_of(r.pop_worst)}, {"vss_state", state_number(r.vss_state)},
-                       {"space", space_to_json(r.space)}, {"evaluations", r.evaluations},
-                       {"cache_hits", r.cache_hits}, {"penalized", r.penalized},
+    history.push_back({{"generation", r.generation},
+                       {"best_cost", bits_of(r.best_cost)},
+                       {"best_x", doubles(r.best_x)},
+                       {"pop_best", bits_of(r.pop_best)},
+                       {"pop_mean", bits_of(r.pop_mean)},
+                       {"pop_median", bits_of(r.pop_median)},
+                       {"pop_worst", bits_of(r.pop_worst)},
+                       {"vss_state", state_number(r.vss_state)},
+                       {"space", space_to_json(r.space)},
+                       {"evaluations", r.evaluations},
+                       {"cache_hits", r.cache_hits},
+                       {"penalized", r.penalized},
                        {"wall_time_s", bits_of(r.wall_time_s)}});
   }
   json transitions = json::array();
   for (const ga::Transition& t : s.transitions) {
-    transitions.push_back({{"generation", t.generation}, {"from", state_number(t.from)},
-                           {"to", state_number(t.to)}, {"space_after", space_to_json(t.space_after)}});
+    transitions.push_back({{"generation", t.generation},
+                           {"from", state_number(t.from)},
+                           {"to", state_number(t.to)},
+                           {"space_after", space_to_json(t.space_after)}});
   }
   return {{"next_generation", s.next_generation},
           {"population", population},
@@ -197,7 +226,8 @@ json state_to_json(const ga::GaState& s) {
             {"narrowed_generations", s.stagnation.narrowed_generations},
             {"reference_best_cost", bits_of(s.stagnation.reference_best_cost)}}},
           {"best",
-           {{"x", doubles(s.best.x)}, {"result", result_to_json(s.best.result)},
+           {{"x", doubles(s.best.x)},
+            {"result", result_to_json(s.best.result)},
             {"generation", s.best.generation}}},
           {"evaluations", s.evaluations},
           {"cache_hits", s.cache_hits},
@@ -221,7 +251,9 @@ ga::GaState state_of_json(const json& j) {
   s.best = {doubles_of(j.at("best").at("x")), result_of(j.at("best").at("result")),
             int_of(j.at("best").at("generation"))};
   const json& cache = j.at("cache");
-  if (!cache.is_string()) throw std::invalid_argument(fmt::format("\"cache\": expected a string, found {}", cache.type_name()));
+  if (!cache.is_string())
+    throw std::invalid_argument(
+        fmt::format("\"cache\": expected a string, found {}", cache.type_name()));
   s.cache = cache_of_text(cache.get_ref<const std::string&>(), int_of(j.at("cache_dimension")));
   s.evaluations = count_of(j.at("evaluations"));
   s.cache_hits = count_of(j.at("cache_hits"));
@@ -251,8 +283,10 @@ ga::GaState state_of_json(const json& j) {
 }
 
 std::string header_line(std::string_view state_json, const std::string& config_hash) {
-  const json header = {{"format", kFormat}, {"version", VSSGA_VERSION_STRING},
-                       {"config_hash", config_hash}, {"checksum", fnv1a_64_hex(state_json)}};
+  const json header = {{"format", kFormat},
+                       {"version", VSSGA_VERSION_STRING},
+                       {"config_hash", config_hash},
+                       {"checksum", fnv1a_64_hex(state_json)}};
   return header.dump() + '\n';
 }
 
@@ -308,12 +342,14 @@ ga::GaState parse_checkpoint(std::string_view text, const std::string& name,
                            field("version"));
   }
   if (field("config_hash") != config_hash) {
-    throw core::InputError(name, fmt::format("a checkpoint of this configuration (hash {})", config_hash),
+    throw core::InputError(name,
+                           fmt::format("a checkpoint of this configuration (hash {})", config_hash),
                            fmt::format("hash {}", field("config_hash")));
   }
   if (field("checksum") != fnv1a_64_hex(body)) {
-    throw core::InputError(name, fmt::format("checksum {}", field("checksum")),
-                           fmt::format("{} (the file is truncated or corrupted)", fnv1a_64_hex(body)));
+    throw core::InputError(
+        name, fmt::format("checksum {}", field("checksum")),
+        fmt::format("{} (the file is truncated or corrupted)", fnv1a_64_hex(body)));
   }
   try {
     return state_of_json(json::parse(body));

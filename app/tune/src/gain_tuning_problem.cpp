@@ -32,8 +32,7 @@ std::unique_ptr<core::EvaluationWorkspace> GainTuningProblem::make_workspace() c
 core::EvaluationResult GainTuningProblem::evaluate(std::span<const double> x,
                                                    core::EvaluationWorkspace& ws) const {
   auto& scratch = static_cast<SimulationScratch&>(ws);
-  const sim::SimulationOutcome outcome =
-      simulator_->run(gains_from_point(x), scratch.simulation);
+  const sim::SimulationOutcome outcome = simulator_->run(gains_from_point(x), scratch.simulation);
   return {outcome.ev, outcome.diverged};
 }
 

@@ -10,11 +10,13 @@ namespace vssga::app {
 
 ProgressDisplay::ProgressDisplay(std::FILE* stream, bool quiet)
     : stream_(stream),
-      mode_(quiet                      ? Mode::Silent
+      mode_(quiet                        ? Mode::Silent
             : ::isatty(::fileno(stream)) ? Mode::Live
                                          : Mode::Lines) {}
 
-ProgressDisplay::~ProgressDisplay() { close_line(); }
+ProgressDisplay::~ProgressDisplay() {
+  close_line();
+}
 
 std::string ProgressDisplay::status_text(const ProgressSample& s) {
   std::string text =

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-
 #include "vssga/app/io/text_file.hpp"
 #include "vssga/core/error.hpp"
 #include "vssga/sim/puma560.hpp"

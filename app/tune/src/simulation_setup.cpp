@@ -31,9 +31,12 @@ const char* to_word(sim::Integrator integrator) noexcept {
 
 const char* to_word(sim::FrictionMode mode) noexcept {
   switch (mode) {
-    case sim::FrictionMode::Full: return "full";
-    case sim::FrictionMode::Viscous: return "viscous";
-    case sim::FrictionMode::None: return "none";
+    case sim::FrictionMode::Full:
+      return "full";
+    case sim::FrictionMode::Viscous:
+      return "viscous";
+    case sim::FrictionMode::None:
+      return "none";
   }
   return "full";
 }

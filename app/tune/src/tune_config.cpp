@@ -56,20 +56,18 @@ void put(toml::table& table, const std::string& section, const std::string& key,
 std::vector<Field> fields(TuneConfig& c) {
   std::vector<Field> out;
   const auto add_double = [&](const char* section, const char* key, double& field) {
-    out.push_back({section, key,
-                   [&field](const toml::node& n, const std::string& name) {
-                     field = read_double(n, name);
-                   },
-                   [&field] { return number_text(field); },
-                   [section, key, &field](toml::table& t) { put(t, section, key, field); }});
+    out.push_back(
+        {section, key,
+         [&field](const toml::node& n, const std::string& name) { field = read_double(n, name); },
+         [&field] { return number_text(field); },
+         [section, key, &field](toml::table& t) { put(t, section, key, field); }});
   };
   const auto add_integer = [&](const char* section, const char* key, std::int64_t& field) {
-    out.push_back({section, key,
-                   [&field](const toml::node& n, const std::string& name) {
-                     field = read_integer(n, name);
-                   },
-                   [&field] { return std::to_string(field); },
-                   [section, key, &field](toml::table& t) { put(t, section, key, field); }});
+    out.push_back(
+        {section, key,
+         [&field](const toml::node& n, const std::string& name) { field = read_integer(n, name); },
+         [&field] { return std::to_string(field); },
+         [section, key, &field](toml::table& t) { put(t, section, key, field); }});
   };
   const auto add_bool = [&](const char* section, const char* key, bool& field) {
     out.push_back({section, key,
@@ -96,14 +94,16 @@ std::vector<Field> fields(TuneConfig& c) {
                    [&field](const toml::node& n, const std::string& name) {
                      const auto* array = n.as_array();
                      if (!array || array->size() != 3) {
-                       throw InputError(name, "an array of 3 numbers (x, y, z) [m]",
-                                        array ? fmt::format("{} items", array->size()) : toml_type_name(n));
+                       throw InputError(
+                           name, "an array of 3 numbers (x, y, z) [m]",
+                           array ? fmt::format("{} items", array->size()) : toml_type_name(n));
                      }
-                     for (std::size_t i = 0; i < 3; ++i) field[i] = read_double(*array->get(i), name);
+                     for (std::size_t i = 0; i < 3; ++i)
+                       field[i] = read_double(*array->get(i), name);
                    },
                    [&field] {
-                     return fmt::format("[{}, {}, {}]", number_text(field[0]), number_text(field[1]),
-                                        number_text(field[2]));
+                     return fmt::format("[{}, {}, {}]", number_text(field[0]),
+                                        number_text(field[1]), number_text(field[2]));
                    },
                    [section, key, &field](toml::table& t) {
                      put(t, section, key, toml::array{field[0], field[1], field[2]});
@@ -112,7 +112,8 @@ std::vector<Field> fields(TuneConfig& c) {
   out.push_back({"run", "cases",
                  [&c](const toml::node& n, const std::string& name) {
                    const auto* array = n.as_array();
-                   if (!array) throw InputError(name, "an array of case numbers", toml_type_name(n));
+                   if (!array)
+                     throw InputError(name, "an array of case numbers", toml_type_name(n));
                    c.cases.clear();
                    for (const toml::node& item : *array) {
                      // Range-check before narrowing: 4294967297 must not become case 1.
@@ -129,16 +130,15 @@ std::vector<Field> fields(TuneConfig& c) {
                    for (const int k : c.cases) cases.push_back(k);
                    put(t, "run", "cases", std::move(cases));
                  }});
-  out.push_back({"run", "seed",
-                 [&c](const toml::node& n, const std::string& name) {
-                   const std::int64_t v = read_integer(n, name);
-                   if (v < 0) throw InputError(name, "a seed >= 0", std::to_string(v));
-                   c.seed = static_cast<std::uint64_t>(v);
-                 },
-                 [&c] { return std::to_string(c.seed); },
-                 [&c](toml::table& t) {
-                   put(t, "run", "seed", static_cast<std::int64_t>(c.seed));
-                 }});
+  out.push_back(
+      {"run", "seed",
+       [&c](const toml::node& n, const std::string& name) {
+         const std::int64_t v = read_integer(n, name);
+         if (v < 0) throw InputError(name, "a seed >= 0", std::to_string(v));
+         c.seed = static_cast<std::uint64_t>(v);
+       },
+       [&c] { return std::to_string(c.seed); },
+       [&c](toml::table& t) { put(t, "run", "seed", static_cast<std::int64_t>(c.seed)); }});
   add_integer("ga", "population", c.population);
   add_integer("ga", "generations", c.generations);
   add_integer("ga", "elites", c.elites);
@@ -185,7 +185,8 @@ std::vector<Field> fields(TuneConfig& c) {
   return out;
 }
 
-void require(bool ok, const std::string& field, const std::string& expected, const std::string& found) {
+void require(bool ok, const std::string& field, const std::string& expected,
+             const std::string& found) {
   if (!ok) throw InputError(field, expected, found);
 }
 
@@ -234,9 +235,10 @@ void TuneConfig::validate() const {
   kGenerationsRange.check(generations, "ga.generations");
   // Bounded memory: the evaluation cache and the checkpoint grow with the evaluations of a
   // case (at most about 1.5 KiB each at the peak of a checkpoint write, docs/RELIABILITY.md).
-  require(population * (generations + 1) <= kMaxEvaluations, "ga.population * (ga.generations + 1)",
-          fmt::format("at most {} evaluations per case (memory: up to 1.5 KiB each)", kMaxEvaluations),
-          fmt::format("{} * {} = {}", population, generations + 1, population * (generations + 1)));
+  require(
+      population * (generations + 1) <= kMaxEvaluations, "ga.population * (ga.generations + 1)",
+      fmt::format("at most {} evaluations per case (memory: up to 1.5 KiB each)", kMaxEvaluations),
+      fmt::format("{} * {} = {}", population, generations + 1, population * (generations + 1)));
   require(elites >= 0 && elites + 1 < population, "ga.elites",
           fmt::format("0 <= elites < population - 1 = {}", population - 1), std::to_string(elites));
   require(tournament_size >= 1 && tournament_size <= population, "ga.tournament_size",
@@ -315,7 +317,9 @@ std::string to_toml(const TuneConfig& config) {
   return out;
 }
 
-std::string config_hash(const TuneConfig& config) { return fnv1a_64_hex(to_toml(config)); }
+std::string config_hash(const TuneConfig& config) {
+  return fnv1a_64_hex(to_toml(config));
+}
 
 ga::GaConfig make_ga_config(const TuneConfig& c) {
   ga::GaConfig g;

@@ -1,5 +1,3 @@
-#include "vssga/app/io/text_file.hpp"
-#include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/tune/tune_outputs.hpp"
 
 #include <fmt/format.h>
@@ -7,6 +5,8 @@
 #include <algorithm>
 #include <nlohmann/json.hpp>
 
+#include "vssga/app/io/run_layout.hpp"
+#include "vssga/app/io/text_file.hpp"
 #include "vssga/app/plot/plots.hpp"
 #include "vssga/app/tune/robot_source.hpp"
 #include "vssga/core/atomic_file.hpp"
@@ -48,8 +48,10 @@ void write_history_files(const std::filesystem::path& case_dir, const ga::GaStat
   }
   transitions += '\n';
   for (const ga::Transition& t : state.transitions) {
-    transitions += fmt::format("{},{},{}", t.generation, ga::to_string(t.from), ga::to_string(t.to));
-    for (const ga::Interval& i : t.space_after.intervals()) transitions += fmt::format(",{},{}", i.lo, i.hi);
+    transitions +=
+        fmt::format("{},{},{}", t.generation, ga::to_string(t.from), ga::to_string(t.to));
+    for (const ga::Interval& i : t.space_after.intervals())
+      transitions += fmt::format(",{},{}", i.lo, i.hi);
     transitions += '\n';
   }
   core::write_file_atomically(case_dir / layout::kTransitions, transitions);
@@ -84,15 +86,16 @@ void write_tune_plots(const std::filesystem::path& case_dir, const ga::GaState& 
   }
   const double margin = std::max(1e-12, (hi - lo) * 0.05);
   const std::string data = gnuplot_quote(case_dir / layout::kHistory);
-  render_plot(case_dir, "convergence",
-              fmt::format("set datafile separator ','\nset title 'case {}: best Ev per generation "
-                          "(shaded: NARROWED search space)'\nset xlabel 'generation'\n"
-                          "set ylabel 'best Ev'\nset grid\nset yrange [{}:{}]\n"
-                          "set style fill transparent solid 0.25 noborder\nset boxwidth 1\n"
-                          "plot {} every ::1 using 1:(strcol(7) eq 'narrowed' ? {} : 1/0) with boxes "
-                          "lc rgb '#9999ff' title 'NARROWED', '' every ::1 using 1:2 with steps lw 2 "
-                          "lc rgb '#cc0000' title 'best Ev'",
-                          case_number, lo - margin, hi + margin, data, hi + margin));
+  render_plot(
+      case_dir, "convergence",
+      fmt::format("set datafile separator ','\nset title 'case {}: best Ev per generation "
+                  "(shaded: NARROWED search space)'\nset xlabel 'generation'\n"
+                  "set ylabel 'best Ev'\nset grid\nset yrange [{}:{}]\n"
+                  "set style fill transparent solid 0.25 noborder\nset boxwidth 1\n"
+                  "plot {} every ::1 using 1:(strcol(7) eq 'narrowed' ? {} : 1/0) with boxes "
+                  "lc rgb '#9999ff' title 'NARROWED', '' every ::1 using 1:2 with steps lw 2 "
+                  "lc rgb '#cc0000' title 'best Ev'",
+                  case_number, lo - margin, hi + margin, data, hi + margin));
   std::string points;
   for (int i = 0; i < 6; ++i) {
     points += fmt::format("{} {} {}\n", state.best.x[static_cast<std::size_t>(i) + 6],
@@ -110,8 +113,9 @@ void write_tune_plots(const std::filesystem::path& case_dir, const ga::GaState& 
 }
 
 void write_summary(const std::filesystem::path& run_dir, const TuneConfig& config) {
-  std::string md = "# vssga tune: best Ev per case\n\n| case | Ev | diverged | generations | "
-                   "evaluations | Kv | Kp |\n|---|---|---|---|---|---|---|\n";
+  std::string md =
+      "# vssga tune: best Ev per case\n\n| case | Ev | diverged | generations | "
+      "evaluations | Kv | Kp |\n|---|---|---|---|---|---|---|\n";
   std::string csv = "case,Ev,diverged,generations,evaluations";
   for (const char* kind : {"kv", "kp"}) {
     for (const char* axis : kAxes) csv += fmt::format(",{}{}", kind, axis);
@@ -119,12 +123,14 @@ void write_summary(const std::filesystem::path& run_dir, const TuneConfig& confi
   csv += '\n';
   for (const int c : config.cases) {
     const auto path = layout::case_dir(run_dir, c) / layout::kBest;
-    const nlohmann::json best = nlohmann::json::parse(read_text_file(path.string(), "summary", kMaxRunFileBytes));
+    const nlohmann::json best =
+        nlohmann::json::parse(read_text_file(path.string(), "summary", kMaxRunFileBytes));
     const auto kv = best["kv"].get<std::vector<double>>();
     const auto kp = best["kp"].get<std::vector<double>>();
-    md += fmt::format("| {} | {:.6g} | {} | {} | {} | {:.1f} | {:.0f} |\n", c, best["Ev"].get<double>(),
-                      best["diverged"].get<bool>() ? "yes" : "no", best["generations"].get<int>(),
-                      best["evaluations"].get<std::size_t>(), fmt::join(kv, ", "), fmt::join(kp, ", "));
+    md += fmt::format("| {} | {:.6g} | {} | {} | {} | {:.1f} | {:.0f} |\n", c,
+                      best["Ev"].get<double>(), best["diverged"].get<bool>() ? "yes" : "no",
+                      best["generations"].get<int>(), best["evaluations"].get<std::size_t>(),
+                      fmt::join(kv, ", "), fmt::join(kp, ", "));
     csv += fmt::format("{},{},{},{},{}", c, best["Ev"].get<double>(),
                        best["diverged"].get<bool>() ? 1 : 0, best["generations"].get<int>(),
                        best["evaluations"].get<std::size_t>());
@@ -132,8 +138,9 @@ void write_summary(const std::filesystem::path& run_dir, const TuneConfig& confi
     for (const double v : kp) csv += fmt::format(",{}", v);
     csv += '\n';
   }
-  md += fmt::format("\nSeed {}, population {}, generations {}, VSS {}. Configuration: config.toml.\n",
-                    config.seed, config.population, config.generations, config.vss ? "on" : "off");
+  md +=
+      fmt::format("\nSeed {}, population {}, generations {}, VSS {}. Configuration: config.toml.\n",
+                  config.seed, config.population, config.generations, config.vss ? "on" : "off");
   core::write_file_atomically(run_dir / layout::kSummaryMarkdown, md);
   core::write_file_atomically(run_dir / layout::kSummaryCsv, csv);
 }

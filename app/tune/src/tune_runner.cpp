@@ -9,14 +9,14 @@
 #include <nlohmann/json.hpp>
 
 #include "vssga/app/io/duration.hpp"
+#include "vssga/app/io/output_directory.hpp"
 #include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/io/text_file.hpp"
-#include "vssga/app/tune/checkpoint.hpp"
-#include "vssga/app/tune/progress_display.hpp"
-#include "vssga/app/tune/gain_tuning_problem.hpp"
-#include "vssga/app/io/output_directory.hpp"
-#include "vssga/app/tune/robot_source.hpp"
 #include "vssga/app/plot/tracking_report.hpp"
+#include "vssga/app/tune/checkpoint.hpp"
+#include "vssga/app/tune/gain_tuning_problem.hpp"
+#include "vssga/app/tune/progress_display.hpp"
+#include "vssga/app/tune/robot_source.hpp"
 #include "vssga/app/tune/tune_outputs.hpp"
 #include "vssga/core/atomic_file.hpp"
 #include "vssga/core/batch_evaluator.hpp"
@@ -38,9 +38,10 @@ void check_finished_case(const std::filesystem::path& best_path, const std::stri
   } catch (const nlohmann::json::exception& e) {
     throw core::InputError(name, "the best.json of a finished case", e.what());
   }
-  const std::string found = best.is_object() && best.value("config_hash", nlohmann::json()).is_string()
-                                ? best["config_hash"].get<std::string>()
-                                : std::string("none");
+  const std::string found =
+      best.is_object() && best.value("config_hash", nlohmann::json()).is_string()
+          ? best["config_hash"].get<std::string>()
+          : std::string("none");
   if (found != hash) {
     throw core::InputError(name, fmt::format("a case of this configuration (hash {})", hash),
                            fmt::format("hash {}", found));
@@ -84,10 +85,11 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
     // diverged) instead of ending the run; the first one is logged with its gains.
     const core::ContainedProblem problem(
         simulation_problem, sim_config.penalty, [case_number](const core::EvaluationFailure& f) {
-          spdlog::error("case {}: an evaluation failed and was given the penalty (further "
-                        "failures are counted, not logged): Kv = [{}], Kp = [{}]: {}",
-                        case_number, fmt::join(f.x.begin(), f.x.begin() + 6, ", "),
-                        fmt::join(f.x.begin() + 6, f.x.end(), ", "), f.cause);
+          spdlog::error(
+              "case {}: an evaluation failed and was given the penalty (further "
+              "failures are counted, not logged): Kv = [{}], Kp = [{}]: {}",
+              case_number, fmt::join(f.x.begin(), f.x.begin() + 6, ", "),
+              fmt::join(f.x.begin() + 6, f.x.end(), ", "), f.cause);
         });
     core::BatchEvaluator evaluator(problem, threads);
     const ga::GeneticAlgorithm algorithm(make_ga_config(config), problem, evaluator);
@@ -138,8 +140,10 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
           spdlog::warn("case {}: {} evaluations failed in this session and were given the penalty",
                        case_number, problem.failures());
         }
-        if (!options.quiet) spdlog::warn("stopped after generation {} of case {}; resume with: vssga tune --resume {}",
-                     state.next_generation - 1, case_number, run_dir.string());
+        if (!options.quiet)
+          spdlog::warn(
+              "stopped after generation {} of case {}; resume with: vssga tune --resume {}",
+              state.next_generation - 1, case_number, run_dir.string());
         return 130;
       }
       if (algorithm.finished(state)) break;
@@ -160,8 +164,10 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
     write_best_json(case_dir, state, config, case_number, hash);
     std::filesystem::remove(checkpoint);
     if (problem.failures() > 0) {
-      spdlog::warn("case {}: {} evaluations failed (exception or non-finite Ev) and were given "
-                   "the penalty {}", case_number, problem.failures(), sim_config.penalty);
+      spdlog::warn(
+          "case {}: {} evaluations failed (exception or non-finite Ev) and were given "
+          "the penalty {}",
+          case_number, problem.failures(), sim_config.penalty);
     }
     display.finish_case(fmt::format("case {}: best Ev {:.6f} after {} evaluations ({} cache hits)",
                                     case_number, state.best.result.cost, state.evaluations,

@@ -21,7 +21,8 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 
 /// The same, for content given as consecutive parts (written one after the other), so that a
 /// large file assembled from pieces need not be copied into one string first.
-void write_file_atomically(const std::filesystem::path& path, std::span<const std::string_view> parts);
+void write_file_atomically(const std::filesystem::path& path,
+                           std::span<const std::string_view> parts);
 
 /// True for the name of a temporary file that write_file_atomically (or a plot renderer
 /// following the same convention) may leave behind when the process is killed mid-write:

@@ -51,16 +51,15 @@ struct DynamicsWorkspace {
 /// Full inverse dynamics tau(q, qd, qdd) with the terms chosen by `options`.
 [[nodiscard]] JointVector inverse_dynamics(const RobotModel& model, const JointVector& q,
                                            const JointVector& qd, const JointVector& qdd,
-                                           const DynamicsOptions& options,
-                                           DynamicsWorkspace& ws);
+                                           const DynamicsOptions& options, DynamicsWorkspace& ws);
 
 /// Joint-space inertia M(q) from the frames already in `ws.frames` (composite rigid bodies).
 void mass_matrix_from_frames(const RobotModel& model, const KinematicFrames& frames,
                              bool with_armature, Matrix6& mass);
 
 /// Joint-space inertia M(q), with the armature diag(Jm G^2) when `with_armature`.
-[[nodiscard]] Matrix6 mass_matrix(const RobotModel& model, const JointVector& q,
-                                  bool with_armature, DynamicsWorkspace& ws);
+[[nodiscard]] Matrix6 mass_matrix(const RobotModel& model, const JointVector& q, bool with_armature,
+                                  DynamicsWorkspace& ws);
 
 /// The gravity torque g(q) that holds the arm still.
 [[nodiscard]] JointVector gravity_torque(const RobotModel& model, const JointVector& q,
@@ -78,7 +77,6 @@ void mass_matrix_from_frames(const RobotModel& model, const KinematicFrames& fra
 /// chosen by `options`. Leaves the state's trig and frames in `ws`.
 [[nodiscard]] JointVector forward_dynamics(const RobotModel& model, const JointVector& q,
                                            const JointVector& qd, const JointVector& tau,
-                                           const DynamicsOptions& options,
-                                           DynamicsWorkspace& ws);
+                                           const DynamicsOptions& options, DynamicsWorkspace& ws);
 
 }  // namespace vssga::sim

@@ -22,8 +22,8 @@ struct JointTrig {
 struct KinematicFrames {
   std::array<Matrix3, kJointCount + 1> rotation;
   std::array<Vector3, kJointCount + 1> origin;  ///< [m]
-  Matrix3 ee_rotation;   ///< end-effector frame = frame 6 * tool
-  Vector3 ee_position;   ///< [m]
+  Matrix3 ee_rotation;                          ///< end-effector frame = frame 6 * tool
+  Vector3 ee_position;                          ///< [m]
 };
 
 void compute_joint_trig(const RobotModel& model, const JointVector& q, JointTrig& trig);

@@ -16,26 +16,26 @@ namespace vssga::sim {
 
 /// One link and its actuator, as written in a robot file.
 struct LinkParameters {
-  double a_m = 0.0;          ///< DH link length a [m]
-  double alpha_rad = 0.0;    ///< DH link twist alpha [rad]
-  double d_m = 0.0;          ///< DH link offset d [m]
-  double offset_rad = 0.0;   ///< joint angle offset: theta = q + offset [rad]
-  double mass_kg = 0.0;      ///< link mass [kg], >= 0
-  Vector3 com_m = Vector3::Zero();              ///< COM in frame j from its origin [m]
-  Matrix3 inertia_kgm2 = Matrix3::Zero();       ///< inertia about the COM, frame-j axes, PSD
-  double motor_inertia_kgm2 = 0.0;  ///< rotor inertia Jm, motor side [kg m^2], >= 0
-  double gear_ratio = 1.0;          ///< G = motor angle / joint angle (sign irrelevant)
-  double viscous_friction_nms = 0.0;    ///< B, motor side [N m s/rad], >= 0
-  double coulomb_positive_nm = 0.0;     ///< Tc+, motor side, used when qd > 0 [N m], >= 0
-  double coulomb_negative_nm = 0.0;     ///< Tc-, motor side, used when qd < 0 [N m], <= 0
-  double q_min_rad = -3.141592653589793;  ///< lower joint limit [rad]
-  double q_max_rad = 3.141592653589793;   ///< upper joint limit [rad]
+  double a_m = 0.0;                        ///< DH link length a [m]
+  double alpha_rad = 0.0;                  ///< DH link twist alpha [rad]
+  double d_m = 0.0;                        ///< DH link offset d [m]
+  double offset_rad = 0.0;                 ///< joint angle offset: theta = q + offset [rad]
+  double mass_kg = 0.0;                    ///< link mass [kg], >= 0
+  Vector3 com_m = Vector3::Zero();         ///< COM in frame j from its origin [m]
+  Matrix3 inertia_kgm2 = Matrix3::Zero();  ///< inertia about the COM, frame-j axes, PSD
+  double motor_inertia_kgm2 = 0.0;         ///< rotor inertia Jm, motor side [kg m^2], >= 0
+  double gear_ratio = 1.0;                 ///< G = motor angle / joint angle (sign irrelevant)
+  double viscous_friction_nms = 0.0;       ///< B, motor side [N m s/rad], >= 0
+  double coulomb_positive_nm = 0.0;        ///< Tc+, motor side, used when qd > 0 [N m], >= 0
+  double coulomb_negative_nm = 0.0;        ///< Tc-, motor side, used when qd < 0 [N m], <= 0
+  double q_min_rad = -3.141592653589793;   ///< lower joint limit [rad]
+  double q_max_rad = 3.141592653589793;    ///< upper joint limit [rad]
 };
 
 /// Joint-side actuator terms, precomputed from LinkParameters.
 struct JointActuator {
-  double armature_kgm2;      ///< Jm G^2 [kg m^2], added to the diagonal of M(q)
-  double viscous_nms;        ///< B G^2 [N m s/rad]
+  double armature_kgm2;        ///< Jm G^2 [kg m^2], added to the diagonal of M(q)
+  double viscous_nms;          ///< B G^2 [N m s/rad]
   double coulomb_positive_nm;  ///< |G| Tc+ [N m]
   double coulomb_negative_nm;  ///< |G| Tc- [N m]
 };
@@ -52,8 +52,8 @@ class RobotModel {
  public:
   /// Validates and stores. `gravity_mps2` is the physical acceleration of gravity in the base
   /// frame, e.g. (0, 0, -9.81). `tool` is the end-effector frame in frame 6 (identity: none).
-  RobotModel(std::string name, std::array<LinkParameters, kJointCount> links,
-             Vector3 gravity_mps2, Matrix4 tool = Matrix4::Identity());
+  RobotModel(std::string name, std::array<LinkParameters, kJointCount> links, Vector3 gravity_mps2,
+             Matrix4 tool = Matrix4::Identity());
 
   [[nodiscard]] const std::string& name() const noexcept { return name_; }
   [[nodiscard]] const LinkParameters& link(std::size_t j) const { return links_[j]; }
@@ -72,7 +72,9 @@ class RobotModel {
   [[nodiscard]] TwistKind twist(std::size_t j) const { return twist_[j]; }
   /// True when link j's inertia tensor has no products of inertia (so I v = diag(I) .* v).
   [[nodiscard]] bool inertia_is_diagonal(std::size_t j) const { return diagonal_inertia_[j]; }
-  [[nodiscard]] const Vector3& inertia_diagonal(std::size_t j) const { return inertia_diagonal_[j]; }
+  [[nodiscard]] const Vector3& inertia_diagonal(std::size_t j) const {
+    return inertia_diagonal_[j];
+  }
   /// Origin of frame j relative to frame j-1, in frame-j axes: (a, d sin alpha, d cos alpha).
   [[nodiscard]] const Vector3& origin_in_child(std::size_t j) const { return p_star_[j]; }
 

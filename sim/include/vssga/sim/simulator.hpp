@@ -32,9 +32,9 @@ struct SimulationConfig {
   FrictionMode plant_friction = FrictionMode::Full;
   ArmConfiguration initial_configuration{};  ///< "run": right arm, elbow up, no flip
   bool enforce_joint_limits = false;
-  double divergence_bound_m = 0.1;     ///< position error that ends a run as diverged
-  double max_condition_number = 1e8;   ///< of J (1-norm estimate); above it: diverged
-  double penalty = 1e3;                ///< Ev of a diverged run
+  double divergence_bound_m = 0.1;    ///< position error that ends a run as diverged
+  double max_condition_number = 1e8;  ///< of J (1-norm estimate); above it: diverged
+  double penalty = 1e3;               ///< Ev of a diverged run
   ErrorMeasure error_measure = ErrorMeasure::Position;
 
   /// Range checks with the field name, including that the servo period divides the sample
@@ -44,14 +44,14 @@ struct SimulationConfig {
 };
 
 struct SimulationOutcome {
-  double ev = 0;                  ///< sqrt(sum_k ||e(k)||), or the penalty when diverged
-  double max_error_m = 0;         ///< largest sampled position error norm
-  double rms_error_m = 0;         ///< RMS of the sampled position error norms
+  double ev = 0;           ///< sqrt(sum_k ||e(k)||), or the penalty when diverged
+  double max_error_m = 0;  ///< largest sampled position error norm
+  double rms_error_m = 0;  ///< RMS of the sampled position error norms
   bool diverged = false;
   DivergenceReason reason = DivergenceReason::None;
-  double stop_time_s = 0;         ///< time reached (the total time unless diverged)
-  std::size_t steps = 0;          ///< servo steps run
-  int samples = 0;                ///< error samples taken
+  double stop_time_s = 0;                    ///< time reached (the total time unless diverged)
+  std::size_t steps = 0;                     ///< servo steps run
+  int samples = 0;                           ///< error samples taken
   double max_joint_limit_excursion_rad = 0;  ///< largest excursion beyond a limit (mod 2 pi)
 };
 

@@ -16,8 +16,7 @@ namespace vssga::app {
                                                     std::string_view argument);
 
 /// Exactly six numbers, e.g. for --q.
-[[nodiscard]] sim::JointVector parse_joint_vector(std::string_view text,
-                                                  std::string_view argument);
+[[nodiscard]] sim::JointVector parse_joint_vector(std::string_view text, std::string_view argument);
 
 /// One number (applied to all six axes) or six, e.g. for --kp.
 [[nodiscard]] sim::JointVector parse_per_axis(std::string_view text, std::string_view argument);

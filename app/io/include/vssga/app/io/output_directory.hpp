@@ -9,8 +9,8 @@ namespace vssga::app {
 /// Creates `path` (and parents). An existing non-empty directory is accepted only when
 /// `allow_existing`; otherwise core::InputError naming `argument` suggests --force. A path
 /// that exists as a file, or that cannot be created or written, is refused naming the reason.
-std::filesystem::path prepare_output_directory(const std::string& path,
-                                               const std::string& argument, bool allow_existing);
+std::filesystem::path prepare_output_directory(const std::string& path, const std::string& argument,
+                                               bool allow_existing);
 
 /// An exclusive advisory lock (flock) on "<dir>/<lock_name>" (layout::kLock for a run
 /// directory, layout::kSweepLock for a sweep directory), held for the object's lifetime,

@@ -37,7 +37,6 @@ inline constexpr const char* kSweepLock = ".sweep.lock";
 [[nodiscard]] std::string case_folder(int case_number);
 
 /// run_dir / case_folder(case_number).
-[[nodiscard]] std::filesystem::path case_dir(const std::filesystem::path& run_dir,
-                                             int case_number);
+[[nodiscard]] std::filesystem::path case_dir(const std::filesystem::path& run_dir, int case_number);
 
 }  // namespace vssga::app::layout

@@ -3,8 +3,9 @@
 /// error named by file, line and column; type names for messages; unknown sections and keys
 /// refused with the nearest valid name suggested; keys in the order the file has them.
 
-#include <string>
 #include <toml++/toml.h>
+
+#include <string>
 #include <vector>
 
 namespace vssga::app {

@@ -8,9 +8,11 @@
 namespace vssga::app {
 
 /// "rk4" or "euler"; throws core::InputError naming `argument`.
-[[nodiscard]] sim::Integrator parse_integrator(const std::string& word, const std::string& argument);
+[[nodiscard]] sim::Integrator parse_integrator(const std::string& word,
+                                               const std::string& argument);
 /// "full", "viscous" or "none"; throws core::InputError naming `argument`.
-[[nodiscard]] sim::FrictionMode parse_friction(const std::string& word, const std::string& argument);
+[[nodiscard]] sim::FrictionMode parse_friction(const std::string& word,
+                                               const std::string& argument);
 /// "position" or "pose"; throws core::InputError naming `argument`.
 [[nodiscard]] sim::ErrorMeasure parse_error_measure(const std::string& word,
                                                     const std::string& argument);

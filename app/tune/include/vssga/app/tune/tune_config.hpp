@@ -100,6 +100,7 @@ struct TuneConfig {
 /// The GA settings of the configuration (12 genes: Kv1..Kv6 then Kp1..Kp6).
 [[nodiscard]] ga::GaConfig make_ga_config(const TuneConfig& config);
 [[nodiscard]] sim::SimulationConfig make_simulation_config(const TuneConfig& config);
-[[nodiscard]] sim::TrajectoryConfig make_trajectory_config(const TuneConfig& config, int case_number);
+[[nodiscard]] sim::TrajectoryConfig make_trajectory_config(const TuneConfig& config,
+                                                           int case_number);
 
 }  // namespace vssga::app
