@@ -22,7 +22,7 @@ endfunction()
 
 vssga_add_app_room(io
   SOURCES text_file.cpp csv_text.cpp toml_schema.cpp output_directory.cpp run_layout.cpp
-          numbers.cpp integer_range.cpp fnv1a.cpp duration.cpp
+          numbers.cpp integer_range.cpp fnv1a.cpp duration.cpp standard_output.cpp
   PUBLIC vssga::core tomlplusplus::tomlplusplus)
 
 vssga_add_app_room(plot
@@ -62,7 +62,7 @@ vssga_add_app_room(report
   PUBLIC vssga::app_plot vssga::app_io)
 
 vssga_add_app_room(cli
-  SOURCES cli_values.cpp stop_signals.cpp command_dynamics.cpp command_simulate.cpp
+  SOURCES cli_values.cpp option_checks.cpp stop_signals.cpp command_dynamics.cpp command_simulate.cpp
           command_tune.cpp command_verify.cpp command_sweep.cpp
   PUBLIC vssga::app_report vssga::app_sweep vssga::app_tune vssga::app_plot vssga::app_io
          CLI11::CLI11

@@ -14,28 +14,28 @@
 #include "vssga/app/cli/command_simulate.hpp"
 #include "vssga/app/cli/command_sweep.hpp"
 #include "vssga/app/cli/command_tune.hpp"
+#include "vssga/app/io/standard_output.hpp"
 #include "vssga/core/error.hpp"
 
-int main(int argc, char** argv) {
-  // Past a file-size limit (ulimit -f) a write fails with EFBIG, which the atomic writers
-  // report with the file's name, instead of the default SIGXFSZ killing the process.
-  std::signal(SIGXFSZ, SIG_IGN);
-  // Data on stdout (JSON, CSV, TOML, reports), every log line and warning on stderr: a
-  // command's output stays parseable whatever it logs.
-  spdlog::set_default_logger(spdlog::stderr_logger_mt("vssga"));
-  CLI::App app{
-      "vssga: fine gain tuning of a model-based robot servo controller with a "
-      "variable-search-space genetic algorithm"};
-  app.set_version_flag("--version",
-                       std::string(VSSGA_VERSION_STRING) + " (" + VSSGA_FLAVOUR_NAME + " build)");
-  app.require_subcommand(1);
-  vssga::app::register_dynamics_command(app);
-  vssga::app::register_simulate_command(app);
-  vssga::app::register_tune_command(app);
-  vssga::app::register_verify_command(app);
-  vssga::app::register_sweep_command(app);
-  vssga::app::register_report_command(app);
+namespace {
 
+void add_empty_value_checks(CLI::App& app) {
+  const CLI::Validator non_empty(
+      [](const std::string& value) {
+        return value.empty() ? std::string("expected a value, found an empty string")
+                             : std::string();
+      },
+      "");
+  for (CLI::Option* option : app.get_options()) {
+    if (option->get_type_size_max() > 0) option->check(non_empty);
+  }
+  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+    add_empty_value_checks(*command);
+  }
+}
+
+/// Parses and runs one command; returns its exit status, every error reported in one line.
+int run_command(CLI::App& app, int argc, char** argv) {
   try {
     // CLI11 reports a mistyped command as "A subcommand is required": name it instead.
     if (argc > 1 && argv[1][0] != '-') {
@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::RuntimeError& e) {
     return e.get_exit_code();  // a command's own status (130: stopped with a checkpoint)
   } catch (const CLI::ParseError& e) {
-    std::cerr << "vssga: error: " << e.what() << "\n(run 'vssga --help' for usage)\n";
+    std::cerr << "vssga: error: " << e.what() << " (vssga <command> --help lists the options)\n";
     return 2;
   } catch (const vssga::core::InputError& e) {
     std::cerr << "vssga: error: " << e.what() << '\n';
@@ -71,4 +71,39 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Past a file-size limit (ulimit -f) a write fails with EFBIG, which the atomic writers
+  // report with the file's name, instead of the default SIGXFSZ killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
+  // Data on stdout (JSON, CSV, TOML, reports), every log line and warning on stderr: a
+  // command's output stays parseable whatever it logs.
+  spdlog::set_default_logger(spdlog::stderr_logger_mt("vssga"));
+  CLI::App app{
+      "vssga: fine gain tuning of a model-based robot servo controller with a "
+      "variable-search-space genetic algorithm"};
+  app.set_version_flag("--version",
+                       std::string(VSSGA_VERSION_STRING) + " (" + VSSGA_FLAVOUR_NAME + " build)");
+  app.require_subcommand(1);
+  vssga::app::register_dynamics_command(app);
+  vssga::app::register_simulate_command(app);
+  vssga::app::register_tune_command(app);
+  vssga::app::register_verify_command(app);
+  vssga::app::register_sweep_command(app);
+  vssga::app::register_report_command(app);
+
+  // An empty value is a mistake (a variable that expanded to nothing), never "the default":
+  // every option that takes a value refuses one, by name.
+  add_empty_value_checks(app);
+  const int status = run_command(app, argc, argv);
+  try {
+    vssga::app::finish_standard_output();
+  } catch (const vssga::core::InputError& e) {
+    std::cerr << "vssga: error: " << e.what() << '\n';
+    return status == 0 ? 2 : status;
+  }
+  return status;
 }

@@ -76,7 +76,7 @@ fs::path scratch_file() {
 void BM_CheckpointWrite(benchmark::State& st) {
   const ga::GaState state = synthetic_state(static_cast<std::size_t>(st.range(0)), 200);
   const fs::path path = scratch_file();
-  for (auto _ : st) app::write_checkpoint(path, state, "0123456789abcdef");
+  for (auto _ : st) app::write_checkpoint(path, state, {"0123456789abcdef", 1});
   st.counters["bytes"] = static_cast<double>(fs::file_size(path));
   fs::remove(path);
 }
@@ -91,8 +91,8 @@ BENCHMARK(BM_CheckpointWrite)
 void BM_CheckpointRead(benchmark::State& st) {
   const ga::GaState state = synthetic_state(static_cast<std::size_t>(st.range(0)), 200);
   const fs::path path = scratch_file();
-  app::write_checkpoint(path, state, "0123456789abcdef");
-  for (auto _ : st) benchmark::DoNotOptimize(app::read_checkpoint(path, "0123456789abcdef"));
+  app::write_checkpoint(path, state, {"0123456789abcdef", 1});
+  for (auto _ : st) benchmark::DoNotOptimize(app::read_checkpoint(path, {"0123456789abcdef", 1}));
   fs::remove(path);
 }
 BENCHMARK(BM_CheckpointRead)

@@ -27,18 +27,18 @@ TEST_CASE("checkpoint: read(write(state)) is the same state, bit for bit") {
   test::ScratchDir scratch("checkpoint-roundtrip");
   const auto path = interrupted_run(scratch);
   const std::string hash = app::config_hash(test::small_config());
-  const ga::GaState state = app::read_checkpoint(path, hash);
+  const ga::GaState state = app::read_checkpoint(path, {hash, 1});
   CHECK(state.next_generation == 4);
   const auto copy = scratch.path() / "copy.vck";
-  app::write_checkpoint(copy, state, hash);
-  CHECK(app::read_checkpoint(copy, hash) == state);
+  app::write_checkpoint(copy, state, {hash, 1});
+  CHECK(app::read_checkpoint(copy, {hash, 1}) == state);
   CHECK(test::file_text(copy) == test::file_text(path));
 }
 
 TEST_CASE("checkpoint: one of another configuration is refused") {
   test::ScratchDir scratch("checkpoint-config");
   const auto path = interrupted_run(scratch);
-  CHECK_THROWS_WITH_AS((void)app::read_checkpoint(path, "0000000000000000"),
+  CHECK_THROWS_WITH_AS((void)app::read_checkpoint(path, {"0000000000000000", 1}),
                        doctest::Contains("expected a checkpoint of this configuration"),
                        core::InputError);
 }
@@ -49,11 +49,11 @@ TEST_CASE("checkpoint: a truncated or corrupted file is detected") {
   const std::string hash = app::config_hash(test::small_config());
   const std::string text = test::file_text(path);
   { std::ofstream(path, std::ios::binary | std::ios::trunc) << text.substr(0, text.size() / 2); }
-  CHECK_THROWS_WITH_AS((void)app::read_checkpoint(path, hash),
+  CHECK_THROWS_WITH_AS((void)app::read_checkpoint(path, {hash, 1}),
                        doctest::Contains("the file is truncated or corrupted"), core::InputError);
   std::string flipped = text;
   flipped[text.size() - 10] = flipped[text.size() - 10] == '1' ? '2' : '1';
   { std::ofstream(path, std::ios::binary | std::ios::trunc) << flipped; }
-  CHECK_THROWS_WITH_AS((void)app::read_checkpoint(path, hash),
+  CHECK_THROWS_WITH_AS((void)app::read_checkpoint(path, {hash, 1}),
                        doctest::Contains("the file is truncated or corrupted"), core::InputError);
 }

@@ -6,8 +6,10 @@ vssga_add_test_suite(test_cli
     cli_driver.cpp
     test_cli_inputs.cpp
     test_cli_faults.cpp
+    test_cli_hostile.cpp
   LIBS vssga::app nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus fmt::fmt)
-target_compile_definitions(test_cli PRIVATE VSSGA_BINARY="$<TARGET_FILE:vssga>")
+target_compile_definitions(test_cli PRIVATE VSSGA_BINARY="$<TARGET_FILE:vssga>"
+  VSSGA_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden")
 if(VSSGA_SANITIZE)
   target_compile_definitions(test_cli PRIVATE VSSGA_SANITIZED=1)
 endif()

@@ -227,7 +227,10 @@ std::string check_file(const fs::path& path, const std::string& config_hash) {
       const toml::table parsed = toml::parse(text);
       (void)parsed;
     } else if (extension == ".vck") {
-      (void)app::parse_checkpoint(text, name, config_hash);
+      // A checkpoint names its case: the folder it lies in ("case3").
+      const std::string folder = path.parent_path().filename().string();
+      const int case_number = folder.rfind("case", 0) == 0 ? std::stoi(folder.substr(4)) : 0;
+      (void)app::parse_checkpoint(text, name, {config_hash, case_number});
     } else if (extension == ".csv") {
       if (text.empty() || text.back() != '\n') return "a CSV without its final newline";
       std::istringstream lines(text);

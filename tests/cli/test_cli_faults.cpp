@@ -372,7 +372,7 @@ TEST_CASE("faults: a second SIGINT exits at once, the last checkpoint intact") {
   CHECK(test::incomplete_files(out).empty());
   const std::string hash =
       app::config_hash(app::parse_tune_config(test::read_file(out / "config.toml"), "c"));
-  CHECK_NOTHROW((void)app::read_checkpoint(out / "case1" / "checkpoint.vck", hash));
+  CHECK_NOTHROW((void)app::read_checkpoint(out / "case1" / "checkpoint.vck", {hash, 1}));
 }
 
 TEST_CASE(
@@ -552,26 +552,26 @@ TEST_CASE(
     CHECK(first_line(r.err).rfind(name + "expected a JSON header, found ", 0) == 0);
     const test::RunResult s = resume_with("[1, 2]\n" + body + "\n");
     CHECK(s.status == 2);
-    CHECK(first_line(s.err) == name + "expected format vssga-checkpoint-2, found none");
+    CHECK(first_line(s.err) == name + "expected format vssga-checkpoint-3, found none");
   }
   SUBCASE("a state edited with a matching checksum: NaN cost, wrong sizes") {
     nlohmann::json state = nlohmann::json::parse(body);
     state["population"][0]["result"][0] = "7ff8000000000000";  // NaN
-    const test::RunResult r = resume_with(app::checkpoint_file_text(state.dump(), hash));
+    const test::RunResult r = resume_with(app::checkpoint_file_text(state.dump(), {hash, 1}));
     CHECK(r.status == 2);
     CHECK(first_line(r.err) == name +
                                    "expected a GA state of this configuration, found GaState does "
                                    "not fit the GA configuration: individual not finite");
     nlohmann::json small = nlohmann::json::parse(body);
     small["population"].erase(0);
-    const test::RunResult s = resume_with(app::checkpoint_file_text(small.dump(), hash));
+    const test::RunResult s = resume_with(app::checkpoint_file_text(small.dump(), {hash, 1}));
     CHECK(s.status == 2);
     CHECK(first_line(s.err) == name +
                                    "expected a GA state of this configuration, found GaState does "
                                    "not fit the GA configuration: population size");
     nlohmann::json typed = nlohmann::json::parse(body);
     typed["next_generation"] = 1e300;
-    const test::RunResult t = resume_with(app::checkpoint_file_text(typed.dump(), hash));
+    const test::RunResult t = resume_with(app::checkpoint_file_text(typed.dump(), {hash, 1}));
     CHECK(t.status == 2);
     CHECK(first_line(t.err) ==
           name + "expected a complete GA state, found expected an integer, found number");

@@ -355,7 +355,7 @@ std::vector<BadInput> catalogue() {
        {"dynamics", "--q", "0,0,1e999,0,0,0"},
        {},
        2,
-       "--q: expected comma-separated numbers, found \"1e999\" at position 3"},
+       "--q: expected finite numbers, found 1e999 at position 3 (out of the range of a double)"},
       {"an empty item",
        {"dynamics", "--q", "1,,2,3,4,5"},
        {},
@@ -438,37 +438,102 @@ std::vector<BadInput> catalogue() {
        {"tune", "--threads", "-1", "--print-config"},
        {},
        2,
-       "--threads: Value -1 not in range 0 to 1024"},
+       "--threads: expected an integer in 0..1024, found -1"},
       {"a negative seed (flag)",
        {"tune", "--seed", "-1", "--print-config"},
        {},
        2,
-       "--seed: Value -1 not in range 0 to 9223372036854775807"},
+       "--seed: expected an integer in 0..9223372036854775807, found -1"},
       {"case 7 (flag)",
        {"tune", "--case", "7", "--print-config"},
        {},
        2,
-       "--case: Value 7 not in range 1 to 4"},
+       "--case: expected an integer in 1..4, found 7"},
       {"population 1 (flag)",
        {"tune", "--population", "1", "--print-config"},
        {},
        2,
-       "--population: Value 1 not in range 2 to 1000000"},
+       "--population: expected an integer in 2..1000000, found 1"},
       {"population 10^9 (flag)",
        {"tune", "--population", "1000000000", "--print-config"},
        {},
        2,
-       "--population: Value 1000000000 not in range 2 to 1000000"},
+       "--population: expected an integer in 2..1000000, found 1000000000"},
       {"10^9 generations (flag)",
        {"tune", "--generations", "1000000000", "--print-config"},
        {},
        2,
-       "--generations: Value 1000000000 not in range 1 to 10000000"},
+       "--generations: expected an integer in 1..10000000, found 1000000000"},
       {"a word for a count",
        {"tune", "--population", "abc"},
        {},
        2,
-       "--population: Value abc not in range 2 to 1000000"},
+       "--population: expected an integer in 2..1000000, found abc"},
+      // --- empty arguments: refused by name, never taken as "the default"
+      {"an empty --resume",
+       {"tune", "--resume", ""},
+       {},
+       2,
+       "--resume: expected a value, found an empty string"},
+      {"an empty --config",
+       {"tune", "--config", "", "--print-config"},
+       {},
+       2,
+       "--config: expected a value, found an empty string"},
+      {"an empty tune --out",
+       {"tune", "--out", ""},
+       {},
+       2,
+       "--out: expected a value, found an empty string"},
+      {"an empty simulate --out",
+       {"simulate", "--case", "1", "--out", ""},
+       {},
+       2,
+       "--out: expected a value, found an empty string"},
+      {"an empty --robot",
+       {"dynamics", "--pose", "qz", "--robot", ""},
+       {},
+       2,
+       "--robot: expected a value, found an empty string"},
+      {"an empty report directory",
+       {"report", ""},
+       {},
+       2,
+       "DIR: expected a value, found an empty string"},
+      {"an empty sweep --config",
+       {"sweep", "--config", "", "--print-plan"},
+       {},
+       2,
+       "--config: expected a value, found an empty string"},
+      // --- numbers past the range of a double
+      {"a gain past the largest double",
+       {"simulate", "--case", "1", "--kp", "1.8e308"},
+       {},
+       2,
+       "--kp: expected finite numbers, found 1.8e308 at position 1 (out of the range of a double)"},
+      // --- the same bounds on every command
+      {"100000 threads for verify",
+       {"verify", "--threads", "100000"},
+       {},
+       2,
+       "--threads: expected an integer in 0..1024, found 100000"},
+      // --- sweep files that are not files, or too large
+      {"an endless sweep file",
+       {"sweep", "--config", "/dev/zero", "--print-plan"},
+       {},
+       2,
+       "--config: expected a regular file, found \"/dev/zero\" (a character device)"},
+      {"a 17 MiB sweep file",
+       {"sweep", "--config", "{dir}/big.toml", "--print-plan"},
+       {{"big.toml", std::string(17u << 20, '#')}},
+       2,
+       "--config: expected a file of at most 16777216 bytes, found \"{dir}/big.toml\" (17825792 "
+       "bytes)"},
+      {"an endless robot file",
+       {"dynamics", "--pose", "qz", "--robot", "/dev/zero"},
+       {},
+       2,
+       "--robot: expected a regular file, found \"/dev/zero\" (a character device)"},
       {"an unknown flag",
        {"tune", "--populaton", "5"},
        {},
@@ -489,7 +554,8 @@ std::vector<BadInput> catalogue() {
        {"tune", "--resume", "{dir}"},
        {},
        2,
-       "--resume: expected a run directory with config.toml, found \"{dir}\""},
+       "--resume: expected a run directory with config.toml, found \"{dir}\" (no config.toml: a "
+       "run stopped before writing it has nothing to resume; run its original command again)"},
       {"a missing golden directory",
        {"verify", "--golden", "{dir}/none"},
        {},
@@ -541,15 +607,21 @@ TEST_CASE(
     CHECK_FALSE(test::has_sanitizer_report(r.err));
     CHECK_MESSAGE(r.status == input.status, r.describe());
     std::string expected = "vssga: error: " + substituted(input.message, dir.path().string());
-    const std::string first_line = r.err.substr(0, r.err.find('\n'));
+    std::string first_line = r.err.substr(0, r.err.find('\n'));
+    // CLI11's own errors carry a usage hint on the same line.
+    const std::string hint = " (vssga <command> --help lists the options)";
+    if (first_line.size() > hint.size() &&
+        first_line.compare(first_line.size() - hint.size(), hint.size(), hint) == 0) {
+      first_line.resize(first_line.size() - hint.size());
+    }
     if (expected.size() > 3 && expected.compare(expected.size() - 3, 3, "...") == 0) {
       expected.resize(expected.size() - 3);
       CHECK(first_line.substr(0, expected.size()) == expected);
     } else {
       CHECK(first_line == expected);
     }
-    // One line (CLI11's own errors add a usage hint), nothing on stdout.
-    CHECK(std::count(r.err.begin(), r.err.end(), '\n') <= 2);
+    // Exactly one line, nothing on stdout.
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
     CHECK(r.out.empty());
   }
   MESSAGE("bad inputs tried: " << tried);

@@ -61,10 +61,10 @@ int checkpoint(const std::uint8_t* data, std::size_t size) {
   // behind a valid header lets it reach the state parser and the GA.
   const std::string text = input.starts_with("{\"checksum\"")
                                ? std::string(input)
-                               : app::checkpoint_file_text(input, s.hash);
+                               : app::checkpoint_file_text(input, {s.hash, 1});
   ga::GaState state;
   try {
-    state = app::parse_checkpoint(text, "fuzz.vck", s.hash);
+    state = app::parse_checkpoint(text, "fuzz.vck", {s.hash, 1});
   } catch (const core::InputError&) {
     return 0;
   } catch (const std::exception& e) {

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "vssga/app/io/numbers.hpp"
 #include "vssga/core/error.hpp"
 
 namespace vssga::app {
@@ -30,17 +31,22 @@ std::vector<double> parse_number_list(std::string_view text, std::string_view ar
       throw core::InputError(argument, "comma-separated numbers",
                              fmt::format("an empty item at position {} in \"{}\"", position, text));
     }
-    double value = 0;
-    const auto [end, error] = std::from_chars(item.data(), item.data() + item.size(), value);
-    if (error != std::errc() || end != item.data() + item.size()) {
-      throw core::InputError(argument, "comma-separated numbers",
-                             fmt::format("\"{}\" at position {}", item, position));
+    const NumberText number = read_number(item);
+    switch (number.kind) {
+      case NumberText::Kind::Finite:
+        break;
+      case NumberText::Kind::NotANumber:
+        throw core::InputError(argument, "comma-separated numbers",
+                               fmt::format("\"{}\" at position {}", item, position));
+      case NumberText::Kind::NonFinite:
+        throw core::InputError(argument, "finite numbers",
+                               fmt::format("{} at position {}", item, position));
+      case NumberText::Kind::OutOfRange:
+        throw core::InputError(
+            argument, "finite numbers",
+            fmt::format("{} at position {} (out of the range of a double)", item, position));
     }
-    if (!std::isfinite(value)) {
-      throw core::InputError(argument, "finite numbers",
-                             fmt::format("{} at position {}", item, position));
-    }
-    values.push_back(value);
+    values.push_back(number.value);
     if (comma == std::string_view::npos) break;
     start = comma + 1;
   }

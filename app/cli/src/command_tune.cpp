@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "vssga/app/cli/option_checks.hpp"
 #include "vssga/app/cli/stop_signals.hpp"
 #include "vssga/app/io/output_directory.hpp"
 #include "vssga/app/io/run_layout.hpp"
@@ -48,8 +49,11 @@ int run_tune(const TuneArguments& args) {
         fmt::format("continue with: vssga tune --resume {}", args.resume));
     const auto config_path = dir / layout::kConfig;
     if (!std::filesystem::exists(config_path)) {
-      throw core::InputError("--resume", "a run directory with config.toml",
-                             fmt::format("\"{}\"", args.resume));
+      throw core::InputError(
+          "--resume", "a run directory with config.toml",
+          fmt::format("\"{}\" (no config.toml: a run stopped before writing it has nothing to "
+                      "resume; run its original command again)",
+                      args.resume));
     }
     const TuneConfig config = parse_tune_config(
         read_text_file(config_path.string(), "--resume", kMaxInputFileBytes), config_path.string());
@@ -102,17 +106,17 @@ void register_tune_command(CLI::App& app) {
   // Ranges checked by CLI11 before anything runs: a negative value must not wrap around into
   // an unsigned one (--seed -1), and the flag is named rather than the config field.
   settings.push_back(
-      cmd->add_option("--case", args->cases, "case 1-4 (repeatable)")->check(CLI::Range(1, 4)));
-  settings.push_back(cmd->add_option("--seed", args->seed, "master seed")
-                         ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{INT64_MAX})));
+      cmd->add_option("--case", args->cases, "case 1-4 (repeatable)")->check(in_range(kCaseRange)));
+  settings.push_back(
+      cmd->add_option("--seed", args->seed, "master seed")->check(in_range(kSeedRange)));
   settings.push_back(
       cmd->add_option("--generations", args->generations, "generations after the initial one")
-          ->check(CLI::Range(std::int64_t{1}, std::int64_t{10'000'000})));
+          ->check(in_range(kGenerationsRange)));
   settings.push_back(cmd->add_option("--population", args->population, "individuals per generation")
-                         ->check(CLI::Range(std::int64_t{2}, std::int64_t{1'000'000})));
+                         ->check(in_range(kPopulationRange)));
   cmd->add_option("--threads", args->threads,
                   "worker threads (0: all cores); results do not depend on it")
-      ->check(CLI::Range(std::size_t{0}, std::size_t{1024}));
+      ->check(in_range(kThreadsRange));
   settings.push_back(
       cmd->add_flag("--no-vss", args->no_vss, "the same GA without the variable search space"));
   settings.push_back(

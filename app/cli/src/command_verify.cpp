@@ -4,8 +4,10 @@
 
 #include <filesystem>
 #include <iostream>
+#include <set>
 
 #include "vssga/app/cli/command_tune.hpp"
+#include "vssga/app/cli/option_checks.hpp"
 #include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/io/text_file.hpp"
 #include "vssga/app/tune/robot_source.hpp"
@@ -38,15 +40,43 @@ std::vector<std::string> verify_one(const std::filesystem::path& golden, std::si
   const int status = run_tuning(config, scratch, options);
   std::vector<std::string> differences;
   if (status != 0) differences.push_back(fmt::format("(run ended with status {})", status));
-  for (const auto& entry : fs::recursive_directory_iterator(golden / "expected")) {
-    if (!entry.is_regular_file()) continue;
-    const fs::path relative = fs::relative(entry.path(), golden / "expected");
+  // The golden set is every deterministic file the run writes; timing, plots and the
+  // Markdown summary are not part of it. An expected file the run did not write, and a
+  // written file the golden set lacks, are differences: the check never passes on less.
+  const auto is_golden_file = [](const fs::path& name) {
+    for (const char* kept : {layout::kConfig, layout::kSummaryCsv, layout::kBest, layout::kHistory,
+                             layout::kTransitions}) {
+      if (name == kept) return true;
+    }
+    return false;
+  };
+  const auto files_under = [&](const fs::path& root, bool golden_only) {
+    std::set<fs::path> files;
+    for (const auto& entry : fs::recursive_directory_iterator(root)) {
+      if (entry.is_directory()) continue;
+      if (golden_only && !is_golden_file(entry.path().filename())) continue;
+      files.insert(fs::relative(entry.path(), root));
+    }
+    return files;
+  };
+  const fs::path expected_dir = golden / "expected";
+  const std::set<fs::path> produced = files_under(scratch, true);
+  const std::set<fs::path> expected = files_under(expected_dir, false);
+  for (const fs::path& relative : expected) {
     ++compared;
-    const fs::path produced = scratch / relative;
-    if (!fs::exists(produced) ||
-        read_text_file(produced.string(), "verify", kMaxRunFileBytes) !=
-            read_text_file(entry.path().string(), "verify", kMaxRunFileBytes)) {
+    if (!produced.contains(relative)) {
+      differences.push_back(
+          fmt::format("{} (expected, not written by the run)", relative.string()));
+    } else if (!fs::is_regular_file(expected_dir / relative) ||
+               read_text_file((scratch / relative).string(), "verify", kMaxRunFileBytes) !=
+                   read_text_file((expected_dir / relative).string(), "verify", kMaxRunFileBytes)) {
       differences.push_back(relative.string());
+    }
+  }
+  for (const fs::path& relative : produced) {
+    if (!expected.contains(relative)) {
+      differences.push_back(fmt::format("{} (written by the run, missing from {})",
+                                        relative.string(), expected_dir.string()));
     }
   }
   fs::remove_all(scratch);
@@ -60,7 +90,8 @@ void register_verify_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "verify", "Rerun the shipped golden regression runs; exit 1 on any difference");
   cmd->add_option("--golden", args->golden, "directory of golden runs")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "worker threads (0: all cores)");
+  cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")
+      ->check(in_range(kThreadsRange));
   cmd->callback([args] {
     namespace fs = std::filesystem;
     if (!fs::is_directory(args->golden)) {

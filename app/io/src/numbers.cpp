@@ -9,23 +9,34 @@
 
 namespace vssga::app {
 
-double parse_number(std::string_view text, std::string_view where) {
-  if (text.empty()) throw core::InputError(where, "a number", "an empty text");
+NumberText read_number(std::string_view text) noexcept {
   // from_chars takes no leading '+'; a user may write one.
-  const std::string_view digits = text.front() == '+' ? text.substr(1) : text;
+  const std::string_view digits = !text.empty() && text.front() == '+' ? text.substr(1) : text;
   double value = 0;
   const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
-  if (error == std::errc::result_out_of_range) {
-    throw core::InputError(where, "a finite number",
-                           fmt::format("{} (out of the range of a double)", text));
+  if (error == std::errc::result_out_of_range) return {NumberText::Kind::OutOfRange, 0};
+  if (digits.empty() || error != std::errc() || end != digits.data() + digits.size()) {
+    return {NumberText::Kind::NotANumber, 0};
   }
-  if (error != std::errc() || end != digits.data() + digits.size() || digits.empty()) {
-    throw core::InputError(where, "a number", fmt::format("\"{}\"", text));
+  if (!std::isfinite(value)) return {NumberText::Kind::NonFinite, 0};
+  return {NumberText::Kind::Finite, value};
+}
+
+double parse_number(std::string_view text, std::string_view where) {
+  const NumberText number = read_number(text);
+  switch (number.kind) {
+    case NumberText::Kind::Finite:
+      return number.value;
+    case NumberText::Kind::OutOfRange:
+      throw core::InputError(where, "a finite number",
+                             fmt::format("{} (out of the range of a double)", text));
+    case NumberText::Kind::NonFinite:
+      throw core::InputError(where, "a finite number", fmt::format("{}", text));
+    case NumberText::Kind::NotANumber:
+      break;
   }
-  if (!std::isfinite(value)) {
-    throw core::InputError(where, "a finite number", fmt::format("{}", text));
-  }
-  return value;
+  throw core::InputError(where, "a number",
+                         text.empty() ? std::string("an empty text") : fmt::format("\"{}\"", text));
 }
 
 }  // namespace vssga::app

@@ -8,20 +8,45 @@
 #include <cerrno>
 #include <system_error>
 
+#include "vssga/app/io/run_layout.hpp"
+#include "vssga/app/io/text_file.hpp"
+#include "vssga/core/atomic_file.hpp"
 #include "vssga/core/error.hpp"
 
 namespace vssga::app {
 
+namespace {
+
+/// Empty, or holding only what a vssga killed at its very start leaves (the lock file and
+/// temporary files, never read): such a directory is treated as empty.
+bool holds_nothing_written(const std::filesystem::path& dir) {
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name != layout::kLock && !core::is_temporary_file_name(name)) return false;
+  }
+  return !ec;
+}
+
+}  // namespace
+
 std::filesystem::path prepare_output_directory(const std::string& path, const std::string& argument,
                                                bool allow_existing) {
   namespace fs = std::filesystem;
+  require_non_empty_path(path, argument);
   const fs::path dir(path);
   std::error_code ec;
-  if (fs::exists(dir, ec)) {
-    if (!fs::is_directory(dir, ec)) {
+  const fs::file_status status = fs::status(dir, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) {
+    // ENAMETOOLONG, ELOOP, EACCES on a parent, ...: say which.
+    throw core::InputError(argument, "a directory that can be created",
+                           fmt::format("\"{}\" ({})", path, ec.message()));
+  }
+  if (fs::exists(status)) {
+    if (!fs::is_directory(status)) {
       throw core::InputError(argument, "a directory", fmt::format("\"{}\" is a file", path));
     }
-    if (!allow_existing && !fs::is_empty(dir, ec)) {
+    if (!allow_existing && !holds_nothing_written(dir)) {
       throw core::InputError(argument, "a new or empty directory (or --force to overwrite)",
                              fmt::format("\"{}\" already exists", path));
     }
@@ -31,7 +56,7 @@ std::filesystem::path prepare_output_directory(const std::string& path, const st
   }
   if (::access(dir.c_str(), W_OK) != 0) {
     throw core::InputError(argument, "a writable directory",
-                           fmt::format("\"{}\" (permission denied)", path));
+                           fmt::format("\"{}\" ({})", path, std::system_category().message(errno)));
   }
   return dir;
 }

@@ -19,7 +19,8 @@ namespace {
 
 using nlohmann::json;
 // 2: the evaluation cache as one string of fixed-width records (1: an array of arrays).
-constexpr const char* kFormat = "vssga-checkpoint-2";
+// Format 3: the header names the case (a checkpoint copied to another case is refused).
+constexpr const char* kFormat = "vssga-checkpoint-3";
 
 // Doubles travel as the hex of their bit patterns: exact, and NaN-proof.
 std::string bits_of(double v) {
@@ -282,10 +283,11 @@ ga::GaState state_of_json(const json& j) {
   return s;
 }
 
-std::string header_line(std::string_view state_json, const std::string& config_hash) {
+std::string header_line(std::string_view state_json, const CheckpointOwner& owner) {
   const json header = {{"format", kFormat},
                        {"version", VSSGA_VERSION_STRING},
-                       {"config_hash", config_hash},
+                       {"config_hash", owner.config_hash},
+                       {"case", owner.case_number},
                        {"checksum", fnv1a_64_hex(state_json)}};
   return header.dump() + '\n';
 }
@@ -293,12 +295,12 @@ std::string header_line(std::string_view state_json, const std::string& config_h
 }  // namespace
 
 // Line 1: the header; line 2: the state, whose checksum the header holds.
-std::string checkpoint_file_text(std::string_view state_json, const std::string& config_hash) {
-  return fmt::format("{}{}\n", header_line(state_json, config_hash), state_json);
+std::string checkpoint_file_text(std::string_view state_json, const CheckpointOwner& owner) {
+  return fmt::format("{}{}\n", header_line(state_json, owner), state_json);
 }
 
 void write_checkpoint(const std::filesystem::path& path, const ga::GaState& state,
-                      const std::string& config_hash) {
+                      const CheckpointOwner& owner) {
   // The state without its cache, then the cache spliced in as the object's last member: the
   // line stays one JSON object, and the bulk of it skips nlohmann's per-character escaping.
   const int dimension = cache_dimension(state.cache);
@@ -309,13 +311,14 @@ void write_checkpoint(const std::filesystem::path& path, const ga::GaState& stat
   state_json += ",\"cache\":\"";
   append_cache_text(state_json, state.cache, dimension);
   state_json += "\"}";
-  const std::string header = header_line(state_json, config_hash);
+  const std::string header = header_line(state_json, owner);
   const std::string_view parts[] = {header, state_json, "\n"};
   core::write_file_atomically(path, parts);
 }
 
 ga::GaState parse_checkpoint(std::string_view text, const std::string& name,
-                             const std::string& config_hash) {
+                             const CheckpointOwner& owner) {
+  const std::string& config_hash = owner.config_hash;
   const std::size_t newline = text.find('\n');
   if (newline == std::string_view::npos) {
     throw core::InputError(name, "a header line and a state line", "one line (truncated?)");
@@ -346,6 +349,14 @@ ga::GaState parse_checkpoint(std::string_view text, const std::string& name,
                            fmt::format("a checkpoint of this configuration (hash {})", config_hash),
                            fmt::format("hash {}", field("config_hash")));
   }
+  const json* case_field =
+      header.is_object() && header.contains("case") ? &header["case"] : nullptr;
+  if (case_field == nullptr || !case_field->is_number_integer() ||
+      case_field->get<std::int64_t>() != owner.case_number) {
+    throw core::InputError(
+        name, fmt::format("a checkpoint of case {}", owner.case_number),
+        case_field == nullptr ? std::string("none") : fmt::format("case {}", case_field->dump()));
+  }
   if (field("checksum") != fnv1a_64_hex(body)) {
     throw core::InputError(
         name, fmt::format("checksum {}", field("checksum")),
@@ -358,9 +369,9 @@ ga::GaState parse_checkpoint(std::string_view text, const std::string& name,
   }
 }
 
-ga::GaState read_checkpoint(const std::filesystem::path& path, const std::string& config_hash) {
+ga::GaState read_checkpoint(const std::filesystem::path& path, const CheckpointOwner& owner) {
   return parse_checkpoint(read_text_file(path.string(), "--resume", kMaxRunFileBytes),
-                          fmt::format("checkpoint {}", path.string()), config_hash);
+                          fmt::format("checkpoint {}", path.string()), owner);
 }
 
 }  // namespace vssga::app

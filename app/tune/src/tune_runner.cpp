@@ -58,6 +58,17 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
   // killed run (never read: only complete files are renamed into place) and is removed.
   const DirectoryLock lock(run_dir, "run directory", layout::kLock, "run directory");
   core::remove_temporary_files(run_dir);
+  // Everything is checked before anything is written: a run directory that holds another
+  // configuration's results or checkpoints is refused as it is (--force, an edited
+  // config.toml on --resume), so the stopped run stays resumable.
+  for (const int case_number : config.cases) {
+    const std::filesystem::path case_dir = layout::case_dir(run_dir, case_number);
+    if (std::filesystem::exists(case_dir / layout::kBest)) {
+      check_finished_case(case_dir / layout::kBest, hash);
+    } else if (std::filesystem::exists(case_dir / layout::kCheckpoint)) {
+      (void)read_checkpoint(case_dir / layout::kCheckpoint, {hash, case_number});
+    }
+  }
   core::write_file_atomically(run_dir / layout::kConfig, to_toml(config));
   const std::size_t threads = options.threads == 0 ? core::default_thread_count() : options.threads;
   const sim::SimulationConfig sim_config = make_simulation_config(config);
@@ -97,7 +108,7 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
 
     ga::GaState state;
     if (std::filesystem::exists(checkpoint)) {
-      state = read_checkpoint(checkpoint, hash);
+      state = read_checkpoint(checkpoint, {hash, case_number});
       try {
         algorithm.check_compatible(state);
       } catch (const std::invalid_argument& e) {
@@ -108,7 +119,7 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
                                   state.next_generation - 1));
     } else {
       state = algorithm.initialize();
-      write_checkpoint(checkpoint, state, hash);
+      write_checkpoint(checkpoint, state, {hash, case_number});
     }
     double elapsed_s = 0;
     int generations_timed = 0;
@@ -148,7 +159,7 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
       }
       if (algorithm.finished(state)) break;
       algorithm.step(state, report);
-      write_checkpoint(checkpoint, state, hash);
+      write_checkpoint(checkpoint, state, {hash, case_number});
     }
     display.close_line();
     write_history_files(case_dir, state);

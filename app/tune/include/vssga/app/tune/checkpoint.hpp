@@ -11,24 +11,31 @@
 
 namespace vssga::app {
 
+/// What a checkpoint belongs to: one case of one configuration. Reading refuses a checkpoint
+/// of anything else (another configuration, or a file copied from another case).
+struct CheckpointOwner {
+  std::string config_hash;
+  int case_number = 0;
+};
+
 /// Writes `state` to `path` (temporary name, then rename).
 void write_checkpoint(const std::filesystem::path& path, const ga::GaState& state,
-                      const std::string& config_hash);
+                      const CheckpointOwner& owner);
 
 /// Reads a checkpoint written by write_checkpoint. Throws core::InputError naming the file for
-/// a bad checksum, another version or another configuration hash, or malformed content.
+/// a bad checksum, another version, another configuration hash or case, or malformed content.
 /// The state is parsed, not checked against a GA configuration: see
 /// ga::GeneticAlgorithm::check_compatible.
 [[nodiscard]] ga::GaState read_checkpoint(const std::filesystem::path& path,
-                                          const std::string& config_hash);
+                                          const CheckpointOwner& owner);
 
 /// read_checkpoint on text already in memory; `name` is the field of the errors.
 [[nodiscard]] ga::GaState parse_checkpoint(std::string_view text, const std::string& name,
-                                           const std::string& config_hash);
+                                           const CheckpointOwner& owner);
 
 /// The file text of a checkpoint whose state line is `state_json` (header with format,
 /// version, configuration hash and the state's checksum). For tools and fuzzing.
 [[nodiscard]] std::string checkpoint_file_text(std::string_view state_json,
-                                               const std::string& config_hash);
+                                               const CheckpointOwner& owner);
 
 }  // namespace vssga::app

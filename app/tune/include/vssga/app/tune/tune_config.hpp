@@ -21,6 +21,9 @@ inline constexpr IntegerRange kGenerationsRange{1, ga::GaConfig::kMaxGenerations
 /// A VSS window or narrowed period longer than the longest run would never end.
 inline constexpr IntegerRange kVssGenerationsRange{1, ga::GaConfig::kMaxGenerations};
 inline constexpr IntegerRange kGeneBitsRange{1, ga::SearchSpace::kMaxBits};
+inline constexpr IntegerRange kCaseRange{1, 4};
+/// The configuration is stored as TOML, whose integers are signed 64-bit.
+inline constexpr IntegerRange kSeedRange{0, INT64_MAX};
 inline constexpr IntegerRange kSubstepsRange{1, sim::SimulationConfig::kMaxSubsteps};
 
 struct TuneConfig {
