@@ -2,13 +2,66 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <string_view>
 #include <numbers>
 #include <utility>
 
 #include "vssga/core/error.hpp"
+#include "kernel_types.hxx"
+#define VSSGA_KERNEL_NS scalar_kernels
+#include "kernels.hxx"
+#undef VSSGA_KERNEL_NS
 
 namespace vssga::sim {
+
+struct Simulator::Kernels {
+  detail::KernelModel plant{}, controller{};
+  std::vector<detail::DesiredPoint> desired;
+  detail::RunInputs inputs{};
+};
+
+namespace detail {
+
+KernelModel flatten(const RobotModel& model) {
+  KernelModel k{};
+  for (std::size_t j = 0; j < kJointCount; ++j) {
+    const LinkParameters& link = model.link(j);
+    k.a[j] = link.a_m;
+    k.d[j] = link.d_m;
+    k.offset[j] = link.offset_rad;
+    k.cos_alpha[j] = model.cos_alpha(j);
+    k.sin_alpha[j] = model.sin_alpha(j);
+    k.twist[j] = static_cast<int>(model.twist(j));
+    k.mass[j] = link.mass_kg;
+    for (int r = 0; r < 3; ++r) {
+      k.com[j][r] = link.com_m[r];
+      k.inertia_diagonal[j][r] = model.inertia_diagonal(j)[r];
+      k.p_star[j][r] = model.origin_in_child(j)[r];
+      for (int c = 0; c < 3; ++c) k.inertia[j][r][c] = link.inertia_kgm2(r, c);
+    }
+    k.inertia_is_diagonal[j] = model.inertia_is_diagonal(j);
+    const JointActuator& act = model.actuator(j);
+    k.armature[j] = act.armature_kgm2;
+    k.viscous[j] = act.viscous_nms;
+    k.coulomb_positive[j] = act.coulomb_positive_nm;
+    k.coulomb_negative[j] = act.coulomb_negative_nm;
+    k.q_min[j] = link.q_min_rad;
+    k.q_max[j] = link.q_max_rad;
+  }
+  for (int r = 0; r < 3; ++r) {
+    k.gravity[r] = model.gravity_mps2()[r];
+    k.tool_position[r] = model.tool()(r, 3);
+    for (int c = 0; c < 3; ++c) k.tool_rotation[r][c] = model.tool()(r, c);
+  }
+  k.has_tool = model.has_tool();
+  return k;
+}
+
+}  // namespace detail
+
 namespace {
 
 using core::InputError;
@@ -99,6 +152,40 @@ Simulator::Simulator(RobotModel plant, RobotModel controller_model, TrajectoryCo
                                  p.x(), p.y(), p.z(), e.what()));
   }
   check_path();
+  auto kernels = std::make_shared<Kernels>();
+  kernels->plant = detail::flatten(plant_);
+  kernels->controller = detail::flatten(controller_.model());
+  detail::RunInputs& in = kernels->inputs;
+  in.plant = &kernels->plant;
+  in.controller = &kernels->controller;
+  // The same times as the step loop of run_reference (step * period), so the table holds
+  // exactly the values its per-step trajectory_.at(t) gives.
+  if (servo_steps_ < kMaxTabulatedSteps) {
+    kernels->desired.resize(servo_steps_ + 1);
+    for (std::size_t step = 0; step <= servo_steps_; ++step) {
+      const DesiredMotion m = trajectory_.at(static_cast<double>(step) * config.servo_period_s);
+      for (int i = 0; i < 3; ++i) {
+        kernels->desired[step].position[i] = m.position_m[i];
+        kernels->desired[step].velocity[i] = m.velocity_mps[i];
+        kernels->desired[step].acceleration[i] = m.acceleration_mps2[i];
+      }
+    }
+  }
+  in.desired = kernels->desired.data();
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) in.orientation[r][c] = trajectory_.config().orientation(r, c);
+  for (int i = 0; i < 6; ++i) in.initial_q[i] = initial_q_[i];
+  in.servo_period_s = config.servo_period_s;
+  in.substeps = config.substeps;
+  in.integrator = config.integrator == Integrator::SemiImplicitEuler ? 1 : 0;
+  in.plant_friction = static_cast<int>(config.plant_friction);
+  in.pose_measure = config.error_measure == ErrorMeasure::Pose;
+  in.enforce_joint_limits = config.enforce_joint_limits;
+  in.divergence_bound_m = config.divergence_bound_m;
+  in.min_reciprocal_condition = 1.0 / config.max_condition_number;  // as the controller's
+  in.servo_steps = servo_steps_;
+  in.steps_per_sample = steps_per_sample_;
+  kernels_ = std::move(kernels);
 }
 
 void Simulator::check_path() const {
@@ -187,8 +274,8 @@ void Simulator::integrate(JointVector& q, JointVector& qd, const JointVector& ta
   }
 }
 
-SimulationOutcome Simulator::run(const Gains& gains, SimulationWorkspace& ws,
-                                 TraceSink* trace) const {
+SimulationOutcome Simulator::run_reference(const Gains& gains, SimulationWorkspace& ws,
+                                           TraceSink* trace) const {
   SimulationOutcome out;
   JointVector q = initial_q_;
   JointVector qd = JointVector::Zero();
@@ -269,6 +356,151 @@ SimulationOutcome Simulator::run(const Gains& gains, SimulationWorkspace& ws,
     out.stop_time_s = static_cast<double>(servo_steps_) * period;
   }
   return out;
+}
+
+namespace {
+
+SimulationOutcome to_outcome(const detail::LaneOutcome& lane, const SimulationConfig& config,
+                             std::size_t servo_steps) {
+  SimulationOutcome out;
+  out.max_error_m = lane.max_error_m;
+  out.steps = lane.steps;
+  out.samples = lane.samples;
+  out.max_joint_limit_excursion_rad = lane.max_excursion_rad;
+  if (out.samples > 0) out.rms_error_m = std::sqrt(lane.square_sum / out.samples);
+  if (lane.reason != 0) {
+    out.diverged = true;
+    out.reason = static_cast<DivergenceReason>(lane.reason);
+    out.stop_time_s = lane.stop_time_s;
+    out.ev = config.penalty;
+  } else {
+    out.ev = std::sqrt(lane.error_sum);
+    out.stop_time_s = static_cast<double>(servo_steps) * config.servo_period_s;
+  }
+  return out;
+}
+
+void put_gains(const Gains& gains, double* values) {
+  for (int i = 0; i < 6; ++i) {
+    values[i] = gains.kv[i];
+    values[6 + i] = gains.kp[i];
+  }
+}
+
+struct KernelEntry {
+  LaneKernel kernel;
+  detail::LaneRunFunction function;
+  const char* cpu_feature;  ///< for __builtin_cpu_supports; nullptr: baseline x86-64
+};
+
+// Widest first within each width; the automatic choice is measured (bench/README.md).
+constexpr KernelEntry kKernels[] = {
+    {{SimdTarget::Avx512, 8}, &detail::run_lanes_avx512_8, "avx512f"},
+    {{SimdTarget::Avx2, 8}, &detail::run_lanes_avx2_8, "avx2"},
+    {{SimdTarget::Avx2, 4}, &detail::run_lanes_avx2_4, "avx2"},
+    {{SimdTarget::Sse2, 4}, &detail::run_lanes_sse2_4, nullptr},
+    {{SimdTarget::Sse2, 2}, &detail::run_lanes_sse2_2, nullptr},
+};
+
+bool cpu_has(const char* feature) {
+  if (feature == nullptr) return true;
+  __builtin_cpu_init();
+  if (std::string_view(feature) == "avx512f") return __builtin_cpu_supports("avx512f");
+  if (std::string_view(feature) == "avx2") return __builtin_cpu_supports("avx2");
+  return false;
+}
+
+const KernelEntry* find_kernel(LaneKernel kernel) {
+  for (const KernelEntry& entry : kKernels) {
+    if (entry.kernel == kernel && cpu_has(entry.cpu_feature)) return &entry;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+const char* to_string(SimdTarget target) noexcept {
+  switch (target) {
+    case SimdTarget::Scalar: return "scalar";
+    case SimdTarget::Sse2: return "sse2";
+    case SimdTarget::Avx2: return "avx2";
+    case SimdTarget::Avx512: return "avx512";
+  }
+  return "unknown";
+}
+
+std::vector<LaneKernel> available_lane_kernels() {
+  std::vector<LaneKernel> kernels{LaneKernel{}};
+  for (const KernelEntry& entry : kKernels) {
+    if (cpu_has(entry.cpu_feature)) kernels.push_back(entry.kernel);
+  }
+  return kernels;
+}
+
+LaneKernel lane_kernel_for(int lanes) {
+  if (lanes == 1) return LaneKernel{};
+  if (lanes == 0 || lanes == 2 || lanes == 4 || lanes == 8) {
+    for (const KernelEntry& entry : kKernels) {
+      // Automatic: the first entry this CPU runs (the widest instruction set, 8 lanes there).
+      if ((lanes == 0 || entry.kernel.width == lanes) && cpu_has(entry.cpu_feature)) {
+        return entry.kernel;
+      }
+    }
+  }
+  throw InputError("lanes", "0 (automatic), 1 (scalar), 2, 4 or 8", std::to_string(lanes));
+}
+
+DesiredMotion Simulator::desired_at_step(std::size_t step) const noexcept {
+  if (step >= kernels_->desired.size()) {
+    return trajectory_.at(static_cast<double>(step) * config_.servo_period_s);
+  }
+  const detail::DesiredPoint& p = kernels_->desired[step];
+  DesiredMotion m;
+  for (int i = 0; i < 3; ++i) {
+    m.position_m[i] = p.position[i];
+    m.velocity_mps[i] = p.velocity[i];
+    m.acceleration_mps2[i] = p.acceleration[i];
+  }
+  m.orientation = trajectory_.config().orientation;
+  return m;
+}
+
+SimulationOutcome Simulator::run(const Gains& gains, SimulationWorkspace& ws,
+                                 TraceSink* trace) const {
+  if (trace != nullptr || kernels_->desired.empty()) return run_reference(gains, ws, trace);
+  double values[detail::kGainValues];
+  put_gains(gains, values);
+  detail::scalar_kernels::RunScratch<double> scratch;
+  detail::LaneOutcome lane;
+  detail::scalar_kernels::run(kernels_->inputs, values, scratch, &lane);
+  return to_outcome(lane, config_, servo_steps_);
+}
+
+void Simulator::run_batch(std::span<const Gains> gains, std::span<SimulationOutcome> out,
+                          LaneKernel kernel) const {
+  assert(out.size() == gains.size());
+  const KernelEntry* entry = kernel.width > 1 ? find_kernel(kernel) : nullptr;
+  if (entry == nullptr || kernels_->desired.empty()) {
+    assert(kernel.width == 1);
+    SimulationWorkspace ws;
+    for (std::size_t i = 0; i < gains.size(); ++i) out[i] = run(gains[i], ws);
+    return;
+  }
+  constexpr std::size_t kMaxWidth = 8;
+  const auto width = static_cast<std::size_t>(kernel.width);
+  double values[kMaxWidth * detail::kGainValues];
+  detail::LaneOutcome lanes[kMaxWidth];
+  for (std::size_t first = 0; first < gains.size(); first += width) {
+    const std::size_t count = std::min(width, gains.size() - first);
+    for (std::size_t k = 0; k < width; ++k) {
+      // Padding: copies of the chunk's last set, whose results are dropped.
+      put_gains(gains[first + std::min(k, count - 1)], values + k * detail::kGainValues);
+    }
+    entry->function(kernels_->inputs, values, lanes);
+    for (std::size_t k = 0; k < count; ++k) {
+      out[first + k] = to_outcome(lanes[k], config_, servo_steps_);
+    }
+  }
 }
 
 }  // namespace vssga::sim

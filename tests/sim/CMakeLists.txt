@@ -11,4 +11,5 @@ vssga_add_test_suite(test_sim
     test_simulation.cpp
     test_numerical_edges.cpp
     test_sin_cos.cpp
+    test_lanes.cpp
   LIBS vssga::sim nlohmann_json::nlohmann_json fmt::fmt)

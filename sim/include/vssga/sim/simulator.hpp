@@ -7,6 +7,9 @@
 /// never an exception and never NaN.
 
 #include <cstddef>
+#include <memory>
+#include <span>
+#include <vector>
 
 #include "vssga/sim/controller.hpp"
 #include "vssga/sim/inverse_kinematics.hpp"
@@ -70,6 +73,29 @@ class TraceSink {
   virtual void record(const TraceSample& sample) = 0;
 };
 
+/// Which instruction set runs the lanes of Simulator::run_batch.
+enum class SimdTarget { Scalar, Sse2, Avx2, Avx512 };
+
+[[nodiscard]] const char* to_string(SimdTarget target) noexcept;
+
+/// A compiled variant of the simulation kernels: `width` gain sets per call on `target`
+/// (width 1 with SimdTarget::Scalar is the scalar path). Every variant gives each gain set
+/// the outcome of Simulator::run bit for bit.
+struct LaneKernel {
+  SimdTarget target = SimdTarget::Scalar;
+  int width = 1;
+  friend bool operator==(const LaneKernel&, const LaneKernel&) = default;
+};
+
+/// The variants this machine can run (CPU checked at run time), the scalar one first.
+[[nodiscard]] std::vector<LaneKernel> available_lane_kernels();
+
+/// The variant for a lanes setting: 0 = automatic (the fastest measured on this machine's
+/// widest instruction set: 8 lanes on AVX-512 and AVX2, 4 on SSE2), 1 = scalar, 2, 4 or 8 =
+/// that width on the widest instruction set that has it. Throws core::InputError ("lanes")
+/// for another value.
+[[nodiscard]] LaneKernel lane_kernel_for(int lanes);
+
 /// All mutable state of one simulation. Reuse one per thread.
 struct SimulationWorkspace {
   ControllerWorkspace controller;
@@ -89,11 +115,33 @@ class Simulator {
   [[nodiscard]] SimulationOutcome run(const Gains& gains, SimulationWorkspace& ws,
                                       TraceSink* trace = nullptr) const;
 
+  /// The same closed loop on the Eigen-based kernels of kinematics.hpp, dynamics.hpp and
+  /// controller.hpp: the reference that run() and run_batch() equal bit for bit (tests), and
+  /// the path that feeds a trace sink.
+  [[nodiscard]] SimulationOutcome run_reference(const Gains& gains, SimulationWorkspace& ws,
+                                                TraceSink* trace = nullptr) const;
+
+  /// Runs gains.size() gain sets, `kernel.width` at a time in SIMD lanes (the last chunk
+  /// padded with copies of its last set), writing outcome i to out[i]; outcome i equals
+  /// run(gains[i]) bit for bit whatever the kernel. Allocates nothing; thread-safe.
+  /// Precondition: out.size() == gains.size(), `kernel` one of available_lane_kernels().
+  void run_batch(std::span<const Gains> gains, std::span<SimulationOutcome> out,
+                 LaneKernel kernel) const;
+
   [[nodiscard]] const JointVector& initial_q() const noexcept { return initial_q_; }
   [[nodiscard]] std::size_t servo_steps() const noexcept { return servo_steps_; }
   [[nodiscard]] const SimulationConfig& config() const noexcept { return config_; }
   [[nodiscard]] const CaseTrajectory& trajectory() const noexcept { return trajectory_; }
   [[nodiscard]] const RobotModel& plant() const noexcept { return plant_; }
+  /// Servo steps below which the desired motion of every step is tabulated at construction
+  /// (72 bytes a step: 0.36 MB for the method's 5000) and the templated kernels run; longer
+  /// runs compute it per step and take run_reference() (same results, slower).
+  static constexpr std::size_t kMaxTabulatedSteps = std::size_t{1} << 18;
+
+  /// The desired motion at servo instant t = step * servo_period_s, step = 0..servo_steps():
+  /// exactly `trajectory().at(step * servo_period_s)`. Read from a table computed once per
+  /// simulator and shared read-only by every run, lane and thread.
+  [[nodiscard]] DesiredMotion desired_at_step(std::size_t step) const noexcept;
 
  private:
   void check_path() const;
@@ -109,6 +157,8 @@ class Simulator {
   JointVector initial_q_;
   std::size_t servo_steps_ = 0;
   std::size_t steps_per_sample_ = 0;
+  struct Kernels;  // flattened models and desired table of the templated kernels
+  std::shared_ptr<const Kernels> kernels_;
 };
 
 }  // namespace vssga::sim

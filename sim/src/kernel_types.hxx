@@ -1,0 +1,76 @@
+#pragma once
+/// Plain data shared by the scalar simulator and the per-instruction-set lane translation units
+/// (lanes_*.cpp). Deliberately free of Eigen and of any inline function: the lane units are
+/// compiled with -mavx2 / -mavx512f, and an inline function they emitted could be picked by the
+/// linker for the baseline code too (an ODR clash that would crash a plain x86-64 machine).
+/// Everything with code lives in kernels.hxx, inside a namespace of its own per unit.
+
+#include <cstddef>
+#include <cstdint>
+
+namespace vssga::sim::detail {
+
+/// A RobotModel flattened into arrays of doubles for the templated kernels (the model stays
+/// double and is broadcast to every lane). Built once per simulator.
+struct KernelModel {
+  double a[6], d[6], offset[6], cos_alpha[6], sin_alpha[6];
+  int twist[6];  ///< TwistKind as int: 0 Zero, 1 PlusHalfPi, 2 MinusHalfPi, 3 General
+  double mass[6];
+  double com[6][3];
+  double inertia[6][3][3];  ///< [link][row][col], about the COM, frame-j axes
+  bool inertia_is_diagonal[6];
+  double inertia_diagonal[6][3];
+  double p_star[6][3];
+  double armature[6], viscous[6], coulomb_positive[6], coulomb_negative[6];
+  double gravity[3];
+  bool has_tool;
+  double tool_rotation[3][3];
+  double tool_position[3];
+  double q_min[6], q_max[6];
+};
+
+/// The desired motion of one servo instant (the orientation is constant along the paths).
+struct DesiredPoint {
+  double position[3], velocity[3], acceleration[3];
+};
+
+/// Everything one run needs besides the gains; owned by the Simulator, shared read-only.
+struct RunInputs {
+  const KernelModel* plant;
+  const KernelModel* controller;
+  const DesiredPoint* desired;  ///< servo_steps + 1 entries
+  double orientation[3][3];     ///< desired orientation, [row][col]
+  double initial_q[6];
+  double servo_period_s;
+  int substeps;
+  int integrator;      ///< 0 RK4, 1 semi-implicit Euler
+  int plant_friction;  ///< 0 Full, 1 Viscous, 2 None (FrictionMode)
+  bool pose_measure;   ///< ErrorMeasure::Pose
+  bool enforce_joint_limits;
+  double divergence_bound_m;
+  double min_reciprocal_condition;
+  std::size_t servo_steps;
+  std::size_t steps_per_sample;
+};
+
+/// The outcome of one lane, converted to SimulationOutcome by the simulator.
+struct LaneOutcome {
+  double error_sum, square_sum, max_error_m, max_excursion_rad, stop_time_s;
+  std::size_t steps;
+  int samples;
+  int reason;  ///< DivergenceReason as int; 0 = none
+};
+
+/// Gains of one lane: kv[6] then kp[6], as the GA's point.
+inline constexpr std::size_t kGainValues = 12;
+
+// The lane entry points, one per (instruction set, width) compiled; lanes_*.cpp. Each runs
+// `width` gain sets (gains[k * 12 .. k * 12 + 12)) and writes out[0 .. width).
+using LaneRunFunction = void (*)(const RunInputs&, const double* gains, LaneOutcome* out);
+void run_lanes_sse2_2(const RunInputs&, const double*, LaneOutcome*);
+void run_lanes_sse2_4(const RunInputs&, const double*, LaneOutcome*);
+void run_lanes_avx2_4(const RunInputs&, const double*, LaneOutcome*);
+void run_lanes_avx2_8(const RunInputs&, const double*, LaneOutcome*);
+void run_lanes_avx512_8(const RunInputs&, const double*, LaneOutcome*);
+
+}  // namespace vssga::sim::detail

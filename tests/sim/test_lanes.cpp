@@ -1,0 +1,187 @@
+// The templated kernels: the scalar run equals the Eigen-based reference run bit for bit, and
+// every lane kernel this machine can run equals the scalar run bit for bit, lane by lane, on
+// gain sets over the search space and far beyond it (sets that diverge at different steps
+// inside one chunk).
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "allocation_counter.hpp"
+#include "test_support.hpp"
+#include "vssga/core/error.hpp"
+#include "vssga/sim/puma560.hpp"
+#include "vssga/sim/simulator.hpp"
+
+namespace {
+
+using namespace vssga;
+
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+/// Every field, bit for bit; a message naming the first field that differs.
+std::string difference(const sim::SimulationOutcome& a, const sim::SimulationOutcome& b) {
+  if (!same_bits(a.ev, b.ev)) return "ev";
+  if (!same_bits(a.max_error_m, b.max_error_m)) return "max_error_m";
+  if (!same_bits(a.rms_error_m, b.rms_error_m)) return "rms_error_m";
+  if (a.diverged != b.diverged) return "diverged";
+  if (a.reason != b.reason) return "reason";
+  if (!same_bits(a.stop_time_s, b.stop_time_s)) return "stop_time_s";
+  if (a.steps != b.steps) return "steps";
+  if (a.samples != b.samples) return "samples";
+  if (!same_bits(a.max_joint_limit_excursion_rad, b.max_joint_limit_excursion_rad)) {
+    return "max_joint_limit_excursion_rad";
+  }
+  return "";
+}
+
+/// Gain sets: one in four inside the method's search space (kv 50..220, kp 1000..35000),
+/// the others far beyond it (kv 0..2000, kp 0..500000), where many runs diverge, each at its
+/// own step.
+std::vector<sim::Gains> random_gains(std::size_t count, std::uint64_t seed) {
+  test::TestRng rng(seed);
+  std::vector<sim::Gains> sets(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const bool inside = i % 4 == 0;
+    for (int k = 0; k < 6; ++k) {
+      sets[i].kv[k] = inside ? rng.uniform(50, 220) : rng.uniform(0, 2000);
+      sets[i].kp[k] = inside ? rng.uniform(1000, 35000) : rng.uniform(0, 500000);
+    }
+  }
+  return sets;
+}
+
+/// A 1 s run of case 1 (1000 servo steps), to keep 1000 sets per kernel affordable.
+sim::Simulator short_simulator(sim::SimulationConfig config = {}) {
+  sim::TrajectoryConfig trajectory = sim::case_trajectory(1);
+  trajectory.total_time_s = 1.0;
+  trajectory.ramp_time_s = 0.25;
+  trajectory.end_m.x() = 0.38;
+  return sim::Simulator(sim::puma560(), sim::puma560().with_model_error(1.1, 0.9, 0.5),
+                        trajectory, config);
+}
+
+}  // namespace
+
+TEST_CASE("lanes: the scalar kernel run equals the Eigen reference run bit for bit") {
+  struct Variant {
+    const char* name;
+    sim::SimulationConfig config;
+  };
+  std::vector<Variant> variants(5);
+  variants[0].name = "defaults (RK4, full friction)";
+  variants[1].name = "semi-implicit Euler, 2 substeps, viscous friction";
+  variants[1].config.integrator = sim::Integrator::SemiImplicitEuler;
+  variants[1].config.substeps = 2;
+  variants[1].config.plant_friction = sim::FrictionMode::Viscous;
+  variants[2].name = "pose error measure, no friction";
+  variants[2].config.error_measure = sim::ErrorMeasure::Pose;
+  variants[2].config.plant_friction = sim::FrictionMode::None;
+  variants[3].name = "joint limits enforced";
+  variants[3].config.enforce_joint_limits = true;
+  variants[4].name = "tight condition bound (singular stops)";
+  variants[4].config.max_condition_number = 30;
+  const std::vector<sim::Gains> sets = random_gains(24, 7);
+  for (const Variant& v : variants) {
+    CAPTURE(v.name);
+    const sim::Simulator simulator = short_simulator(v.config);
+    sim::SimulationWorkspace ws;
+    for (std::size_t i = 0; i < sets.size(); ++i) {
+      CAPTURE(i);
+      const sim::SimulationOutcome reference = simulator.run_reference(sets[i], ws);
+      const sim::SimulationOutcome fast = simulator.run(sets[i], ws);
+      CHECK(difference(fast, reference) == "");
+    }
+  }
+}
+
+TEST_CASE("lanes: every lane kernel equals the scalar run bit for bit on 1000 gain sets") {
+  const sim::Simulator simulator = short_simulator();
+  const std::vector<sim::Gains> sets = random_gains(1000, 2024);
+  std::vector<sim::SimulationOutcome> scalar(sets.size());
+  simulator.run_batch(sets, scalar, sim::LaneKernel{});
+  std::size_t diverged = 0;
+  std::vector<std::size_t> stop_steps;
+  for (const auto& o : scalar) {
+    if (o.diverged) {
+      ++diverged;
+      stop_steps.push_back(o.steps);
+    }
+  }
+  // The set really exercises divergence at different steps within chunks.
+  CHECK(diverged > 100);
+  CHECK(diverged < sets.size() - 100);
+  std::sort(stop_steps.begin(), stop_steps.end());
+  CHECK(std::unique(stop_steps.begin(), stop_steps.end()) - stop_steps.begin() > 20);
+
+  for (const sim::LaneKernel kernel : sim::available_lane_kernels()) {
+    if (kernel.width == 1) continue;
+    CAPTURE(sim::to_string(kernel.target));
+    CAPTURE(kernel.width);
+    std::vector<sim::SimulationOutcome> lanes(sets.size());
+    // 1000 is not a multiple of 8 after dropping 3: the last chunk is padded.
+    const std::span<const sim::Gains> first(sets.data(), sets.size() - 3);
+    simulator.run_batch(first, std::span(lanes.data(), first.size()), kernel);
+    simulator.run_batch(std::span(sets).subspan(first.size()),
+                        std::span(lanes).subspan(first.size()), kernel);
+    std::size_t mismatches = 0;
+    for (std::size_t i = 0; i < sets.size(); ++i) {
+      const std::string d = difference(lanes[i], scalar[i]);
+      if (!d.empty() && ++mismatches <= 5) {
+        INFO("set " << i << " differs in " << d << ": ev " << lanes[i].ev << " vs "
+                    << scalar[i].ev << ", steps " << lanes[i].steps << " vs " << scalar[i].steps);
+        CHECK(d == "");
+      }
+    }
+    CHECK(mismatches == 0);
+    // Reused after 1000 other sets: the first chunk again, the same bits.
+    std::vector<sim::SimulationOutcome> again(static_cast<std::size_t>(kernel.width));
+    simulator.run_batch(std::span(sets).first(again.size()), again, kernel);
+    for (std::size_t i = 0; i < again.size(); ++i) CHECK(difference(again[i], scalar[i]) == "");
+  }
+}
+
+TEST_CASE("lanes: the default run's gains give the same bits in every lane of every kernel") {
+  const sim::Simulator simulator(sim::puma560(), sim::puma560(), sim::case_trajectory(3), {});
+  sim::SimulationWorkspace ws;
+  const sim::Gains gains;
+  const sim::SimulationOutcome reference = simulator.run_reference(gains, ws);
+  for (const sim::LaneKernel kernel : sim::available_lane_kernels()) {
+    CAPTURE(sim::to_string(kernel.target));
+    CAPTURE(kernel.width);
+    const std::vector<sim::Gains> sets(static_cast<std::size_t>(kernel.width), gains);
+    std::vector<sim::SimulationOutcome> out(sets.size());
+    simulator.run_batch(sets, out, kernel);
+    for (const auto& o : out) CHECK(difference(o, reference) == "");
+  }
+}
+
+TEST_CASE("lanes: a batch allocates nothing") {
+  const sim::Simulator simulator = short_simulator();
+  const std::vector<sim::Gains> sets = random_gains(16, 5);
+  std::vector<sim::SimulationOutcome> out(sets.size());
+  const std::vector<sim::LaneKernel> kernels = sim::available_lane_kernels();
+  for (const sim::LaneKernel kernel : kernels) {
+    CAPTURE(kernel.width);
+    const std::size_t before = test::allocation_count();
+    simulator.run_batch(sets, out, kernel);
+    CHECK(test::allocation_count() == before);
+  }
+}
+
+TEST_CASE("lanes: lane_kernel_for maps the lanes setting and refuses other values") {
+  CHECK(sim::lane_kernel_for(1) == sim::LaneKernel{});
+  const sim::LaneKernel automatic = sim::lane_kernel_for(0);
+  const std::vector<sim::LaneKernel> available = sim::available_lane_kernels();
+  CHECK(std::find(available.begin(), available.end(), automatic) != available.end());
+  CHECK(automatic.width > 1);  // every x86-64 has SSE2
+  for (const int lanes : {2, 4, 8}) CHECK(sim::lane_kernel_for(lanes).width == lanes);
+  CHECK_THROWS_WITH_AS((void)sim::lane_kernel_for(3),
+                       "lanes: expected 0 (automatic), 1 (scalar), 2, 4 or 8, found 3",
+                       core::InputError);
+}
