@@ -158,8 +158,8 @@ Simulator::Simulator(RobotModel plant, RobotModel controller_model, TrajectoryCo
   detail::RunInputs& in = kernels->inputs;
   in.plant = &kernels->plant;
   in.controller = &kernels->controller;
-  // The same times as the step loop of run_reference (step * period), so the table holds
-  // exactly the values its per-step trajectory_.at(t) gives.
+  // The same times as the step loop of run() (step * period), so the table holds
+  // exactly the values a per-step trajectory_.at(t) gives.
   if (servo_steps_ < kMaxTabulatedSteps) {
     kernels->desired.resize(servo_steps_ + 1);
     for (std::size_t step = 0; step <= servo_steps_; ++step) {
@@ -274,8 +274,8 @@ void Simulator::integrate(JointVector& q, JointVector& qd, const JointVector& ta
   }
 }
 
-SimulationOutcome Simulator::run_reference(const Gains& gains, SimulationWorkspace& ws,
-                                           TraceSink* trace) const {
+SimulationOutcome Simulator::run(const Gains& gains, SimulationWorkspace& ws,
+                                 TraceSink* trace) const {
   SimulationOutcome out;
   JointVector q = initial_q_;
   JointVector qd = JointVector::Zero();
@@ -301,7 +301,7 @@ SimulationOutcome Simulator::run_reference(const Gains& gains, SimulationWorkspa
   for (std::size_t step = 0; step < servo_steps_ && !out.diverged; ++step) {
     const double t = static_cast<double>(step) * period;
     const ControlOutput control =
-        controller_.control(q, qd, trajectory_.at(t), gains, ws.controller);
+        controller_.control(q, qd, desired_at_step(step), gains, ws.controller);
     if (control.singular) {
       stop(DivergenceReason::SingularJacobian, t);
       break;
@@ -327,7 +327,7 @@ SimulationOutcome Simulator::run_reference(const Gains& gains, SimulationWorkspa
     if ((step + 1) % steps_per_sample_ != 0) continue;
 
     // An error sample at t = k * sample period.
-    const DesiredMotion desired = trajectory_.at(t_next);
+    const DesiredMotion desired = desired_at_step(step + 1);
     DynamicsWorkspace& dyn = ws.controller.dynamics;
     compute_joint_trig(plant_, q, dyn.trig);
     forward_kinematics(plant_, dyn.trig, dyn.frames);
@@ -393,13 +393,15 @@ struct KernelEntry {
   const char* cpu_feature;  ///< for __builtin_cpu_supports; nullptr: baseline x86-64
 };
 
-// Widest first within each width; the automatic choice is measured (bench/README.md).
+// Widest instruction set first, its register width first: the automatic choice is the first
+// entry the CPU runs. Two registers a lane (avx2 x8, sse2 x4) measured 3 and 1.6 times slower
+// than one (bench/README.md), so they are only there to be asked for.
 constexpr KernelEntry kKernels[] = {
     {{SimdTarget::Avx512, 8}, &detail::run_lanes_avx512_8, "avx512f"},
-    {{SimdTarget::Avx2, 8}, &detail::run_lanes_avx2_8, "avx2"},
     {{SimdTarget::Avx2, 4}, &detail::run_lanes_avx2_4, "avx2"},
-    {{SimdTarget::Sse2, 4}, &detail::run_lanes_sse2_4, nullptr},
+    {{SimdTarget::Avx2, 8}, &detail::run_lanes_avx2_8, "avx2"},
     {{SimdTarget::Sse2, 2}, &detail::run_lanes_sse2_2, nullptr},
+    {{SimdTarget::Sse2, 4}, &detail::run_lanes_sse2_4, nullptr},
 };
 
 bool cpu_has(const char* feature) {
@@ -465,9 +467,7 @@ DesiredMotion Simulator::desired_at_step(std::size_t step) const noexcept {
   return m;
 }
 
-SimulationOutcome Simulator::run(const Gains& gains, SimulationWorkspace& ws,
-                                 TraceSink* trace) const {
-  if (trace != nullptr || kernels_->desired.empty()) return run_reference(gains, ws, trace);
+SimulationOutcome Simulator::run_scalar_kernel(const Gains& gains) const {
   double values[detail::kGainValues];
   put_gains(gains, values);
   detail::scalar_kernels::RunScratch<double> scratch;
@@ -480,10 +480,14 @@ void Simulator::run_batch(std::span<const Gains> gains, std::span<SimulationOutc
                           LaneKernel kernel) const {
   assert(out.size() == gains.size());
   const KernelEntry* entry = kernel.width > 1 ? find_kernel(kernel) : nullptr;
-  if (entry == nullptr || kernels_->desired.empty()) {
-    assert(kernel.width == 1);
+  if (kernels_->desired.empty()) {  // too long to tabulate: the reference loop
     SimulationWorkspace ws;
     for (std::size_t i = 0; i < gains.size(); ++i) out[i] = run(gains[i], ws);
+    return;
+  }
+  if (entry == nullptr) {
+    assert(kernel.width == 1);
+    for (std::size_t i = 0; i < gains.size(); ++i) out[i] = run_scalar_kernel(gains[i]);
     return;
   }
   constexpr std::size_t kMaxWidth = 8;

@@ -68,7 +68,7 @@ sim::Simulator short_simulator(sim::SimulationConfig config = {}) {
 
 }  // namespace
 
-TEST_CASE("lanes: the scalar kernel run equals the Eigen reference run bit for bit") {
+TEST_CASE("lanes: the templated scalar kernel equals the Eigen-based run bit for bit") {
   struct Variant {
     const char* name;
     sim::SimulationConfig config;
@@ -93,9 +93,10 @@ TEST_CASE("lanes: the scalar kernel run equals the Eigen reference run bit for b
     sim::SimulationWorkspace ws;
     for (std::size_t i = 0; i < sets.size(); ++i) {
       CAPTURE(i);
-      const sim::SimulationOutcome reference = simulator.run_reference(sets[i], ws);
-      const sim::SimulationOutcome fast = simulator.run(sets[i], ws);
-      CHECK(difference(fast, reference) == "");
+      const sim::SimulationOutcome reference = simulator.run(sets[i], ws);
+      sim::SimulationOutcome kernel;
+      simulator.run_batch(std::span(&sets[i], 1), std::span(&kernel, 1), sim::LaneKernel{});
+      CHECK(difference(kernel, reference) == "");
     }
   }
 }
@@ -104,7 +105,8 @@ TEST_CASE("lanes: every lane kernel equals the scalar run bit for bit on 1000 ga
   const sim::Simulator simulator = short_simulator();
   const std::vector<sim::Gains> sets = random_gains(1000, 2024);
   std::vector<sim::SimulationOutcome> scalar(sets.size());
-  simulator.run_batch(sets, scalar, sim::LaneKernel{});
+  sim::SimulationWorkspace ws;
+  for (std::size_t i = 0; i < sets.size(); ++i) scalar[i] = simulator.run(sets[i], ws);
   std::size_t diverged = 0;
   std::vector<std::size_t> stop_steps;
   for (const auto& o : scalar) {
@@ -120,7 +122,6 @@ TEST_CASE("lanes: every lane kernel equals the scalar run bit for bit on 1000 ga
   CHECK(std::unique(stop_steps.begin(), stop_steps.end()) - stop_steps.begin() > 20);
 
   for (const sim::LaneKernel kernel : sim::available_lane_kernels()) {
-    if (kernel.width == 1) continue;
     CAPTURE(sim::to_string(kernel.target));
     CAPTURE(kernel.width);
     std::vector<sim::SimulationOutcome> lanes(sets.size());
@@ -140,7 +141,7 @@ TEST_CASE("lanes: every lane kernel equals the scalar run bit for bit on 1000 ga
     }
     CHECK(mismatches == 0);
     // Reused after 1000 other sets: the first chunk again, the same bits.
-    std::vector<sim::SimulationOutcome> again(static_cast<std::size_t>(kernel.width));
+    std::vector<sim::SimulationOutcome> again(static_cast<std::size_t>(kernel.width) + 1);
     simulator.run_batch(std::span(sets).first(again.size()), again, kernel);
     for (std::size_t i = 0; i < again.size(); ++i) CHECK(difference(again[i], scalar[i]) == "");
   }
@@ -150,7 +151,7 @@ TEST_CASE("lanes: the default run's gains give the same bits in every lane of ev
   const sim::Simulator simulator(sim::puma560(), sim::puma560(), sim::case_trajectory(3), {});
   sim::SimulationWorkspace ws;
   const sim::Gains gains;
-  const sim::SimulationOutcome reference = simulator.run_reference(gains, ws);
+  const sim::SimulationOutcome reference = simulator.run(gains, ws);
   for (const sim::LaneKernel kernel : sim::available_lane_kernels()) {
     CAPTURE(sim::to_string(kernel.target));
     CAPTURE(kernel.width);

@@ -90,9 +90,9 @@ struct LaneKernel {
 /// The variants this machine can run (CPU checked at run time), the scalar one first.
 [[nodiscard]] std::vector<LaneKernel> available_lane_kernels();
 
-/// The variant for a lanes setting: 0 = automatic (the fastest measured on this machine's
-/// widest instruction set: 8 lanes on AVX-512 and AVX2, 4 on SSE2), 1 = scalar, 2, 4 or 8 =
-/// that width on the widest instruction set that has it. Throws core::InputError ("lanes")
+/// The variant for a lanes setting: 0 = automatic (the widest instruction set of this
+/// machine at its register width: 8 lanes on AVX-512, 4 on AVX2, 2 on SSE2), 1 = scalar,
+/// 2, 4 or 8 = that width on the widest instruction set that has it. Throws core::InputError ("lanes")
 /// for another value.
 [[nodiscard]] LaneKernel lane_kernel_for(int lanes);
 
@@ -115,16 +115,14 @@ class Simulator {
   [[nodiscard]] SimulationOutcome run(const Gains& gains, SimulationWorkspace& ws,
                                       TraceSink* trace = nullptr) const;
 
-  /// The same closed loop on the Eigen-based kernels of kinematics.hpp, dynamics.hpp and
-  /// controller.hpp: the reference that run() and run_batch() equal bit for bit (tests), and
-  /// the path that feeds a trace sink.
-  [[nodiscard]] SimulationOutcome run_reference(const Gains& gains, SimulationWorkspace& ws,
-                                                TraceSink* trace = nullptr) const;
-
   /// Runs gains.size() gain sets, `kernel.width` at a time in SIMD lanes (the last chunk
   /// padded with copies of its last set), writing outcome i to out[i]; outcome i equals
-  /// run(gains[i]) bit for bit whatever the kernel. Allocates nothing; thread-safe.
-  /// Precondition: out.size() == gains.size(), `kernel` one of available_lane_kernels().
+  /// run(gains[i]) bit for bit whatever the kernel. run() itself is the Eigen-based loop
+  /// (kinematics.hpp, dynamics.hpp, controller.hpp: the reference, and the faster scalar
+  /// path); run_batch runs the templated kernels (sim/src/kernels.hxx), with width 1 their
+  /// double instantiation, which the tests hold to run() bit for bit. Allocates nothing;
+  /// thread-safe. Precondition: out.size() == gains.size(), `kernel` one of
+  /// available_lane_kernels().
   void run_batch(std::span<const Gains> gains, std::span<SimulationOutcome> out,
                  LaneKernel kernel) const;
 
@@ -135,7 +133,7 @@ class Simulator {
   [[nodiscard]] const RobotModel& plant() const noexcept { return plant_; }
   /// Servo steps below which the desired motion of every step is tabulated at construction
   /// (72 bytes a step: 0.36 MB for the method's 5000) and the templated kernels run; longer
-  /// runs compute it per step and take run_reference() (same results, slower).
+  /// runs compute it per step, and run_batch() falls back to run() (same results, slower).
   static constexpr std::size_t kMaxTabulatedSteps = std::size_t{1} << 18;
 
   /// The desired motion at servo instant t = step * servo_period_s, step = 0..servo_steps():
@@ -145,6 +143,7 @@ class Simulator {
 
  private:
   void check_path() const;
+  [[nodiscard]] SimulationOutcome run_scalar_kernel(const Gains& gains) const;
   [[nodiscard]] double joint_limit_excursion(const JointVector& q) const noexcept;
   void integrate(JointVector& q, JointVector& qd, const JointVector& tau,
                  DynamicsWorkspace& ws) const;
