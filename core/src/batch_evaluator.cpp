@@ -46,6 +46,7 @@ namespace vssga::core {
 namespace {
 
 constexpr std::size_t kMaxThreads = 4096;
+constexpr std::size_t kMaxBatchWidth = 1024;
 constexpr std::size_t kNoFailure = std::numeric_limits<std::size_t>::max();
 
 std::string describe_failure(std::size_t index, const std::vector<double>& point,
@@ -150,6 +151,9 @@ struct BatchEvaluator::Impl {
   const EvaluationProblem* problem;
   std::size_t dimension;
   std::size_t threads;
+  std::size_t width = 1;  ///< the problem's batch_width()
+  /// Per arena slot: the padded last chunk's points (width of them), sized up front.
+  std::vector<std::vector<double>> padded_points;
   tbb::global_control parallelism;
   tbb::task_arena arena;
   /// workspaces[s] belongs to arena slot s; a slot runs one task at a time (see isolate below).
@@ -165,6 +169,15 @@ BatchEvaluator::BatchEvaluator(const EvaluationProblem& problem, std::size_t thr
     throw InputError("threads", fmt::format("1 to {}", kMaxThreads), fmt::format("{}", threads));
   }
   impl_ = std::make_unique<Impl>(problem, threads);
+  const std::size_t width = problem.batch_width();
+  if (width < 1 || width > kMaxBatchWidth) {
+    throw std::invalid_argument(fmt::format(
+        "BatchEvaluator: batch_width() returned {}, expected 1 to {}", width, kMaxBatchWidth));
+  }
+  impl_->width = width;
+  if (width > 1) {
+    impl_->padded_points.assign(threads, std::vector<double>(width * impl_->dimension));
+  }
   impl_->workspaces.reserve(threads);
   for (std::size_t s = 0; s < threads; ++s) {
     auto ws = problem.make_workspace();
@@ -211,15 +224,24 @@ void BatchEvaluator::evaluate(std::span<const double> points, std::span<Evaluati
   std::atomic<bool> stop{false};
   FailureRecord failure;
 
-  const auto evaluate_item = [&](std::size_t i) {
+  const std::size_t width = impl.width;
+  const std::size_t chunks = (count + width - 1) / width;
+
+  // Chunk c holds items [c * width, min((c + 1) * width, count)); with width 1 a chunk is one
+  // item and this is the per-item path.
+  const auto evaluate_chunk = [&](std::size_t c) {
+    const std::size_t first = c * width;
+    const std::size_t n = std::min(width, count - first);
     // Catch everything here: an exception must never escape into TBB's scheduler half-way, and
     // the caller wants the item index, which only this frame knows.
+    std::size_t current = first;  // the item blamed for an exception
     try {
-      const int slot = tbb::this_task_arena::current_thread_index();
-      if (slot < 0 || static_cast<std::size_t>(slot) >= impl.threads) {
-        throw std::logic_error(fmt::format("arena slot {} out of range", slot));
+      const int slot_index = tbb::this_task_arena::current_thread_index();
+      if (slot_index < 0 || static_cast<std::size_t>(slot_index) >= impl.threads) {
+        throw std::logic_error(fmt::format("arena slot {} out of range", slot_index));
       }
-      EvaluationWorkspace& workspace = *impl.workspaces[static_cast<std::size_t>(slot)];
+      const auto slot = static_cast<std::size_t>(slot_index);
+      EvaluationWorkspace& workspace = *impl.workspaces[slot];
       // A slot is held by one thread at a time, but may pass to another thread between two
       // items (through the library): consecutive uses of one workspace are ordered.
       VSSGA_HAPPENS_AFTER(&workspace);
@@ -227,28 +249,61 @@ void BatchEvaluator::evaluate(std::span<const double> points, std::span<Evaluati
         void* address;
         ~SlotRelease() { VSSGA_HAPPENS_BEFORE(address); }
       } const slot_release{&workspace};
-      const EvaluationResult result = impl.problem->evaluate(points.subspan(i * dim, dim), workspace);
-      if (!std::isfinite(result.cost)) {
-        throw std::runtime_error(
-            fmt::format("the problem returned a non-finite cost ({})", result.cost));
+      const auto check_finite = [&](std::size_t item, const EvaluationResult& result) {
+        if (!std::isfinite(result.cost)) {
+          current = item;
+          throw std::runtime_error(
+              fmt::format("the problem returned a non-finite cost ({})", result.cost));
+        }
+      };
+      if (width == 1) {
+        const EvaluationResult result =
+            impl.problem->evaluate(points.subspan(first * dim, dim), workspace);
+        check_finite(first, result);
+        out[first] = result;
+        return;
       }
-      out[i] = result;
+      std::span<const double> chunk_points = points.subspan(first * dim, n * dim);
+      const std::span<EvaluationResult> chunk_out = out.subspan(first, n);
+      if (n < width) {
+        // The last chunk, padded with copies of its last point; the problem is asked for the
+        // n real results only.
+        std::vector<double>& padded = impl.padded_points[slot];
+        std::copy(chunk_points.begin(), chunk_points.end(), padded.begin());
+        for (std::size_t k = n; k < width; ++k) {
+          std::copy(chunk_points.end() - static_cast<std::ptrdiff_t>(dim), chunk_points.end(),
+                    padded.begin() + static_cast<std::ptrdiff_t>(k * dim));
+        }
+        chunk_points = padded;
+      }
+      try {
+        impl.problem->evaluate_batch(chunk_points, chunk_out, workspace);
+      } catch (...) {
+        // Which item failed: each again on its own, in order, so the error names the first.
+        for (std::size_t k = 0; k < n; ++k) {
+          current = first + k;
+          (void)impl.problem->evaluate(points.subspan((first + k) * dim, dim), workspace);
+        }
+        current = first;
+        throw;  // only the batch call failed: blame the chunk's first item
+      }
+      for (std::size_t k = 0; k < n; ++k) check_finite(first + k, chunk_out[k]);
     } catch (const std::exception& e) {
-      failure.record(i, e.what());
+      failure.record(current, e.what());
       stop.store(true, std::memory_order_relaxed);
     } catch (...) {
-      failure.record(i, "unknown exception");
+      failure.record(current, "unknown exception");
       stop.store(true, std::memory_order_relaxed);
     }
   };
 
-  const ItemRangeBody body(evaluate_item, stop, impl.dispatched, impl.completed);
+  const ItemRangeBody body(evaluate_chunk, stop, impl.dispatched, impl.completed);
   VSSGA_HAPPENS_BEFORE(&impl.dispatched);
   // The calling thread always joins the arena (one evaluate at a time, a slot reserved for
   // it), so this functor runs here and only the parallel_for's tasks cross threads.
   impl.arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1), body,
-                      tbb::simple_partitioner{});  // grain 1: items can be costly (a simulation)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), body,
+                      tbb::simple_partitioner{});  // grain 1: a chunk can be costly (simulations)
   });
   VSSGA_HAPPENS_AFTER(&impl.completed);
 

@@ -45,4 +45,27 @@ EvaluationResult ContainedProblem::evaluate(std::span<const double> x,
   return result;
 }
 
+void ContainedProblem::evaluate_batch(std::span<const double> points,
+                                      std::span<EvaluationResult> out,
+                                      EvaluationWorkspace& ws) const {
+  const std::size_t dim = dimension();
+  bool thrown = false;
+  try {
+    inner_->evaluate_batch(points, out, ws);
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception&) {
+    thrown = true;  // which point failed: evaluate each on its own below
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {  // the real points: padding is not counted
+    const auto x = points.subspan(i * dim, dim);
+    if (thrown) {
+      out[i] = evaluate(x, ws);
+    } else if (!std::isfinite(out[i].cost)) {
+      contain(x, fmt::format("non-finite cost ({})", out[i].cost));
+      out[i] = {penalty_, true};
+    }
+  }
+}
+
 }  // namespace vssga::core

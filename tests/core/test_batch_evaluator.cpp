@@ -198,3 +198,99 @@ TEST_CASE("BatchEvaluator rejects bad arguments with clear messages") {
 TEST_CASE("default_thread_count is at least 1") {
   CHECK(default_thread_count() >= 1);
 }
+
+namespace {
+
+/// SyntheticProblem evaluated `width` points at a time: its batch must always get `width`
+/// points (the evaluator pads the last chunk with copies of its last point) and be asked for
+/// the real ones only; a batch with a failing point throws as a whole, as a SIMD batch would.
+class BatchedProblem : public SyntheticProblem {
+ public:
+  explicit BatchedProblem(std::size_t width) : width_(width) {}
+  [[nodiscard]] std::size_t batch_width() const override { return width_; }
+  void evaluate_batch(std::span<const double> points, std::span<EvaluationResult> out,
+                      EvaluationWorkspace& ws) const override {
+    if (out.empty() || out.size() > width_ || points.size() != width_ * kDim) {
+      throw std::logic_error("a chunk of " + std::to_string(points.size()) + " values");
+    }
+    // Padding: copies of the last real point.
+    for (std::size_t k = out.size(); k < width_; ++k) {
+      for (std::size_t d = 0; d < kDim; ++d) {
+        if (points[k * kDim + d] != points[(out.size() - 1) * kDim + d]) {
+          throw std::logic_error("padding is not the last point");
+        }
+      }
+    }
+    ++batches;
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      if (points[k * kDim] == fail_at) throw std::runtime_error("the batch failed");
+    }
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      out[k] = evaluate(points.subspan(k * kDim, kDim), ws);
+    }
+  }
+  mutable std::atomic<int> batches{0};
+
+ private:
+  std::size_t width_;
+};
+
+}  // namespace
+
+TEST_CASE("BatchEvaluator hands chunks of the batch width, pads the last, results by index") {
+  for (const std::size_t width : {1, 3, 8}) {
+    for (const std::size_t count : {1, 2, 7, 8, 9, 16, 100, 257}) {
+      BatchedProblem problem(width);
+      const auto points = make_points(count, 0.125);
+      const auto expected = serial_reference(problem, points);
+      for (const std::size_t threads : {1, 2, 4}) {
+        CAPTURE(width);
+        CAPTURE(count);
+        CAPTURE(threads);
+        problem.batches = 0;
+        BatchEvaluator evaluator(problem, threads);
+        std::vector<EvaluationResult> out(count);
+        evaluator.evaluate(points, out);
+        CHECK(bit_identical(out, expected));
+        if (width > 1) CHECK(problem.batches == static_cast<int>((count + width - 1) / width));
+      }
+    }
+  }
+}
+
+TEST_CASE("BatchEvaluator names the failing item inside a failing chunk") {
+  for (const std::size_t threads : {1, 2}) {
+    CAPTURE(threads);
+    BatchedProblem problem(8);
+    problem.fail_at = 21.0;  // item 21: the sixth of chunk 2
+    BatchEvaluator evaluator(problem, threads);
+    const auto points = make_points(30);
+    std::vector<EvaluationResult> out(30);
+    try {
+      evaluator.evaluate(points, out);
+      FAIL("no exception");
+    } catch (const BatchEvaluationError& e) {
+      CHECK(e.index() == 21);
+      CHECK(e.cause() == "boom at 21");  // evaluate()'s own message, from the item alone
+    }
+    problem.fail_at = -1.0;
+    problem.nan_at = 29.0;  // in the padded last chunk
+    try {
+      evaluator.evaluate(points, out);
+      FAIL("no exception");
+    } catch (const BatchEvaluationError& e) {
+      CHECK(e.index() == 29);
+      CHECK(e.cause() == "the problem returned a non-finite cost (nan)");
+    }
+    problem.nan_at = -1.0;
+    evaluator.evaluate(points, out);
+    CHECK(bit_identical(out, serial_reference(problem, points)));
+  }
+}
+
+TEST_CASE("BatchEvaluator refuses a batch width of 0") {
+  BatchedProblem problem(0);
+  CHECK_THROWS_WITH_AS(BatchEvaluator(problem, 1),
+                       "BatchEvaluator: batch_width() returned 0, expected 1 to 1024",
+                       std::invalid_argument);
+}

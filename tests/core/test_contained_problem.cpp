@@ -103,3 +103,53 @@ TEST_CASE("contained problem: in a parallel batch, failures are contained and re
   CHECK(outputs[0][11] == EvaluationResult{99, true});
   CHECK(outputs[0][1] == EvaluationResult{11.25, false});
 }
+
+namespace {
+
+/// FaultyProblem four points at a time; one failing point fails the whole batch call.
+class BatchedFaultyProblem final : public EvaluationProblem {
+ public:
+  std::size_t dimension() const override { return 2; }
+  std::unique_ptr<EvaluationWorkspace> make_workspace() const override {
+    return std::make_unique<EvaluationWorkspace>();
+  }
+  EvaluationResult evaluate(std::span<const double> x, EvaluationWorkspace& ws) const override {
+    return inner.evaluate(x, ws);
+  }
+  std::size_t batch_width() const override { return 4; }
+  void evaluate_batch(std::span<const double> points, std::span<EvaluationResult> out,
+                      EvaluationWorkspace& ws) const override {
+    if (points.size() != 8) throw std::logic_error("not padded to four points");
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = inner.evaluate(points.subspan(2 * i, 2), ws);
+  }
+  FaultyProblem inner;
+};
+
+}  // namespace
+
+TEST_CASE("contained problem: a batched problem's failing points are contained one by one") {
+  const BatchedFaultyProblem inner;
+  const ContainedProblem problem(inner, 1e3);
+  CHECK(problem.batch_width() == 4);
+  // Items 0..9; item 2 throws (x0 = 1), item 6 is NaN (x0 = 2), item 9 is inf (x0 = 3).
+  std::vector<double> points;
+  for (int i = 0; i < 10; ++i) {
+    points.push_back(i == 2 ? 1 : i == 6 ? 2 : i == 9 ? 3 : 10 + i);
+    points.push_back(0.5);
+  }
+  for (const std::size_t threads : {1, 2}) {
+    CAPTURE(threads);
+    BatchEvaluator evaluator(problem, threads);
+    std::vector<EvaluationResult> out(10);
+    evaluator.evaluate(points, out);
+    for (int i = 0; i < 10; ++i) {
+      CAPTURE(i);
+      if (i == 2 || i == 6 || i == 9) {
+        CHECK(out[static_cast<std::size_t>(i)] == EvaluationResult{1e3, true});
+      } else {
+        CHECK(out[static_cast<std::size_t>(i)] == EvaluationResult{10.0 + i + 0.5, false});
+      }
+    }
+  }
+  CHECK(problem.failures() == 6);  // three per evaluation (padding not counted), two of them
+}

@@ -37,8 +37,13 @@ class BatchEvaluationError : public std::runtime_error {
 /// Evaluates batches of points of one problem on a private task arena of exactly `threads`
 /// threads (the calling thread included), with one workspace per arena slot made up front.
 ///
+/// Chunks: items go to the problem `problem.batch_width()` at a time (its `evaluate_batch`;
+/// width 1: `evaluate`), the last chunk padded with copies of its last point (their results
+/// dropped); a chunk is the unit of work of a thread.
+///
 /// Determinism: item i's result is written to `out[i]` and depends only on point i, so the
-/// output is bit-identical for every thread count. No locks and no allocation per item.
+/// output is bit-identical for every thread count and chunking. No locks and no allocation
+/// per item (padding buffers are made up front, one per thread).
 ///
 /// Thread-safety: one `evaluate` call at a time per evaluator (the workspaces are its state);
 /// a concurrent second call throws `std::logic_error` instead of sharing them.
@@ -49,7 +54,7 @@ class BatchEvaluator {
   /// Keeps a reference to `problem` (which must outlive the evaluator) and calls its
   /// `make_workspace()` `threads` times.
   /// Throws InputError ("threads") unless 1 <= threads <= 4096, std::invalid_argument when
-  /// the problem hands out a null workspace.
+  /// the problem hands out a null workspace or a batch width outside 1..1024.
   BatchEvaluator(const EvaluationProblem& problem, std::size_t threads);
   ~BatchEvaluator();
   BatchEvaluator(BatchEvaluator&&) noexcept;
@@ -62,7 +67,8 @@ class BatchEvaluator {
   ///
   /// Throws std::invalid_argument when `points.size() != out.size() * dimension()`.
   /// When an item throws or returns a non-finite cost, the remaining items are skipped and
-  /// the call throws `BatchEvaluationError` for the lowest failing index seen; `out` is then
+  /// the call throws `BatchEvaluationError` for the lowest failing index seen (a chunk whose
+  /// batch call throws is evaluated again item by item to find it); `out` is then
   /// unspecified. The evaluator stays usable afterwards.
   void evaluate(std::span<const double> points, std::span<EvaluationResult> out);
 

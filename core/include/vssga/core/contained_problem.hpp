@@ -48,6 +48,13 @@ class ContainedProblem final : public EvaluationProblem {
   }
   [[nodiscard]] EvaluationResult evaluate(std::span<const double> x,
                                           EvaluationWorkspace& ws) const override;
+  /// The inner problem's width.
+  [[nodiscard]] std::size_t batch_width() const override { return inner_->batch_width(); }
+  /// The inner problem's batch; should it throw (std::bad_alloc aside), each point is
+  /// evaluated again on its own through `evaluate`, so exactly the failing points are
+  /// contained. A non-finite cost is contained point by point.
+  void evaluate_batch(std::span<const double> points, std::span<EvaluationResult> out,
+                      EvaluationWorkspace& ws) const override;
 
   /// Evaluations contained so far (thrown or non-finite).
   [[nodiscard]] std::size_t failures() const noexcept { return failures_.load(); }

@@ -46,6 +46,24 @@ class EvaluationProblem {
   /// Cost of `x` (size `dimension()`), using `ws` (made by this problem's `make_workspace`).
   [[nodiscard]] virtual EvaluationResult evaluate(std::span<const double> x,
                                                   EvaluationWorkspace& ws) const = 0;
+
+  /// How many points `evaluate_batch` takes at once (>= 1, constant for the problem's
+  /// lifetime); `BatchEvaluator` hands it chunks of exactly this many. Default 1.
+  [[nodiscard]] virtual std::size_t batch_width() const { return 1; }
+
+  /// Evaluates the first `out.size()` points stored row-major in `points` (point i occupies
+  /// `points[i * dimension(), (i + 1) * dimension())`), writing result i to `out[i]`.
+  /// `points` always holds `batch_width()` points: those past `out.size()` are padding
+  /// (copies of a real point, so a SIMD kernel always runs full lanes) whose results nobody
+  /// wants. Result i must equal `evaluate(point i, ws)` bit for bit: batching is a speed-up,
+  /// never a different function. Same thread-safety as `evaluate`. The default calls
+  /// `evaluate` for each real point in turn. Preconditions: points.size() == batch_width() *
+  /// dimension(), 1 <= out.size() <= batch_width().
+  virtual void evaluate_batch(std::span<const double> points, std::span<EvaluationResult> out,
+                              EvaluationWorkspace& ws) const {
+    const std::size_t dim = dimension();
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = evaluate(points.subspan(i * dim, dim), ws);
+  }
 };
 
 }  // namespace vssga::core
