@@ -3,6 +3,10 @@
 // Run: build/default/bench/bench_simulation --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
+#include <string>
+#include <vector>
+
 #include "vssga/sim/puma560.hpp"
 #include "vssga/sim/simulator.hpp"
 
@@ -46,6 +50,43 @@ void BM_ServoStepController(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_ServoStepController);
+
+/// Evaluations per second on one core: 64 gain sets of the search space (none diverges), case
+/// 1, defaults, through Simulator::run_batch with one lane kernel. The scalar kernel
+/// (scalar_x1) is the baseline of the same run; items/s = evaluations/s.
+void BM_Batch(benchmark::State& st, sim::LaneKernel kernel) {
+  const sim::Simulator simulator(sim::puma560(), sim::puma560(), sim::case_trajectory(1), {});
+  std::vector<sim::Gains> sets(64);
+  std::uint64_t seed = 99;
+  const auto next01 = [&seed] {
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(seed >> 11) * 0x1.0p-53;
+  };
+  for (sim::Gains& g : sets) {
+    for (int k = 0; k < 6; ++k) {
+      g.kv[k] = 150 + 50 * next01();
+      g.kp[k] = 8000 + 4000 * next01();
+    }
+  }
+  std::vector<sim::SimulationOutcome> out(sets.size());
+  for (auto _ : st) {
+    simulator.run_batch(sets, out, kernel);
+    benchmark::DoNotOptimize(out.data());
+  }
+  for (const auto& o : out) {
+    if (o.diverged) st.SkipWithError("a benchmark gain set diverged");
+  }
+  st.SetItemsProcessed(st.iterations() * static_cast<std::int64_t>(sets.size()));
+}
+
+const bool kBatchRegistered = [] {
+  for (const sim::LaneKernel kernel : sim::available_lane_kernels()) {
+    const std::string name =
+        std::string("BM_Batch/") + sim::to_string(kernel.target) + "_x" + std::to_string(kernel.width);
+    benchmark::RegisterBenchmark(name.c_str(), BM_Batch, kernel)->Unit(benchmark::kMillisecond);
+  }
+  return true;
+}();
 
 }  // namespace
 

@@ -1,5 +1,6 @@
 // One GA generation of 100 individuals on the real problem (case 1, default settings: 5 s
-// trajectory, 1 ms RK4 servo loop), with the batch evaluator on 1 and 2 threads. Every
+// trajectory, 1 ms RK4 servo loop), with the batch evaluator on 1 and 2 threads, scalar and in
+// SIMD lanes (GainTuningProblem's lanes setting). Every
 // iteration steps the same generation from the same state, so it does the same work.
 // Run: build/default/bench/bench_tune --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -21,7 +22,7 @@ void BM_TuneGeneration(benchmark::State& st) {
   auto simulator = std::make_shared<const sim::Simulator>(
       sim::puma560(), sim::puma560(), app::make_trajectory_config(config, 1),
       app::make_simulation_config(config));
-  const app::GainTuningProblem problem(simulator);
+  const app::GainTuningProblem problem(simulator, static_cast<int>(st.range(1)));
   core::BatchEvaluator evaluator(problem, static_cast<std::size_t>(st.range(0)));
   const ga::GeneticAlgorithm algorithm(app::make_ga_config(config), problem, evaluator);
   const ga::GaState initial = algorithm.initialize();
@@ -36,8 +37,9 @@ void BM_TuneGeneration(benchmark::State& st) {
   }
   st.SetItemsProcessed(static_cast<std::int64_t>(evaluations));  // evaluations per second
 }
-BENCHMARK(BM_TuneGeneration)->ArgName("threads")->Arg(1)->Arg(2)->UseRealTime()
-    ->Unit(benchmark::kMillisecond)->MinTime(5.0);
+// Arguments: threads, lanes (1 = the scalar path, 0 = automatic SIMD lanes).
+BENCHMARK(BM_TuneGeneration)->ArgNames({"threads", "lanes"})
+    ->ArgsProduct({{1, 2}, {1, 0}})->UseRealTime()->Unit(benchmark::kMillisecond)->MinTime(5.0);
 
 }  // namespace
 

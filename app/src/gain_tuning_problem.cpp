@@ -1,5 +1,6 @@
 #include "gain_tuning_problem.hpp"
 
+#include <array>
 #include <cassert>
 #include <utility>
 
@@ -22,8 +23,8 @@ sim::Gains gains_from_point(std::span<const double> x) {
   return gains;
 }
 
-GainTuningProblem::GainTuningProblem(std::shared_ptr<const sim::Simulator> simulator)
-    : simulator_(std::move(simulator)) {}
+GainTuningProblem::GainTuningProblem(std::shared_ptr<const sim::Simulator> simulator, int lanes)
+    : simulator_(std::move(simulator)), kernel_(sim::lane_kernel_for(lanes)) {}
 
 std::unique_ptr<core::EvaluationWorkspace> GainTuningProblem::make_workspace() const {
   return std::make_unique<SimulationScratch>();
@@ -35,6 +36,27 @@ core::EvaluationResult GainTuningProblem::evaluate(std::span<const double> x,
   const sim::SimulationOutcome outcome =
       simulator_->run(gains_from_point(x), scratch.simulation);
   return {outcome.ev, outcome.diverged};
+}
+
+void GainTuningProblem::evaluate_batch(std::span<const double> points,
+                                       std::span<core::EvaluationResult> out,
+                                       core::EvaluationWorkspace& ws) const {
+  if (kernel_.width == 1) {
+    core::EvaluationProblem::evaluate_batch(points, out, ws);  // evaluate() one by one
+    return;
+  }
+  constexpr std::size_t kMaxWidth = 8;
+  // The evaluator's padding (points past out.size()) is not simulated here: run_batch pads
+  // its own last chunk.
+  assert(out.size() <= kMaxWidth && points.size() >= out.size() * kGainCount);
+  std::array<sim::Gains, kMaxWidth> gains;
+  std::array<sim::SimulationOutcome, kMaxWidth> outcomes;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    gains[i] = gains_from_point(points.subspan(i * kGainCount, kGainCount));
+  }
+  simulator_->run_batch(std::span(gains).first(out.size()), std::span(outcomes).first(out.size()),
+                        kernel_);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = {outcomes[i].ev, outcomes[i].diverged};
 }
 
 }  // namespace vssga::app
