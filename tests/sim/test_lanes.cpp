@@ -10,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "allocation_counter.hpp"
 #include "test_support.hpp"
 #include "vssga/core/error.hpp"
 #include "vssga/sim/puma560.hpp"
@@ -159,19 +158,6 @@ TEST_CASE("lanes: the default run's gains give the same bits in every lane of ev
     std::vector<sim::SimulationOutcome> out(sets.size());
     simulator.run_batch(sets, out, kernel);
     for (const auto& o : out) CHECK(difference(o, reference) == "");
-  }
-}
-
-TEST_CASE("lanes: a batch allocates nothing") {
-  const sim::Simulator simulator = short_simulator();
-  const std::vector<sim::Gains> sets = random_gains(16, 5);
-  std::vector<sim::SimulationOutcome> out(sets.size());
-  const std::vector<sim::LaneKernel> kernels = sim::available_lane_kernels();
-  for (const sim::LaneKernel kernel : kernels) {
-    CAPTURE(kernel.width);
-    const std::size_t before = test::allocation_count();
-    simulator.run_batch(sets, out, kernel);
-    CHECK(test::allocation_count() == before);
   }
 }
 

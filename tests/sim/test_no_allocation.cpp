@@ -5,6 +5,9 @@
 #include "test_support.hpp"
 #include "vssga/sim/dynamics.hpp"
 #include "vssga/sim/puma560.hpp"
+#include "vssga/sim/simulator.hpp"
+
+#include <vector>
 
 TEST_CASE("no allocation: kinematics and dynamics kernels allocate nothing") {
   using namespace vssga;
@@ -35,4 +38,20 @@ TEST_CASE("no allocation: the counter does see a heap allocation") {
   auto* p = new int(3);
   CHECK(vssga::test::allocation_count() == before + 1);
   delete p;
+}
+
+TEST_CASE("no allocation: a whole batched simulation allocates nothing, for every lane kernel") {
+  using namespace vssga;
+  const sim::Simulator simulator(sim::puma560(), sim::puma560(), sim::case_trajectory(2), {});
+  std::vector<sim::Gains> sets(9);  // not a multiple of any width: a padded last chunk
+  for (std::size_t i = 0; i < sets.size(); ++i) sets[i].kp *= 0.5 + 0.125 * static_cast<double>(i);
+  std::vector<sim::SimulationOutcome> out(sets.size());
+  const std::vector<sim::LaneKernel> kernels = sim::available_lane_kernels();  // allocates
+  for (const sim::LaneKernel kernel : kernels) {
+    CAPTURE(kernel.width);
+    const std::size_t before = test::allocation_count();
+    simulator.run_batch(sets, out, kernel);
+    CHECK(test::allocation_count() == before);
+    CHECK(out.back().steps > 0);
+  }
 }
