@@ -8,8 +8,8 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
 #include <vector>
@@ -51,8 +51,8 @@ fs::path stopped_run(const TempTree& dir, const std::string& name, const std::st
   const fs::path config = dir.write(name + ".toml", config_text);
   const fs::path out = dir.path() / name;
   const RunResult r =
-      vssga::test::run_vssga({"tune", "--config", config.string(), "--out", out.string(),
-                              "--quiet", "--threads", "2", "--stop-after-generation", "2"});
+      vssga::test::run_vssga({"tune", "--config", config.string(), "--out", out.string(), "--quiet",
+                              "--threads", "2", "--stop-after-generation", "2"});
   REQUIRE_MESSAGE(r.status == 130, r.describe() << ": " << r.err);
   return out;
 }

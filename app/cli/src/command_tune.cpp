@@ -16,6 +16,7 @@
 #include "vssga/app/tune/robot_source.hpp"
 #include "vssga/app/tune/tune_runner.hpp"
 #include "vssga/core/error.hpp"
+#include "vssga/sim/simulator.hpp"
 
 namespace vssga::app {
 namespace {
@@ -26,6 +27,7 @@ struct TuneArguments {
   std::optional<std::uint64_t> seed;
   std::optional<std::int64_t> generations, population;
   std::size_t threads = 0;
+  int lanes = 0;
   bool no_vss = false, print_config = false, quiet = false, force = false;
   std::optional<int> stop_after;
 };
@@ -39,6 +41,8 @@ std::string default_run_directory() {
 int run_tune(const TuneArguments& args) {
   TuneRunOptions options;
   options.threads = args.threads;
+  options.lanes = args.lanes;
+  (void)sim::lane_kernel_for(args.lanes);  // an unsupported width is refused before any write
   options.quiet = args.quiet;
   options.stop_after_generation = args.stop_after;
   if (args.quiet) spdlog::set_level(spdlog::level::warn);
@@ -117,6 +121,10 @@ void register_tune_command(CLI::App& app) {
   cmd->add_option("--threads", args->threads,
                   "worker threads (0: all cores); results do not depend on it")
       ->check(in_range(kThreadsRange));
+  cmd->add_option("--lanes", args->lanes,
+                  "gain sets per SIMD batch (0: widest this CPU runs, 1: scalar); results do "
+                  "not depend on it")
+      ->check(in_range(kLanesRange));
   settings.push_back(
       cmd->add_flag("--no-vss", args->no_vss, "the same GA without the variable search space"));
   settings.push_back(

@@ -33,9 +33,9 @@ void finish_standard_output() {
     const int error = flush_errno != 0   ? flush_errno
                       : close_errno != 0 ? close_errno
                                          : earlier_errno;
-    throw core::InputError("standard output", "a writable output",
-                           error != 0 ? std::system_category().message(error)
-                                      : std::string("a failed write"));
+    throw core::InputError(
+        "standard output", "a writable output",
+        error != 0 ? std::system_category().message(error) : std::string("a failed write"));
   }
 }
 

@@ -13,9 +13,16 @@ namespace vssga::app {
 
 /// Evaluator threads a command accepts (0: all cores); results never depend on it.
 inline constexpr IntegerRange kThreadsRange{0, 1024};
+/// Lane widths a command accepts (0: automatic); sim::lane_kernel_for refuses a width that
+/// is not 1, 2, 4 or 8, or that this CPU cannot run.
+inline constexpr IntegerRange kLanesRange{0, 8};
 
 struct TuneRunOptions {
   std::size_t threads = 0;  ///< 0: all cores
+  /// Gain sets simulated at once in SIMD lanes: 0 the widest this CPU runs, 1 the scalar path,
+  /// 2, 4 or 8 that width. Like `threads`, not part of the configuration: results are the
+  /// same bits for every value.
+  int lanes = 0;
   /// Polled between generations: finish the generation, checkpoint, return 130.
   StopToken stop;
   bool quiet = false;
