@@ -53,6 +53,12 @@ InputError::InputError(std::string_view field, std::string_view expected, std::s
 
 InputError::InputError(const std::string& message) : std::runtime_error(one_line(message, 2000)) {}
 
+InputError InputError::with_context(std::string_view context) const {
+  InputError copy(fmt::format("{}: {}", context, what()));
+  copy.field_ = field_;
+  return copy;
+}
+
 std::string format_number(double value) {
   return fmt::format("{}", value);
 }

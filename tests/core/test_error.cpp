@@ -31,3 +31,10 @@ TEST_CASE("input error: a huge value is cut, never inside a UTF-8 character") {
   CHECK(std::string(u.what()) ==
         "key: expected something, found " + std::string(299, 'a') + "... (6 more bytes)");
 }
+
+TEST_CASE("error: with_context keeps the field and prefixes the message") {
+  const InputError error("ga.population", "an integer in 2..1000000", "1");
+  const InputError in_case = error.with_context("case 2");
+  CHECK(std::string(in_case.what()) == "case 2: ga.population: expected an integer in 2..1000000, found 1");
+  CHECK(in_case.field() == "ga.population");
+}

@@ -15,7 +15,7 @@ sim::RobotModel load_robot(const std::string& path) {
   try {
     return sim::robot_model_from_json(text);
   } catch (const core::InputError& e) {
-    throw core::InputError(fmt::format("--robot {}: {}", path, e.what()));
+    throw e.with_context(fmt::format("--robot {}", path));
   }
 }
 

@@ -267,7 +267,7 @@ void TuneConfig::validate() const {
                            simulation);
     } catch (const InputError& e) {
       if (cases.size() == 1) throw;
-      throw InputError(fmt::format("case {}: {}", c, e.what()));
+      throw e.with_context(fmt::format("case {}", c));
     }
   }
 }

@@ -23,6 +23,10 @@ class InputError : public std::runtime_error {
 
   [[nodiscard]] const std::string& field() const noexcept { return field_; }
 
+  /// The same error with `context` in front of its message ("case 2: gains.kp_max: ..."),
+  /// keeping field(): callers that add where an error arose do not lose what it names.
+  [[nodiscard]] InputError with_context(std::string_view context) const;
+
  private:
   std::string field_;
 };
