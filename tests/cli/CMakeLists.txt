@@ -6,6 +6,7 @@ vssga_add_test_suite(test_cli
     cli_driver.cpp
     test_cli_inputs.cpp
     test_cli_faults.cpp
+    test_cli_plots.cpp
   LIBS vssga::app nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus fmt::fmt)
 target_compile_definitions(test_cli PRIVATE VSSGA_BINARY="$<TARGET_FILE:vssga>")
 if(VSSGA_SANITIZE)

@@ -72,9 +72,10 @@ void run_simulate(const SimulateArguments& args) {
   const sim::SimulationOutcome outcome =
       simulator.run(gains, ws, args.out.empty() ? nullptr : &recorder);
 
+  bool plotted = false;
   if (!args.out.empty()) {
-    write_tracking_report(out_dir, "", recorder.samples(), trajectory.plane,
-                          fmt::format("case {}", args.case_number));
+    plotted = write_tracking_report(out_dir, "", recorder.samples(), trajectory.plane,
+                                    fmt::format("case {}", args.case_number));
   }
   if (args.json) {
     nlohmann::json j;
@@ -100,7 +101,8 @@ void run_simulate(const SimulateArguments& args) {
             << fmt::format("  servo steps: {}, largest joint-limit excursion: {:.4f} rad\n",
                            outcome.steps, outcome.max_joint_limit_excursion_rad);
   if (!args.out.empty())
-    std::cout << "  wrote " << out_dir.string() << "/trajectory.csv and plots\n";
+    std::cout << "  wrote " << out_dir.string() << "/trajectory.csv"
+              << (plotted ? " and plots\n" : " (plots not rendered: see the warnings)\n");
 }
 
 }  // namespace

@@ -7,9 +7,9 @@
 
 namespace vssga::app {
 
-void write_tracking_report(const std::filesystem::path& dir, const std::string& prefix,
+bool write_tracking_report(const std::filesystem::path& dir, const std::string& prefix,
                            const std::vector<sim::TraceSample>& samples, sim::PathPlane plane,
-                           const std::string& title) {
+                           const std::string& title, const PlotOptions& plot_options) {
   std::string csv =
       "t_s,desired_x_m,desired_y_m,desired_z_m,actual_x_m,actual_y_m,actual_z_m,error_x_m,"
       "error_y_m,error_z_m,q1,q2,q3,q4,q5,q6,qd1,qd2,qd3,qd4,qd5,qd6,tau1,tau2,tau3,tau4,tau5,"
@@ -29,19 +29,26 @@ void write_tracking_report(const std::filesystem::path& dir, const std::string& 
 
   const int lateral_column = plane == sim::PathPlane::XZ ? 4 : 3;  // gnuplot columns are 1-based
   const char* lateral_name = plane == sim::PathPlane::XZ ? "z" : "y";
-  const std::string data = gnuplot_quote(csv_path);
-  render_plot(dir, prefix + "path",
-              fmt::format("set datafile separator ','\nset title '{}: desired vs actual path'\n"
-                          "set xlabel 'x [m]'\nset ylabel '{} [m]'\nset grid\nset key top right\n"
-                          "plot {} using 2:{} with lines lw 2 title 'desired', '' using 5:{} "
-                          "with lines dt 2 lw 2 title 'actual'",
-                          title, lateral_name, data, lateral_column, lateral_column + 3));
-  render_plot(dir, prefix + "error",
-              fmt::format("set datafile separator ','\nset title '{}: position error'\n"
-                          "set xlabel 't [s]'\nset ylabel '|e| [m]'\nset grid\nset format y '%g'\n"
-                          "plot {} using 1:(sqrt($8**2+$9**2+$10**2)) with lines lw 2 "
-                          "title '|p_r - p|'",
-                          title, data));
+  // Relative to dir, gnuplot's working directory: no path of the user's enters the script.
+  const std::string data = gnuplot_file(prefix + "trajectory.csv");
+  const bool path_rendered = render_plot(
+      dir, prefix + "path",
+      fmt::format("set datafile separator ','\nset title {}\n"
+                  "set xlabel 'x [m]'\nset ylabel '{} [m]'\nset grid\nset key top right\n"
+                  "plot {} using 2:{} with lines lw 2 title 'desired', '' using 5:{} "
+                  "with lines dt 2 lw 2 title 'actual'",
+                  gnuplot_text(title + ": desired vs actual path"), lateral_name, data,
+                  lateral_column, lateral_column + 3),
+      plot_options);
+  const bool error_rendered = render_plot(
+      dir, prefix + "error",
+      fmt::format("set datafile separator ','\nset title {}\n"
+                  "set xlabel 't [s]'\nset ylabel '|e| [m]'\nset grid\nset format y '%g'\n"
+                  "plot {} using 1:(sqrt($8**2+$9**2+$10**2)) with lines lw 2 "
+                  "title '|p_r - p|'",
+                  gnuplot_text(title + ": position error"), data),
+      plot_options);
+  return path_rendered && error_rendered;
 }
 
 }  // namespace vssga::app

@@ -115,7 +115,7 @@ std::string median_iqr(const std::vector<double>& v, bool integer) {
 }
 
 /// Convergence plot: median and inter-quartile band of best Ev per generation, both arms.
-void convergence_plot(const fs::path& plots, const Group& g) {
+void convergence_plot(const fs::path& plots, const Group& g, const PlotOptions& plot_options) {
   std::size_t generations = 0;
   for (const auto* arm : {&g.on, &g.off}) {
     for (const RunResult* r : *arm) generations = std::max(generations, r->best_ev_history.size());
@@ -143,23 +143,27 @@ void convergence_plot(const fs::path& plots, const Group& g) {
   const std::string name = g.slug + "_convergence";
   core::write_file_atomically(plots / (name + ".dat"), data);
   const double margin = std::max(1e-12, (hi - lo) * 0.05);
-  const std::string file = gnuplot_quote(plots / (name + ".dat"));
+  // Relative to plots, gnuplot's working directory: no path of the user's enters the script.
+  const std::string file = gnuplot_file(name + ".dat");
   render_plot(
       plots, name,
       fmt::format(
-          "set title '{}: best Ev against generation (median and inter-quartile band, "
-          "{} runs VSS on, {} off)'\nset xlabel 'generation'\nset ylabel 'best Ev'\nset grid\n"
+          "set title {}\nset xlabel 'generation'\nset ylabel 'best Ev'\nset grid\n"
           "set yrange [{}:{}]\nset key top right\nset style fill transparent solid 0.25 noborder\n"
           "plot {} using 1:3:4 with filledcurves lc rgb '#cc0000' title 'VSS on: IQR', "
           "'' using 1:2 with lines lw 2 lc rgb '#cc0000' title 'VSS on: median', "
           "'' using 1:6:7 with filledcurves lc rgb '#0033cc' title 'VSS off: IQR', "
           "'' using 1:5 with lines lw 2 dt 2 lc rgb '#0033cc' title 'VSS off: median'",
-          g.label, g.on.size(), g.off.size(), lo - margin, hi + margin, file));
+          gnuplot_text(fmt::format("{}: best Ev against generation (median and inter-quartile "
+                                   "band, {} runs VSS on, {} off)",
+                                   g.label, g.on.size(), g.off.size())),
+          lo - margin, hi + margin, file),
+      plot_options);
 }
 
 /// Distribution plot: final best Ev (left) and generations to 1% (right), one column of
 /// points per arm with its box (median and quartiles).
-void distribution_plot(const fs::path& plots, const Group& g) {
+void distribution_plot(const fs::path& plots, const Group& g, const PlotOptions& plot_options) {
   // Two data blocks (gnuplot "index" 0: VSS on, 1: VSS off), one line per run.
   std::string data =
       "# offset final_best_ev generations_to_1pct run_id; block 0: VSS on, block 1: VSS off\n";
@@ -192,27 +196,29 @@ void distribution_plot(const fs::path& plots, const Group& g) {
   }
   const std::string name = g.slug + "_distributions";
   core::write_file_atomically(plots / (name + ".dat"), data);
-  const std::string file = gnuplot_quote(plots / (name + ".dat"));
+  // Relative to plots, gnuplot's working directory: no path of the user's enters the script.
+  const std::string file = gnuplot_file(name + ".dat");
   const auto panel = [&file](const char* title, const char* ylabel, int column, int stats) {
     return fmt::format(
-        "set title '{0}'\nset ylabel '{1}'\n"
+        "set title {0}\nset ylabel {1}\n"
         "plot {2} index {4} using 1:3:2:6:5 with candlesticks whiskerbars lc rgb '#555555', "
         "{2} index {4} using 1:4:4:4:4 with candlesticks lw 2 lc rgb '#000000', "
         "{2} index 0 using (1 + $1):{3} with points pt 7 ps 1.3 lc rgb '#cc0000', "
         "{2} index 1 using (2 + $1):{3} with points pt 7 ps 1.3 lc rgb '#0033cc'\n",
-        title, ylabel, file, column, stats);
+        gnuplot_text(title), gnuplot_text(ylabel), file, column, stats);
   };
   render_plot(
       plots, name,
       fmt::format(
-          "set multiplot layout 1,2 title '{}: VSS on (red) against VSS off (blue), {} and {} "
-          "runs'\n"
+          "set multiplot layout 1,2 title {}\n"
           "set xrange [0.4:2.6]\nset xtics ('VSS on' 1, 'VSS off' 2)\nset grid ytics\n"
           "set style fill empty\nset boxwidth 0.5\nset offsets 0, 0, graph 0.05, graph 0.05\n"
           "unset key\n{}{}unset multiplot",
-          g.label, g.on.size(), g.off.size(),
+          gnuplot_text(fmt::format("{}: VSS on (red) against VSS off (blue), {} and {} runs",
+                                   g.label, g.on.size(), g.off.size())),
           panel("final best Ev (box: quartiles, bar: median)", "best Ev", 2, 2),
-          panel("generations to come within 1% of the final best", "generations", 3, 3)));
+          panel("generations to come within 1% of the final best", "generations", 3, 3)),
+      plot_options);
 }
 
 struct Comparison {
@@ -234,7 +240,7 @@ std::string test_row(const char* what, const std::vector<double>& on,
 
 }  // namespace
 
-fs::path write_sweep_report(const fs::path& dir) {
+fs::path write_sweep_report(const fs::path& dir, const PlotOptions& plot_options) {
   const fs::path results_path = dir / layout::kResults;
   if (!fs::exists(results_path)) {
     throw InputError("DIR", "a sweep directory with results.csv (vssga sweep --out DIR)",
@@ -319,8 +325,8 @@ fs::path write_sweep_report(const fs::path& dir) {
   fs::create_directories(plots);
   std::vector<Comparison> comparisons;
   for (const Group& g : groups) {
-    convergence_plot(plots, g);
-    distribution_plot(plots, g);
+    convergence_plot(plots, g, plot_options);
+    distribution_plot(plots, g, plot_options);
     Comparison c;
     if (!g.on.empty() && !g.off.empty()) {
       c.ev = mann_whitney_u(values_of(g.on, &RunResult::best_ev),

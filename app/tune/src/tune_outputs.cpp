@@ -78,14 +78,15 @@ void write_best_json(const std::filesystem::path& case_dir, const ga::GaState& s
 }
 
 void write_tune_plots(const std::filesystem::path& case_dir, const ga::GaState& state,
-                      int case_number) {
+                      int case_number, const PlotOptions& plot_options) {
   double lo = 1e300, hi = -1e300;
   for (const ga::GenerationRecord& r : state.history) {
     lo = std::min(lo, r.best_cost);
     hi = std::max(hi, r.best_cost);
   }
   const double margin = std::max(1e-12, (hi - lo) * 0.05);
-  const std::string data = gnuplot_quote(case_dir / layout::kHistory);
+  // Relative to case_dir, gnuplot's working directory: no path of the user's enters the script.
+  const std::string data = gnuplot_file(layout::kHistory);
   render_plot(
       case_dir, "convergence",
       fmt::format("set datafile separator ','\nset title 'case {}: best Ev per generation "
@@ -95,7 +96,8 @@ void write_tune_plots(const std::filesystem::path& case_dir, const ga::GaState& 
                   "plot {} every ::1 using 1:(strcol(7) eq 'narrowed' ? {} : 1/0) with boxes "
                   "lc rgb '#9999ff' title 'NARROWED', '' every ::1 using 1:2 with steps lw 2 "
                   "lc rgb '#cc0000' title 'best Ev'",
-                  case_number, lo - margin, hi + margin, data, hi + margin));
+                  case_number, lo - margin, hi + margin, data, hi + margin),
+      plot_options);
   std::string points;
   for (int i = 0; i < 6; ++i) {
     points += fmt::format("{} {} {}\n", state.best.x[static_cast<std::size_t>(i) + 6],
@@ -109,7 +111,8 @@ void write_tune_plots(const std::filesystem::path& case_dir, const ga::GaState& 
                           "plot 2*sqrt(x) lw 2 title 'critical damping Kv = 2 sqrt(Kp)', "
                           "$best using 1:2 with points pt 7 ps 1.5 title 'best (Kp_i, Kv_i)', "
                           "$best using 1:2:(sprintf('%d', $3)) with labels offset 1,1 notitle",
-                          case_number, points));
+                          case_number, points),
+              plot_options);
 }
 
 void write_summary(const std::filesystem::path& run_dir, const TuneConfig& config) {

@@ -152,14 +152,25 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
     }
     display.close_line();
     write_history_files(case_dir, state);
-    write_tune_plots(case_dir, state, case_number);
+    // gnuplot is killed on a stop request (and past its time limit), so a signal during the
+    // plots is honoured at once.
+    const PlotOptions plot_options{options.stop, {}};
+    write_tune_plots(case_dir, state, case_number, plot_options);
     // Tracking of the best gains, for the plots (and the CSV behind them).
     TraceRecorder recorder;
     sim::SimulationWorkspace ws;
     (void)simulator->run(gains_from_point(state.best.x), ws, &recorder);
-    write_tracking_report(case_dir, "best_", recorder.samples(),
-                          simulator->trajectory().config().plane,
-                          fmt::format("case {} best gains", case_number));
+    (void)write_tracking_report(case_dir, "best_", recorder.samples(),
+                                simulator->trajectory().config().plane,
+                                fmt::format("case {} best gains", case_number), plot_options);
+    if (options.stop.stop_requested()) {
+      // Stopped in the plots: the checkpoint (of the finished GA) stays and best.json is not
+      // written, so a resume renders the plots and finishes the case.
+      if (!options.quiet)
+        spdlog::warn("stopped while plotting case {}; resume with: vssga tune --resume {}",
+                     case_number, run_dir.string());
+      return 130;
+    }
     // best.json last: its presence marks the case finished.
     write_best_json(case_dir, state, config, case_number, hash);
     std::filesystem::remove(checkpoint);

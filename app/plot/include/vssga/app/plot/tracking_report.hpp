@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "vssga/app/plot/plots.hpp"
 #include "vssga/sim/simulator.hpp"
 
 namespace vssga::app {
@@ -21,9 +22,12 @@ class TraceRecorder : public sim::TraceSink {
 
 /// Writes `<prefix>trajectory.csv` (t, desired xyz, actual xyz, error xyz, q, qd, tau) and the
 /// plots `<prefix>path` (desired vs actual in the case's plane) and `<prefix>error` (error norm
-/// against time), PNG and SVG, into `dir`.
-void write_tracking_report(const std::filesystem::path& dir, const std::string& prefix,
+/// against time), PNG and SVG, into `dir`. `prefix` is vssga's ("" or "best_"); `title` may
+/// be any text (gnuplot_text). The CSV is written atomically (throws InputError on failure);
+/// a plot that cannot be rendered is a warning (render_plot), under `plot_options`. Returns
+/// whether both plots were rendered.
+bool write_tracking_report(const std::filesystem::path& dir, const std::string& prefix,
                            const std::vector<sim::TraceSample>& samples, sim::PathPlane plane,
-                           const std::string& title);
+                           const std::string& title, const PlotOptions& plot_options = {});
 
 }  // namespace vssga::app

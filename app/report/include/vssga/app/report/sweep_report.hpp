@@ -3,6 +3,8 @@
 
 #include <filesystem>
 
+#include "vssga/app/plot/plots.hpp"
+
 namespace vssga::app {
 
 /// Reads DIR/results.csv and every finished run's history (DIR/runs/<id>/case<N>/history.csv)
@@ -13,6 +15,9 @@ namespace vssga::app {
 /// two-sided Mann-Whitney U test of both (p-values, effect sizes), and the best Ev per case
 /// over all runs (the layout of the publication's Table 2). Returns the report's path.
 /// Throws core::InputError naming the file for a missing or malformed results file or history.
-std::filesystem::path write_sweep_report(const std::filesystem::path& dir);
+/// Group labels (axis values from results.csv) reach gnuplot only as gnuplot_text; a plot that
+/// cannot be rendered is a warning (render_plot) under `plot_options`.
+std::filesystem::path write_sweep_report(const std::filesystem::path& dir,
+                                         const PlotOptions& plot_options = {});
 
 }  // namespace vssga::app

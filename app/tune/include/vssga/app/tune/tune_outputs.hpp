@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "vssga/app/plot/plots.hpp"
 #include "vssga/app/tune/tune_config.hpp"
 #include "vssga/ga/ga_state.hpp"
 
@@ -20,9 +21,10 @@ void write_best_json(const std::filesystem::path& case_dir, const ga::GaState& s
                      const TuneConfig& config, int case_number, const std::string& hash);
 
 /// Convergence plot (best Ev per generation, NARROWED generations shaded) and the gains plot
-/// (best Kv_i against Kp_i with the critical damping curve Kv = 2 sqrt(Kp)).
+/// (best Kv_i against Kp_i with the critical damping curve Kv = 2 sqrt(Kp)). A plot that cannot
+/// be rendered (or is stopped, or times out) is a warning (render_plot), never an error.
 void write_tune_plots(const std::filesystem::path& case_dir, const ga::GaState& state,
-                      int case_number);
+                      int case_number, const PlotOptions& plot_options = {});
 
 /// summary.md and summary.csv from the best.json of every case of the run (Table 2 layout).
 void write_summary(const std::filesystem::path& run_dir, const TuneConfig& config);

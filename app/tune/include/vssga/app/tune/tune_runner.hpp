@@ -16,7 +16,9 @@ inline constexpr IntegerRange kThreadsRange{0, 1024};
 
 struct TuneRunOptions {
   std::size_t threads = 0;  ///< 0: all cores
-  /// Polled between generations: finish the generation, checkpoint, return 130.
+  /// Polled between generations: finish the generation, checkpoint, return 130. While a
+  /// finished case's plots render it kills gnuplot; the case then returns 130 before best.json,
+  /// its checkpoint kept, so a resume renders the plots and finishes it.
   StopToken stop;
   bool quiet = false;
   /// Test hook: stop (as on SIGINT) after this generation of the first unfinished case.
