@@ -126,8 +126,8 @@ TEST_CASE("plots: hostile --out paths never reach gnuplot's interpreter (real gn
 
   const fs::path spec = dir.write("sweep.toml", test::tiny_sweep_toml(2));
   const fs::path sweep_out = dir.path() / "sweep" / all;
-  const test::RunResult sweep = test::run_vssga(
-      {"sweep", "--config", spec.string(), "--out", sweep_out.string(), "--quiet"});
+  const test::RunResult sweep =
+      test::run_vssga({"sweep", "--config", spec.string(), "--out", sweep_out.string(), "--quiet"});
   CHECK_MESSAGE(sweep.status == 0, sweep.describe() << ": " << sweep.err);
   CHECK(test::incomplete_files(sweep_out).empty());  // before the report: it knows no .dat
   const test::RunResult report = test::run_vssga({"report", sweep_out.string(), "--quiet"});
@@ -161,9 +161,8 @@ TEST_CASE("plots: gnuplot's scripts never hold a path of the user's (every comma
             .status == 0);
   const fs::path spec = dir.write("sweep.toml", test::tiny_sweep_toml(2));
   const fs::path sweep_out = dir.path() / "sweep" / name;
-  CHECK(test::run_vssga({"sweep", "--config", spec.string(), "--out", sweep_out.string(),
-                         "--quiet"},
-                        options)
+  CHECK(test::run_vssga(
+            {"sweep", "--config", spec.string(), "--out", sweep_out.string(), "--quiet"}, options)
             .status == 0);
   CHECK(test::run_vssga({"report", sweep_out.string(), "--quiet"}, options).status == 0);
   const std::string scripts = test::read_file(log);
@@ -189,8 +188,8 @@ TEST_CASE("plots: a failing gnuplot is a warning on stderr naming the plot, stdo
   CHECK(r.err.find((out / "error.png").string()) != std::string::npos);
   CHECK(test::files_in(out) == std::vector<std::string>{"trajectory.csv"});  // no image, no temp
 
-  const test::RunResult text = test::run_vssga({"simulate", "--case", "1", "--out", out.string()},
-                                               options);
+  const test::RunResult text =
+      test::run_vssga({"simulate", "--case", "1", "--out", out.string()}, options);
   CHECK(text.status == 0);
   CHECK(text.out.find("plots not rendered") != std::string::npos);  // no false "and plots"
 }
@@ -206,8 +205,7 @@ TEST_CASE("plots: an image gnuplot leaves incomplete (full disk) is never rename
       {"tune", "--config", tune_config(dir), "--out", out.string(), "--quiet"}, options);
   CHECK_MESSAGE(r.status == 0, r.describe() << ": " << r.err);
   CHECK(r.err.find(fmt::format("plot {} not rendered: its image is incomplete",
-                               (out / "case1" / "convergence.png").string())) !=
-        std::string::npos);
+                               (out / "case1" / "convergence.png").string())) != std::string::npos);
   CHECK(fs::exists(out / "case1" / "best.json"));
   CHECK(fs::exists(out / "summary.md"));
   for (const std::string& f : test::files_in(out)) {
@@ -292,9 +290,9 @@ TEST_CASE("plots: one SIGTERM while gnuplot hangs stops tune at once, a resume f
   CHECK(fs::exists(out / "case1" / "checkpoint.vck"));
   CHECK(test::incomplete_files(out).empty());
 
-  const test::RunResult resumed = test::run_vssga(
-      {"tune", "--resume", out.string(), "--quiet"}, with_fake_gnuplot(dir, "talk",
-                                                                       kTalkativeGnuplot));
+  const test::RunResult resumed =
+      test::run_vssga({"tune", "--resume", out.string(), "--quiet"},
+                      with_fake_gnuplot(dir, "talk", kTalkativeGnuplot));
   CHECK_MESSAGE(resumed.status == 0, resumed.describe() << ": " << resumed.err);
   CHECK(fs::exists(out / "case1" / "best.json"));
   CHECK(fs::exists(out / "case1" / "convergence.png"));
