@@ -35,6 +35,7 @@ TEST_CASE("input error: a huge value is cut, never inside a UTF-8 character") {
 TEST_CASE("error: with_context keeps the field and prefixes the message") {
   const InputError error("ga.population", "an integer in 2..1000000", "1");
   const InputError in_case = error.with_context("case 2");
-  CHECK(std::string(in_case.what()) == "case 2: ga.population: expected an integer in 2..1000000, found 1");
+  CHECK(std::string(in_case.what()) ==
+        "case 2: ga.population: expected an integer in 2..1000000, found 1");
   CHECK(in_case.field() == "ga.population");
 }

@@ -23,7 +23,9 @@ struct TuneRunOptions {
   /// 2, 4 or 8 that width. Like `threads`, not part of the configuration: results are the
   /// same bits for every value.
   int lanes = 0;
-  /// Polled between generations: finish the generation, checkpoint, return 130.
+  /// Polled between generations: finish the generation, checkpoint, return 130. While a
+  /// finished case's plots render it kills gnuplot; the case then returns 130 before best.json,
+  /// its checkpoint kept, so a resume renders the plots and finishes it.
   StopToken stop;
   bool quiet = false;
   /// Test hook: stop (as on SIGINT) after this generation of the first unfinished case.
