@@ -4,10 +4,14 @@
 // configuration, a second writer).
 #include <doctest/doctest.h>
 #include <spdlog/spdlog.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <string>
 
 #include "app_test_support.hpp"
@@ -181,8 +185,10 @@ TEST_CASE(
   // The same ids with another configuration (5 generations): refused, or discarded with force.
   const app::SweepPlan plan5 = app::parse_sweep(test::tiny_sweep_toml(5), "tiny.toml");
   CHECK(plan5.runs[0].id == plan.runs[0].id);
+  // Another plan: refused naming what differs (test "sweep: another plan ..." below).
   CHECK_THROWS_WITH(sweep(plan5, dir, 1, 1),
-                    doctest::Contains("holds a run of another configuration"));
+                    doctest::Contains("holds a sweep of another plan: run 0000-case1-seed1-vss_on "
+                                      "has another configuration"));
   const app::SweepOutcome forced = sweep(plan5, dir, 2, 1, app::Shard{0, 2}, {}, true);
   CHECK(forced.status == 0);
   CHECK(forced.started == 2);
@@ -192,4 +198,227 @@ TEST_CASE(
     for (int k = 0; k < 3; ++k) rest.erase(rest.rfind(','));
     CHECK(rest.substr(rest.rfind(',') + 1) == "5");
   }
+}
+
+namespace {
+
+/// doctest::Contains of a std::string (it takes a doctest::String only).
+doctest::Contains has(const std::string& text) {
+  return doctest::Contains(text.c_str());
+}
+
+/// Every file under `dir` (symlinks and FIFOs included) with its bytes or link target: what a
+/// refused command must leave unchanged.
+std::map<std::string, std::string> snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (auto it = fs::recursive_directory_iterator(dir); it != fs::recursive_directory_iterator();
+       ++it) {
+    const std::string name = fs::relative(it->path(), dir).string();
+    const fs::file_status status = it->symlink_status();
+    if (fs::is_symlink(status))
+      out[name] = "-> " + fs::read_symlink(it->path()).string();
+    else if (fs::is_regular_file(status))
+      out[name] = test::file_text(it->path());
+    else
+      out[name] = fs::is_directory(status) ? "<dir>" : "<other>";
+  }
+  return out;
+}
+
+bool has_temporary_leftovers(const fs::path& dir) {
+  for (const auto& [name, content] : snapshot(dir)) {
+    if (name.find(".tmp-") != std::string::npos) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "sweep: a damaged checkpoint fails its run, by name, and the other runs still finish "
+    "(exit 2)") {
+  test::ScratchDir scratch("sweep-bad-checkpoint");
+  const WithoutPlots no_plots(scratch.path() / "bin");
+  const app::SweepPlan plan = app::parse_sweep(kTinySweep, "tiny.toml");
+  const fs::path dir = scratch.path() / "sweep";
+  // Runs 0 and 1 finished, run 2 stopped with a checkpoint, run 3 not started.
+  REQUIRE(sweep(plan, dir, 1, 1, {}, std::pair<std::size_t, int>{2, 1}).status == 130);
+  const fs::path checkpoint = dir / "runs" / "0002-case2-seed1-vss_on" / "case2" / "checkpoint.vck";
+  REQUIRE(fs::exists(checkpoint));
+  std::string bytes = test::file_text(checkpoint);
+  bytes[bytes.size() - bytes.size() / 4] ^= 0x01;  // one flipped bit in the state line
+  std::ofstream(checkpoint, std::ios::binary | std::ios::trunc) << bytes;
+
+  try {
+    (void)sweep(plan, dir, 1, 1);
+    FAIL("a sweep with a damaged checkpoint succeeded");
+  } catch (const core::InputError& e) {
+    const std::string message = e.what();
+    CHECK(message.find("1 run(s) failed (1 finished, results written)") != std::string::npos);
+    CHECK(message.find("0002-case2-seed1-vss_on: ") != std::string::npos);
+    CHECK(message.find("checkpoint.vck") != std::string::npos);
+  }
+  // The run after the bad one finished anyway.
+  const auto rows = app::read_results_file(dir / "results.csv");
+  CHECK(rows.size() == 3);
+  CHECK(rows.contains(3));
+  CHECK_FALSE(rows.contains(2));
+}
+
+TEST_CASE("sweep: another plan, or a runs/ that is a file, is refused before anything is written") {
+  test::ScratchDir scratch("sweep-validate-first");
+  const WithoutPlots no_plots(scratch.path() / "bin");
+  const app::SweepPlan plan = app::parse_sweep(kTinySweep, "tiny.toml");
+  const fs::path dir = scratch.path() / "sweep";
+  REQUIRE(sweep(plan, dir, 2, 1).status == 0);
+  const auto before = snapshot(dir);
+
+  // Another plan (5 generations: every run another configuration), and one with a run more.
+  const app::SweepPlan plan5 = app::parse_sweep(test::tiny_sweep_toml(5), "tiny5.toml");
+  CHECK_THROWS_WITH(sweep(plan5, dir, 1, 1),
+                    has("holds a sweep of another plan: run 0000-case1-seed1-vss_on "
+                        "has another configuration"));
+  CHECK(snapshot(dir) == before);
+  std::string three_seeds = kTinySweep;
+  three_seeds.replace(three_seeds.find("seed = [1]"), 10, "seed = [1, 2]");
+  const app::SweepPlan plan8 = app::parse_sweep(three_seeds, "tiny8.toml");
+  CHECK_THROWS_WITH(sweep(plan8, dir, 1, 1), has("4 runs there, 8 in this sweep file"));
+  CHECK(snapshot(dir) == before);
+  // A merge into it of a sweep of another plan: refused too, nothing written.
+  const fs::path other = scratch.path() / "other";
+  {
+    app::SweepOptions options;
+    options.quiet = true;
+    REQUIRE(app::run_sweep(plan5, test::tiny_sweep_toml(5), other, options).status == 0);
+  }
+  CHECK_THROWS_WITH(app::merge_sweeps(dir, {other}, true),
+                    has("OUT: expected a sweep directory of this plan (or --force"));
+  CHECK(snapshot(dir) == before);
+  // With force: the plan replaced, the runs of other configurations discarded and copied.
+  CHECK(app::merge_sweeps(dir, {other}, true, true) == 0);
+  CHECK(test::file_text(dir / "plan.csv") == plan5.plan_csv());
+  CHECK(test::file_text(dir / "results_deterministic.csv") ==
+        test::file_text(other / "results_deterministic.csv"));
+
+  // runs/ made a file: a clear error naming it, not a raw "filesystem error".
+  const fs::path broken = scratch.path() / "broken";
+  REQUIRE(sweep(plan, broken, 2, 1).status == 0);
+  fs::remove_all(broken / "runs");
+  std::ofstream(broken / "runs") << "x\n";
+  const auto broken_before = snapshot(broken);
+  CHECK_THROWS_WITH_AS(
+      sweep(plan, broken, 1, 1),
+      has("--out: expected a sweep directory whose runs/ is a directory, found \"" +
+          (broken / "runs").string() + "\" is a file"),
+      core::InputError);
+  CHECK(snapshot(broken) == broken_before);
+}
+
+TEST_CASE(
+    "sweep merge: symbolic links, FIFOs and dangling links in a run directory are refused by "
+    "name, never followed; a failed merge leaves no temporary directory") {
+  test::ScratchDir scratch("sweep-merge-links");
+  const WithoutPlots no_plots(scratch.path() / "bin");
+  const app::SweepPlan plan = app::parse_sweep(kTinySweep, "tiny.toml");
+  const fs::path shard = scratch.path() / "shard";
+  REQUIRE(sweep(plan, shard, 2, 1).status == 0);
+  const fs::path run = shard / "runs" / "0001-case1-seed1-vss_off";
+  const fs::path secret = scratch.path() / "secret.txt";
+  std::ofstream(secret) << "not a run file\n";
+
+  const fs::path out = scratch.path() / "out";
+  const auto refused = [&](const fs::path& culprit, const std::string& kind) {
+    INFO("culprit: " << culprit.string());
+    CHECK_THROWS_WITH_AS(app::merge_sweeps(out, {shard}, true),
+                         has("(sweep merge never follows symbolic links), found \"" +
+                             culprit.string() + "\" is " + kind),
+                         core::InputError);
+    CHECK_FALSE(fs::exists(out));  // validated before OUT was created
+  };
+  fs::create_symlink(secret, run / "case1" / "passwd");
+  refused(run / "case1" / "passwd", "a symbolic link");
+  fs::remove(run / "case1" / "passwd");
+  fs::create_symlink(scratch.path() / "none", run / "dangling");
+  refused(run / "dangling", "a symbolic link");
+  fs::remove(run / "dangling");
+  fs::create_directory_symlink(scratch.path(), run / "loop");
+  refused(run / "loop", "a symbolic link");
+  fs::remove(run / "loop");
+  REQUIRE(::mkfifo((run / "fifo").c_str(), 0600) == 0);
+  refused(run / "fifo", "a FIFO");
+  fs::remove(run / "fifo");
+
+  // A leftover of a killed merge is removed by the next merge, under the lock.
+  REQUIRE(app::merge_sweeps(out, {shard}, true) == 0);
+  fs::create_directories(out / "runs" / ".0001-case1-seed1-vss_off.tmp-99999" / "case1");
+  std::ofstream(out / "runs" / ".0001-case1-seed1-vss_off.tmp-99999" / "case1" / "x") << "x";
+  REQUIRE(app::merge_sweeps(out, {shard}, true) == 0);
+  CHECK_FALSE(has_temporary_leftovers(out));
+  // A copy that fails half-way (an unreadable file) leaves no temporary directory behind.
+  if (::geteuid() != 0) {
+    const fs::path out2 = scratch.path() / "out2";
+    fs::permissions(run / "case1" / "history.csv", fs::perms::none);
+    CHECK_THROWS_WITH_AS(app::merge_sweeps(out2, {shard}, true), has("history.csv"),
+                         core::InputError);
+    fs::permissions(run / "case1" / "history.csv", fs::perms::owner_read | fs::perms::owner_write);
+    CHECK_FALSE(has_temporary_leftovers(out2));
+  }
+}
+
+TEST_CASE(
+    "report: a results.csv with a bad boolean, a NaN or a repeated run is refused by row and "
+    "column") {
+  test::ScratchDir scratch("sweep-report-rows");
+  const WithoutPlots no_plots(scratch.path() / "bin");
+  const app::SweepPlan plan = app::parse_sweep(kTinySweep, "tiny.toml");
+  const fs::path dir = scratch.path() / "sweep";
+  REQUIRE(sweep(plan, dir, 2, 1).status == 0);
+  const std::string good = test::file_text(dir / "results.csv");
+  const fs::path results = dir / "results.csv";
+  // Line 3 is run 1 (0001-case1-seed1-vss_off): its vss field is "false", best_ev follows.
+  std::vector<std::string> lines;
+  {
+    std::istringstream in(good);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  REQUIRE(lines.size() == 5);
+  const auto with_line3 = [&](const std::string& from, const std::string& to) {
+    std::string edited = lines[2];
+    const auto at = edited.find(from);
+    REQUIRE(at != std::string::npos);
+    edited.replace(at, from.size(), to);
+    std::ofstream(results, std::ios::trunc) << lines[0] << '\n'
+                                            << lines[1] << '\n'
+                                            << edited << '\n'
+                                            << lines[3] << '\n'
+                                            << lines[4] << '\n';
+  };
+  const std::string where = results.string() + ":3 column ";
+  with_line3(",false,", ",maybe,");
+  CHECK_THROWS_WITH(app::write_sweep_report(dir),
+                    (where + "vss: expected true or false, found \"maybe\"").c_str());
+  // best_ev: the field after config_hash (16 hex digits).
+  {
+    std::vector<std::string> f;
+    std::istringstream in(lines[2]);
+    for (std::string x; std::getline(in, x, ',');) f.push_back(x);
+    with_line3("," + f[6] + ",", ",nan,");
+  }
+  CHECK_THROWS_WITH(app::write_sweep_report(dir),
+                    (where + "best_ev: expected a finite number, found nan").c_str());
+  std::ofstream(results, std::ios::trunc) << lines[0] << '\n'
+                                          << lines[1] << '\n'
+                                          << lines[2] << '\n'
+                                          << lines[2] << '\n'
+                                          << lines[3] << '\n';
+  CHECK_THROWS_WITH(app::write_sweep_report(dir),
+                    has(results.string() + ":4 column run_index: expected one row per run"));
+  CHECK_THROWS_WITH(app::read_results_file(results),
+                    has(results.string() + ":4 column run_index: expected one row per run"));
+  // The sweep name comes from the TOML parser: a name with an escaped quote is read whole.
+  std::ofstream(results, std::ios::trunc) << good;
+  std::ofstream(dir / "sweep.toml", std::ios::trunc)
+      << "# name = \"not this\"\n[sweep]\nname = \"VSS \\\"study\\\"\"\n";
+  const fs::path report = app::write_sweep_report(dir);
+  CHECK(test::file_text(report).rfind("# VSS \"study\"\n", 0) == 0);
 }

@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <new>
 
 #include "vssga/app/cli/stop_signals.hpp"
 #include "vssga/app/io/text_file.hpp"
@@ -24,7 +26,7 @@ namespace {
 
 struct SweepArguments {
   std::string config, out, shard, mpi = "auto";
-  std::size_t threads = 0, jobs = 0;
+  std::int64_t threads = 0, jobs = 0;
   bool quiet = false, force = false, print_plan = false;
   std::string merge_out;
   std::vector<std::string> merge_inputs;
@@ -43,9 +45,12 @@ int run_sweep_command(const SweepArguments& args) {
     throw core::InputError("--config", "a sweep file (vssga sweep --config FILE --out DIR)",
                            "none");
   if (args.quiet) spdlog::set_level(spdlog::level::warn);
+  // The same bounds as tune's --threads: checked before anything is read or written.
+  kThreadsRange.check(args.threads, "--threads");
+  kThreadsRange.check(args.jobs, "--jobs");
   SweepOptions options;
-  options.jobs = args.jobs;
-  options.threads = args.threads;
+  options.jobs = static_cast<std::size_t>(args.jobs);
+  options.threads = static_cast<std::size_t>(args.threads);
   options.quiet = args.quiet;
   options.force = args.force;
   if (!args.shard.empty()) options.shard = parse_shard(args.shard, "--shard");
@@ -80,6 +85,19 @@ int run_sweep_command(const SweepArguments& args) {
   return run_sweep(plan, text, args.out, options).status;
 }
 
+/// Runs `f`, turning std::bad_alloc (a memory limit such as ulimit -v, or a machine out of
+/// memory) into an InputError naming the resource: an environment fault, exit 2, not a bug.
+template <class F>
+void out_of_memory_named(const char* command, F&& f) {
+  try {
+    f();
+  } catch (const std::bad_alloc&) {
+    throw core::InputError("memory",
+                           fmt::format("enough memory for vssga {} (ulimit -v?)", command),
+                           "out of memory (std::bad_alloc)");
+  }
+}
+
 }  // namespace
 
 void register_sweep_command(CLI::App& app) {
@@ -111,15 +129,21 @@ void register_sweep_command(CLI::App& app) {
       ->required();
   merge->add_option("DIR", args->merge_inputs, "sweep directories to merge")->required();
   merge->add_flag("--quiet", args->quiet, "warnings and errors only");
+  merge->add_flag("--force", args->force,
+                  "merge into an OUT that holds a sweep of another plan (its plan replaced, its "
+                  "runs of other configurations discarded)");
   merge->callback([args] {
     if (args->quiet) spdlog::set_level(spdlog::level::warn);
     std::vector<std::filesystem::path> inputs(args->merge_inputs.begin(), args->merge_inputs.end());
-    (void)merge_sweeps(args->merge_out, inputs, args->quiet);
+    out_of_memory_named("sweep merge", [&] {
+      (void)merge_sweeps(args->merge_out, inputs, args->quiet, args->force);
+    });
   });
 
   cmd->callback([args, merge] {
     if (merge->parsed()) return;
-    const int status = run_sweep_command(*args);
+    int status = 0;
+    out_of_memory_named("sweep", [&] { status = run_sweep_command(*args); });
     if (status != 0) throw CLI::RuntimeError(status);
   });
 }

@@ -15,6 +15,7 @@
 #include "vssga/app/io/numbers.hpp"
 #include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/io/text_file.hpp"
+#include "vssga/app/io/toml_schema.hpp"
 #include "vssga/app/plot/plots.hpp"
 #include "vssga/app/report/mann_whitney.hpp"
 #include "vssga/app/report/quantiles.hpp"
@@ -56,6 +57,28 @@ Table read_table(const fs::path& path) {
     }
   }
   return table;
+}
+
+/// The [sweep] name of a sweep file (empty without one), read with the TOML parser: a
+/// malformed file, or a name that is not a string, is refused naming the file.
+std::string sweep_name_of(const fs::path& path) {
+  if (!fs::exists(path)) return "";
+  const toml::table file =
+      parse_toml(read_text_file(path.string(), "DIR", kMaxInputFileBytes), path.string());
+  const toml::node* sweep = file.get("sweep");
+  if (sweep == nullptr) return "";
+  const toml::table* table = sweep->as_table();
+  if (table == nullptr)
+    throw InputError(path.string() + ": sweep", "a table", toml_type_name(*sweep));
+  const toml::node* name = table->get("name");
+  if (name == nullptr) return "";
+  const auto text = name->value<std::string>();
+  if (!text) throw InputError(path.string() + ": sweep.name", "a string", toml_type_name(*name));
+  std::string title = *text;
+  for (char& c : title) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';  // one heading line
+  }
+  return title;
 }
 
 /// One finished run as the report needs it.
@@ -252,40 +275,70 @@ fs::path write_sweep_report(const fs::path& dir) {
   for (std::size_t c = c_id + 1; c < c_hash; ++c) {
     if (c != c_seed && c != c_vss) group_columns.push_back(c);
   }
-  std::string sweep_name;
-  if (fs::exists(dir / layout::kSweepFile)) {
-    // The [sweep] name, if any, without re-expanding the plan.
-    for (const std::string& line :
-         lines_of(read_text_file((dir / layout::kSweepFile).string(), "DIR", kMaxInputFileBytes))) {
-      if (line.rfind("name", 0) == 0 && line.find('"') != std::string::npos && sweep_name.empty()) {
-        const auto a = line.find('"'), b = line.rfind('"');
-        if (b > a) sweep_name = line.substr(a + 1, b - a - 1);
-      }
-    }
-  }
+  const std::string sweep_name = sweep_name_of(dir / layout::kSweepFile);
 
+  // Every field is checked, named by line and column: a boolean is exactly true or false (or
+  // 0/1 for best_diverged), a number finite, and a run appears once.
   std::vector<RunResult> runs;
   runs.reserve(results.rows.size());
-  for (const auto& row : results.rows) {
+  std::map<std::string, std::size_t> line_of_id, line_of_index;
+  const std::size_t c_index = results.column("run_index");
+  for (std::size_t i = 0; i < results.rows.size(); ++i) {
+    const auto& row = results.rows[i];
+    const std::size_t line = i + 2;
+    const auto where = [&](std::size_t column) {
+      return fmt::format("{}:{} column {}", results.path, line, results.header[column]);
+    };
+    const auto number = [&](std::size_t column) {
+      return parse_number(row[column], where(column));
+    };
+    const auto integer = [&](std::size_t column, double lo, double hi) {
+      const double v = number(column);
+      if (v != std::floor(v) || v < lo || v > hi) {
+        throw InputError(where(column), fmt::format("an integer in {}..{}", lo, hi), row[column]);
+      }
+      return v;
+    };
+    const auto boolean = [&](std::size_t column, const char* yes, const char* no) {
+      if (row[column] == yes) return true;
+      if (row[column] == no) return false;
+      throw InputError(where(column), fmt::format("{} or {}", yes, no),
+                       fmt::format("\"{}\"", row[column]));
+    };
+    const auto once = [&](std::map<std::string, std::size_t>& seen, std::size_t column) {
+      if (const auto [it, inserted] = seen.emplace(row[column], line); !inserted) {
+        throw InputError(where(column), "one row per run",
+                         fmt::format("\"{}\" again (line {} too)", row[column], it->second));
+      }
+    };
+    (void)integer(c_index, 0, 1e9);
+    once(line_of_index, c_index);
+    once(line_of_id, c_id);
     RunResult r;
     r.id = row[c_id];
-    const std::string where = fmt::format("{} ({})", results.path, r.id);
-    r.case_number = static_cast<int>(parse_number(row[c_case], where));
+    if (r.id.empty() || r.id.find_first_of("/\\") != std::string::npos || r.id == "." ||
+        r.id == "..") {
+      throw InputError(where(c_id), "a run directory name under runs/",
+                       fmt::format("\"{}\"", r.id));
+    }
+    r.case_number = static_cast<int>(integer(c_case, 1, 4));
     r.seed = row[c_seed];
-    r.vss = row[c_vss] == "true";
-    r.best_ev = parse_number(row[c_ev], where);
-    r.diverged = row[c_div] == "1";
-    r.generations_to_1pct = parse_number(row[c_g1], where);
-    r.last_improvement = parse_number(row[c_last], where);
-    for (int i = 1; i <= 6; ++i) {
-      r.kv.push_back(parse_number(row[results.column(fmt::format("kv{}", i))], where));
-      r.kp.push_back(parse_number(row[results.column(fmt::format("kp{}", i))], where));
+    r.vss = boolean(c_vss, "true", "false");
+    r.best_ev = number(c_ev);
+    r.diverged = boolean(c_div, "1", "0");
+    r.generations_to_1pct = number(c_g1);
+    r.last_improvement = number(c_last);
+    for (int k = 1; k <= 6; ++k) {
+      r.kv.push_back(number(results.column(fmt::format("kv{}", k))));
+      r.kp.push_back(number(results.column(fmt::format("kp{}", k))));
     }
     const Table history =
         read_table(layout::case_dir(dir / layout::kRuns / r.id, r.case_number) / layout::kHistory);
     const std::size_t c_best = history.column("best_ev");
-    for (const auto& h : history.rows)
-      r.best_ev_history.push_back(parse_number(h[c_best], history.path));
+    for (std::size_t h = 0; h < history.rows.size(); ++h) {
+      r.best_ev_history.push_back(parse_number(
+          history.rows[h][c_best], fmt::format("{}:{} column best_ev", history.path, h + 2)));
+    }
     const fs::path transitions_path =
         layout::case_dir(dir / layout::kRuns / r.id, r.case_number) / layout::kTransitions;
     if (fs::exists(transitions_path)) {

@@ -168,7 +168,7 @@ int coordinate(const SweepPlan& plan, SweepDirectory& directory, const SweepOpti
           }
         } catch (const std::exception& e) {
           failures.push_back(fmt::format("{}: {}", run.id, e.what()));
-          halt = true;
+          spdlog::error("sweep: run {} failed: {}", run.id, e.what());
         }
       } else if (code == 130) {
         halt = true;  // stopped with a checkpoint
@@ -177,7 +177,7 @@ int coordinate(const SweepPlan& plan, SweepDirectory& directory, const SweepOpti
             fmt::format("{} (rank {}): {}", run.id, probed.MPI_SOURCE, f.size() > 4 ? f[4] : "?"));
         spdlog::error("sweep: run {} failed on rank {}: {}", run.id, probed.MPI_SOURCE,
                       f.size() > 4 ? f[4] : "?");
-        halt = true;
+        // One bad run is reported and the others still run (as in the serial sweep).
       }
     }
     if (options.stop.stop_requested()) halt = true;
@@ -193,8 +193,10 @@ int coordinate(const SweepPlan& plan, SweepDirectory& directory, const SweepOpti
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!failures.empty()) {
-    throw std::runtime_error(fmt::format("{} run(s) failed ({} finished, results written): {}",
-                                         failures.size(), finished, fmt::join(failures, "; ")));
+    // A worker's failure arrives as text: reported as an environment fault (exit 2), like the
+    // serial sweep's damaged checkpoint or unreadable file.
+    throw core::InputError(fmt::format("sweep: {} run(s) failed ({} finished, results written): {}",
+                                       failures.size(), finished, fmt::join(failures, "; ")));
   }
   const bool all_done = skipped + finished == selected;
   if (!options.quiet) {

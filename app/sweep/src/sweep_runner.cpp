@@ -5,12 +5,17 @@
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
+#include <exception>
+#include <new>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -52,6 +57,185 @@ bool killed_before_its_plan(const fs::path& dir) {
 
 fs::path case_dir_of(const fs::path& run_dir, const SweepRun& run) {
   return layout::case_dir(run_dir, run.config.cases.front());
+}
+
+/// Runs `f`, turning a std::filesystem::filesystem_error (a full disk, a permission, a path of
+/// the wrong kind) into core::InputError naming `argument` and the path: an environment fault,
+/// exit 2, not the "bug" status with a raw "filesystem error: ..." line.
+template <class F>
+void named_filesystem_errors(const std::string& argument, F&& f) {
+  try {
+    f();
+  } catch (const fs::filesystem_error& e) {
+    throw InputError(argument, "paths that can be read and written",
+                     fmt::format("\"{}\" ({})", e.path1().string(), e.code().message()));
+  }
+}
+
+/// "a regular file", "a symbolic link", "a FIFO", ... for messages.
+std::string kind_of(const fs::file_status& status) {
+  switch (status.type()) {
+    case fs::file_type::regular:
+      return "a file";
+    case fs::file_type::directory:
+      return "a directory";
+    case fs::file_type::symlink:
+      return "a symbolic link";
+    case fs::file_type::fifo:
+      return "a FIFO";
+    case fs::file_type::socket:
+      return "a socket";
+    case fs::file_type::block:
+    case fs::file_type::character:
+      return "a device";
+    case fs::file_type::not_found:
+      return "missing";
+    default:
+      return "not a regular file";
+  }
+}
+
+/// What differs between two plan.csv texts, for the refusal of a sweep of another plan: the
+/// first run that differs, and the run counts when they differ.
+std::string plan_difference(const std::string& old_plan, const std::string& new_plan) {
+  const std::vector<std::string> a = lines_of(old_plan), b = lines_of(new_plan);
+  if (a.empty() || a.front() != b.front()) return "a plan.csv not written by this vssga";
+  std::string counts;
+  if (a.size() != b.size())
+    counts = fmt::format("{} runs there, {} in this sweep file; ", a.size() - 1, b.size() - 1);
+  for (std::size_t i = 1; i < std::min(a.size(), b.size()); ++i) {
+    if (a[i] == b[i]) continue;
+    const std::vector<std::string> x = split_fields(a[i], ','), y = split_fields(b[i], ',');
+    if (x.size() == 3 && x[1] == y[1]) {
+      return counts + fmt::format(
+                          "run {} has another configuration (config hash {} there, {} in this "
+                          "sweep file)",
+                          x[1], x[2], y[2]);
+    }
+    return counts + fmt::format("run {} is {} there, {} in this sweep file", i - 1,
+                                x.size() > 1 ? x[1] : a[i], y[1]);
+  }
+  return counts.empty() ? "another plan.csv" : counts.substr(0, counts.size() - 2);
+}
+
+/// Removes the temporary run directories (".<id>.tmp-<pid>") that a merge killed or failed
+/// while copying left under runs/. Called under the sweep lock: no live merge owns them.
+void remove_temporary_directories(const fs::path& runs) {
+  for (const auto& entry : fs::directory_iterator(runs)) {
+    if (core::is_temporary_file_name(entry.path().filename().string())) {
+      spdlog::debug("sweep: removing the leftover {}", entry.path().string());
+      fs::remove_all(entry.path());
+    }
+  }
+}
+
+/// Refuses, by name, anything in a run directory to merge that is not a plain directory or a
+/// regular file: a symbolic link (never followed: a link to /etc/passwd would otherwise be
+/// copied into OUT as a file), a FIFO (a copy would block), a socket or a device.
+void check_mergeable_tree(const fs::path& root) {
+  const auto refuse = [](const fs::path& path, const fs::file_status& status) {
+    return InputError("DIR",
+                      "run directories of directories and regular files only (sweep merge never "
+                      "follows symbolic links)",
+                      fmt::format("\"{}\" is {}", path.string(), kind_of(status)));
+  };
+  const fs::file_status root_status = fs::symlink_status(root);
+  if (!fs::is_directory(root_status)) throw refuse(root, root_status);
+  // recursive_directory_iterator does not follow directory symlinks by default.
+  for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator();
+       ++it) {
+    const fs::file_status status = it->symlink_status();
+    if (!fs::is_directory(status) && !fs::is_regular_file(status)) throw refuse(it->path(), status);
+  }
+}
+
+/// Copies the regular file `from` to a new file `to` without following a symbolic link at
+/// `from` (O_NOFOLLOW: a link put there after check_mergeable_tree is refused, not read).
+void copy_regular_file(const fs::path& from, const fs::path& to) {
+  const auto fail = [](const fs::path& path, const char* what) {
+    return InputError("DIR", "run files that can be copied",
+                      fmt::format("\"{}\" ({}: {})", path.string(), what, std::strerror(errno)));
+  };
+  const int in = ::open(from.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (in < 0) throw fail(from, "open");
+  struct stat st {};
+  if (::fstat(in, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(in);
+    throw InputError("DIR", "run directories of directories and regular files only",
+                     fmt::format("\"{}\" is not a regular file", from.string()));
+  }
+  const int out = ::open(to.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (out < 0) {
+    const InputError error = fail(to, "create");
+    ::close(in);
+    throw error;
+  }
+  std::vector<char> buffer(1 << 16);
+  for (;;) {
+    const ssize_t n = ::read(in, buffer.data(), buffer.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const InputError error = fail(from, "read");
+      ::close(in);
+      ::close(out);
+      throw error;
+    }
+    if (n == 0) break;
+    for (ssize_t done = 0; done < n;) {
+      const ssize_t w = ::write(out, buffer.data() + done, static_cast<std::size_t>(n - done));
+      if (w < 0 && errno == EINTR) continue;
+      if (w < 0) {
+        const InputError error = fail(to, "write");
+        ::close(in);
+        ::close(out);
+        throw error;
+      }
+      done += w;
+    }
+  }
+  ::close(in);
+  if (::close(out) != 0) throw fail(to, "close");
+}
+
+/// Copies the run directory `from` to the new directory `to`: directories and regular files
+/// only, symbolic links never followed (check_mergeable_tree refused them first).
+void copy_run_tree(const fs::path& from, const fs::path& to) {
+  fs::create_directory(to);
+  for (const auto& entry : fs::directory_iterator(from)) {
+    const fs::file_status status = entry.symlink_status();
+    const fs::path target = to / entry.path().filename();
+    if (fs::is_directory(status)) {
+      copy_run_tree(entry.path(), target);
+    } else if (fs::is_regular_file(status)) {
+      copy_regular_file(entry.path(), target);
+    } else {
+      throw InputError("DIR", "run directories of directories and regular files only",
+                       fmt::format("\"{}\" is {}", entry.path().string(), kind_of(status)));
+    }
+  }
+}
+
+/// Why a run of a sweep failed, and whether it is an environment fault (bad input, a file
+/// system error, memory): those make the sweep's error an InputError (exit 2), others a bug.
+struct RunFailure {
+  std::string message;
+  bool environment = true;
+};
+
+RunFailure describe_run_failure(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const InputError& e) {
+    return {e.what(), true};
+  } catch (const fs::filesystem_error& e) {
+    return {fmt::format("\"{}\" ({})", e.path1().string(), e.code().message()), true};
+  } catch (const std::bad_alloc&) {
+    return {"out of memory (std::bad_alloc: a memory limit such as ulimit -v?)", true};
+  } catch (const std::exception& e) {
+    return {e.what(), false};
+  } catch (...) {
+    return {"an unknown exception", false};
+  }
 }
 
 }  // namespace
@@ -160,16 +344,28 @@ std::map<std::size_t, SweepRow> read_results_file(const fs::path& path) {
     throw InputError(path.string(), "a results.csv written by vssga sweep", "another header");
   }
   std::map<std::size_t, SweepRow> rows;
+  std::map<std::size_t, std::size_t> line_of;  // run index -> line number
   for (std::size_t i = 1; i < lines.size(); ++i) {
+    const std::string where = fmt::format("{}:{}", path.string(), i + 1);
     const auto last = lines[i].rfind(',');
     const auto first = lines[i].find(',');
     if (last == std::string::npos || first == last) {
-      throw InputError(fmt::format("{}:{}", path.string(), i + 1), "a results row", lines[i]);
+      throw InputError(where, "a results row", lines[i]);
+    }
+    const std::string index_text = lines[i].substr(0, first);
+    const double index = parse_number(index_text, where + " column run_index");
+    if (index < 0 || index != std::floor(index) || index >= static_cast<double>(kMaxSweepRuns)) {
+      throw InputError(where + " column run_index",
+                       fmt::format("a run index in 0..{}", kMaxSweepRuns - 1), index_text);
     }
     SweepRow row;
-    row.index = static_cast<std::size_t>(parse_number(lines[i].substr(0, first), path.string()));
+    row.index = static_cast<std::size_t>(index);
     row.deterministic = lines[i].substr(0, last);
     row.wall_time_s = lines[i].substr(last + 1);
+    if (const auto [it, inserted] = line_of.emplace(row.index, i + 1); !inserted) {
+      throw InputError(where + " column run_index", "one row per run",
+                       fmt::format("run {} again (line {} too)", row.index, it->second));
+    }
     rows[row.index] = row;
   }
   return rows;
@@ -178,68 +374,118 @@ std::map<std::size_t, SweepRow> read_results_file(const fs::path& path) {
 SweepDirectory::SweepDirectory(const SweepPlan& plan, const std::string& sweep_text,
                                const fs::path& dir, const std::string& argument, bool force)
     : plan_(plan), dir_(dir) {
-  std::error_code ec;
-  if (fs::exists(dir_, ec)) {
-    if (!fs::is_directory(dir_, ec)) {
-      throw InputError(argument, "a directory", fmt::format("\"{}\" is a file", dir_.string()));
-    }
-    if (!fs::is_empty(dir_, ec) && !fs::exists(dir_ / layout::kPlan) &&
-        !killed_before_its_plan(dir_)) {
-      throw InputError(argument, "a new or empty directory, or a sweep directory to resume",
-                       fmt::format("\"{}\" (not empty, no plan.csv)", dir_.string()));
-    }
-  } else if (!fs::create_directories(dir_, ec) || ec) {
-    throw InputError(argument, "a directory that can be created",
-                     fmt::format("\"{}\" ({})", dir_.string(), ec.message()));
-  }
-  lock_.emplace(dir_, argument, layout::kSweepLock, "sweep directory");
-  // Under the lock, a temporary file here is a leftover of a killed sweep (never read).
-  (void)core::remove_temporary_files(dir_);
-  fs::create_directories(dir_ / layout::kRuns);
-  core::write_file_atomically(dir_ / layout::kSweepFile, sweep_text);
-  core::write_file_atomically(dir_ / layout::kPlan, plan.plan_csv());
-
-  progress_.assign(plan.runs.size(), RunProgress::New);
-  for (const SweepRun& run : plan.runs) {
-    const fs::path run_path = run_dir(run);
-    if (!fs::exists(run_path)) continue;
-    const fs::path config_path = run_path / layout::kConfig;
-    if (fs::exists(config_path) &&
-        read_text_file(config_path.string(), argument, kMaxRunFileBytes) != to_toml(run.config)) {
-      if (!force) {
-        throw InputError(
-            argument,
-            "run directories of this sweep's configurations (or --force to discard the others)",
-            fmt::format("\"{}\" holds a run of another configuration (the sweep file changed?)",
-                        run_path.string()));
+  // Everything is checked before anything is written: a refused command leaves an existing
+  // directory byte for byte as it was (the lock file excepted, which a sweep directory keeps).
+  const fs::path runs = dir_ / layout::kRuns;
+  const fs::path plan_path = dir_ / layout::kPlan;
+  std::vector<fs::path> discarded;
+  named_filesystem_errors(argument, [&] {
+    std::error_code ec;
+    const fs::file_status status = fs::symlink_status(dir_, ec);
+    if (fs::exists(status)) {
+      if (!fs::is_directory(fs::status(dir_, ec))) {
+        throw InputError(argument, "a directory", fmt::format("\"{}\" is a file", dir_.string()));
       }
-      spdlog::warn("sweep: discarding {} (a run of another configuration)", run_path.string());
-      fs::remove_all(run_path);
-      continue;
+      if (!fs::is_empty(dir_, ec) && !fs::exists(plan_path) && !killed_before_its_plan(dir_)) {
+        throw InputError(argument, "a new or empty directory, or a sweep directory to resume",
+                         fmt::format("\"{}\" (not empty, no plan.csv)", dir_.string()));
+      }
+    } else if (!fs::create_directories(dir_, ec) || ec) {
+      throw InputError(argument, "a directory that can be created",
+                       fmt::format("\"{}\" ({})", dir_.string(), ec.message()));
     }
-    const fs::path case_path = case_dir_of(run_path, run);
-    if (fs::exists(case_path / layout::kBest)) {
-      const nlohmann::json best = nlohmann::json::parse(
-          read_text_file((case_path / layout::kBest).string(), argument, kMaxRunFileBytes), nullptr,
-          false);
-      if (!best.is_discarded() && best.value("config_hash", std::string()) == run.config_hash) {
-        progress_[run.index] = RunProgress::Finished;
-        rows_[run.index] = read_run_row(plan, run, run_path);
+  });
+  lock_.emplace(dir_, argument, layout::kSweepLock, "sweep directory");
+  named_filesystem_errors(argument, [&] {
+    std::error_code ec;
+    const fs::file_status runs_status = fs::symlink_status(runs, ec);
+    if (fs::exists(runs_status) && !fs::is_directory(runs_status)) {
+      throw InputError(argument, "a sweep directory whose runs/ is a directory",
+                       fmt::format("\"{}\" is {}", runs.string(), kind_of(runs_status)));
+    }
+    if (fs::exists(fs::symlink_status(plan_path, ec))) {
+      const std::string old_plan = read_text_file(plan_path.string(), argument, kMaxRunFileBytes);
+      if (old_plan != plan.plan_csv()) {
+        if (!force) {
+          throw InputError(
+              argument,
+              "a sweep directory of this plan (or --force to replace its plan and discard the "
+              "runs of other configurations)",
+              fmt::format("\"{}\" holds a sweep of another plan: {}", dir_.string(),
+                          plan_difference(old_plan, plan.plan_csv())));
+        }
+        spdlog::warn("sweep: {} holds a sweep of another plan ({}): replaced (--force)",
+                     dir_.string(), plan_difference(old_plan, plan.plan_csv()));
+      }
+    }
+
+    progress_.assign(plan.runs.size(), RunProgress::New);
+    for (const SweepRun& run : plan.runs) {
+      const fs::path run_path = run_dir(run);
+      const fs::file_status run_status = fs::symlink_status(run_path, ec);
+      if (!fs::exists(run_status)) continue;
+      if (!fs::is_directory(run_status)) {
+        throw InputError(argument, "run directories of this sweep",
+                         fmt::format("\"{}\" is {}", run_path.string(), kind_of(run_status)));
+      }
+      const fs::path config_path = run_path / layout::kConfig;
+      if (fs::exists(config_path) &&
+          read_text_file(config_path.string(), argument, kMaxRunFileBytes) != to_toml(run.config)) {
+        if (!force) {
+          throw InputError(
+              argument,
+              "run directories of this sweep's configurations (or --force to discard the others)",
+              fmt::format("\"{}\" holds a run of another configuration (the sweep file changed?)",
+                          run_path.string()));
+        }
+        discarded.push_back(run_path);
         continue;
       }
+      const fs::path case_path = case_dir_of(run_path, run);
+      if (fs::exists(case_path / layout::kBest)) {
+        const nlohmann::json best = nlohmann::json::parse(
+            read_text_file((case_path / layout::kBest).string(), argument, kMaxRunFileBytes),
+            nullptr, false);
+        if (!best.is_discarded() && best.value("config_hash", std::string()) == run.config_hash) {
+          try {
+            rows_[run.index] = read_run_row(plan, run, run_path);
+            progress_[run.index] = RunProgress::Finished;
+            continue;
+          } catch (const InputError& e) {
+            // Not Finished: the run is done again, and fails there, named, if it still cannot be
+            // read; the other runs go on.
+            spdlog::warn("sweep: {} cannot be read ({}): run again", run_path.string(), e.what());
+          }
+        }
+      }
+      if (fs::exists(case_path / layout::kCheckpoint))
+        progress_[run.index] = RunProgress::Checkpointed;
     }
-    if (fs::exists(case_path / layout::kCheckpoint))
-      progress_[run.index] = RunProgress::Checkpointed;
-  }
-  for (const auto& entry : fs::directory_iterator(dir_ / layout::kRuns)) {
-    const std::string name = entry.path().filename().string();
-    const bool planned = std::any_of(plan.runs.begin(), plan.runs.end(),
-                                     [&name](const SweepRun& r) { return r.id == name; });
-    if (!planned)
-      spdlog::warn("sweep: {} is not a run of this sweep (kept, left out of the results)",
-                   entry.path().string());
-  }
-  write_results_files(dir_, plan_, rows_);
+  });
+
+  // Writes, from here on only.
+  named_filesystem_errors(argument, [&] {
+    // Under the lock, a temporary file or directory here is a leftover of a killed sweep or a
+    // failed merge (never read).
+    (void)core::remove_temporary_files(dir_);
+    fs::create_directories(runs);
+    remove_temporary_directories(runs);
+    for (const fs::path& run_path : discarded) {
+      spdlog::warn("sweep: discarding {} (a run of another configuration)", run_path.string());
+      fs::remove_all(run_path);
+    }
+    core::write_file_atomically(dir_ / layout::kSweepFile, sweep_text);
+    core::write_file_atomically(plan_path, plan.plan_csv());
+    for (const auto& entry : fs::directory_iterator(runs)) {
+      const std::string name = entry.path().filename().string();
+      const bool planned = std::any_of(plan.runs.begin(), plan.runs.end(),
+                                       [&name](const SweepRun& r) { return r.id == name; });
+      if (!planned)
+        spdlog::warn("sweep: {} is not a run of this sweep (kept, left out of the results)",
+                     entry.path().string());
+    }
+    write_results_files(dir_, plan_, rows_);
+  });
 }
 
 SweepDirectory::~SweepDirectory() = default;
@@ -310,6 +556,7 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, con
   std::atomic<bool> halt{false};
   std::mutex mutex;  // guards the counters and failures below
   std::vector<std::string> failures;
+  bool environment_only = true;  // every failure an InputError, file system or memory fault
   std::size_t done = 0;
   double busy_s = 0;
   const auto worker = [&] {
@@ -352,12 +599,14 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, con
                        run.id, best.at("Ev").get<double>(), seconds,
                        format_duration(per_run * static_cast<double>(todo.size() - done)));
         }
-      } catch (const std::exception& e) {
+      } catch (...) {
+        // One bad run (a damaged checkpoint, an unreadable file) is reported, named, and the
+        // other runs go on: the sweep fails at the end, with every finished run's results.
+        const RunFailure failure = describe_run_failure(std::current_exception());
         const std::lock_guard lock(mutex);
-        failures.push_back(fmt::format("{}: {}", run.id, e.what()));
-        spdlog::error("sweep: run {} failed: {}", run.id, e.what());
-        // An I/O or configuration failure would likely repeat: stop handing out runs.
-        halt.store(true);
+        failures.push_back(fmt::format("{}: {}", run.id, failure.message));
+        environment_only = environment_only && failure.environment;
+        spdlog::error("sweep: run {} failed: {}", run.id, failure.message);
       }
     }
   };
@@ -368,9 +617,11 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, con
   outcome.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!failures.empty()) {
-    throw std::runtime_error(fmt::format("{} run(s) failed ({} finished, results written): {}",
-                                         failures.size(), outcome.finished,
-                                         fmt::join(failures, "; ")));
+    const std::string message =
+        fmt::format("sweep: {} run(s) failed ({} finished, results written): {}", failures.size(),
+                    outcome.finished, fmt::join(failures, "; "));
+    if (environment_only) throw InputError(message);
+    throw std::runtime_error(message);
   }
   const bool all_done = outcome.skipped + outcome.finished == outcome.selected;
   outcome.status = all_done ? 0 : 130;
@@ -394,80 +645,107 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, con
   return outcome;
 }
 
-std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& inputs, bool quiet) {
+std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& inputs, bool quiet,
+                         bool force) {
   if (inputs.empty()) throw InputError("DIR", "at least one sweep directory to merge", "none");
-  const fs::path first_plan = inputs.front() / layout::kSweepFile;
-  if (!fs::exists(first_plan)) {
-    throw InputError("DIR", "a sweep directory (with sweep.toml)",
-                     fmt::format("\"{}\"", inputs.front().string()));
-  }
-  const std::string sweep_text = read_text_file(first_plan.string(), "DIR", kMaxInputFileBytes);
-  const SweepPlan plan = parse_sweep(sweep_text, first_plan.string());
-  const std::string plan_text = plan.plan_csv();
-  std::map<std::size_t, SweepRow> rows;
-  std::map<std::size_t, fs::path> source;
-  for (const fs::path& input : inputs) {
-    const fs::path plan_path = input / layout::kPlan;
-    if (!fs::exists(plan_path)) {
-      throw InputError("DIR", "a sweep directory (with plan.csv)",
-                       fmt::format("\"{}\"", input.string()));
+  std::size_t missing = 0;
+  named_filesystem_errors("DIR", [&] {
+    const fs::path first_plan = inputs.front() / layout::kSweepFile;
+    if (!fs::exists(first_plan)) {
+      throw InputError("DIR", "a sweep directory (with sweep.toml)",
+                       fmt::format("\"{}\"", inputs.front().string()));
     }
-    if (read_text_file(plan_path.string(), "DIR", kMaxRunFileBytes) != plan_text) {
-      throw InputError(
-          "DIR", fmt::format("directories of one sweep (the plan of {})", inputs.front().string()),
-          fmt::format("\"{}\" with another plan.csv", input.string()));
-    }
-    for (const auto& [index, row] : read_results_file(input / layout::kResults)) {
-      if (index >= plan.runs.size()) {
-        throw InputError((input / layout::kResults).string(), "run indices of the plan",
-                         std::to_string(index));
+    const std::string sweep_text = read_text_file(first_plan.string(), "DIR", kMaxInputFileBytes);
+    const SweepPlan plan = parse_sweep(sweep_text, first_plan.string());
+    const std::string plan_text = plan.plan_csv();
+    std::map<std::size_t, SweepRow> rows;
+    std::map<std::size_t, fs::path> source;
+    for (const fs::path& input : inputs) {
+      const fs::path plan_path = input / layout::kPlan;
+      if (!fs::exists(plan_path)) {
+        throw InputError("DIR", "a sweep directory (with plan.csv)",
+                         fmt::format("\"{}\"", input.string()));
       }
-      if (const auto it = rows.find(index); it != rows.end()) {
-        if (it->second.deterministic != row.deterministic) {
-          throw InputError(
-              fmt::format("run {}", plan.runs[index].id), "the same result in every directory",
-              fmt::format("different rows in {} and {}", source[index].string(), input.string()));
+      if (read_text_file(plan_path.string(), "DIR", kMaxRunFileBytes) != plan_text) {
+        throw InputError(
+            "DIR",
+            fmt::format("directories of one sweep (the plan of {})", inputs.front().string()),
+            fmt::format("\"{}\" with another plan.csv", input.string()));
+      }
+      const fs::path results_path = input / layout::kResults;
+      for (const auto& [index, row] : read_results_file(results_path)) {
+        if (index >= plan.runs.size()) {
+          throw InputError(results_path.string(), "run indices of the plan", std::to_string(index));
         }
-        continue;
+        const std::string id_prefix = fmt::format("{},{},", index, plan.runs[index].id);
+        if (row.deterministic.rfind(id_prefix, 0) != 0) {
+          const std::vector<std::string> fields = split_fields(row.deterministic, ',');
+          throw InputError(results_path.string(),
+                           fmt::format("run {} named {}", index, plan.runs[index].id),
+                           fields.size() > 1 ? fields[1] : row.deterministic);
+        }
+        if (const auto it = rows.find(index); it != rows.end()) {
+          if (it->second.deterministic != row.deterministic) {
+            throw InputError(
+                fmt::format("run {}", plan.runs[index].id), "the same result in every directory",
+                fmt::format("different rows in {} and {}", source[index].string(), input.string()));
+          }
+          continue;
+        }
+        rows[index] = row;
+        source[index] = input;
       }
-      rows[index] = row;
-      source[index] = input;
     }
-  }
-  {
-    // SweepDirectory checks and locks `out` and writes sweep.toml and plan.csv.
-    SweepDirectory target(plan, sweep_text, out, "OUT", false);
+    // Every run directory to copy is checked before anything is written into OUT: a symbolic
+    // link, a FIFO or a device anywhere in one refuses the merge by name.
     for (const auto& [index, row] : rows) {
       const SweepRun& run = plan.runs[index];
       const fs::path from = source[index] / layout::kRuns / run.id;
-      const fs::path to = target.run_dir(run);
       std::error_code ec;
-      if (fs::exists(to) && fs::equivalent(from, to, ec)) {
+      if (fs::equivalent(from, out / layout::kRuns / run.id, ec)) continue;
+      check_mergeable_tree(from);
+    }
+    {
+      // SweepDirectory checks and locks `out` (a sweep of another plan refused without
+      // `force`), removes the leftovers of failed merges, and writes sweep.toml and plan.csv.
+      SweepDirectory target(plan, sweep_text, out, "OUT", force);
+      for (const auto& [index, row] : rows) {
+        const SweepRun& run = plan.runs[index];
+        const fs::path from = source[index] / layout::kRuns / run.id;
+        const fs::path to = target.run_dir(run);
+        std::error_code ec;
+        if (fs::exists(to) && fs::equivalent(from, to, ec)) {
+          target.record(row);
+          continue;
+        }
+        const fs::path temporary = to.parent_path() / fmt::format(".{}.tmp-{}", run.id, ::getpid());
+        fs::remove_all(temporary);
+        try {
+          copy_run_tree(from, temporary);
+          fs::remove_all(to);
+          fs::rename(temporary, to);
+        } catch (...) {
+          fs::remove_all(temporary, ec);  // a failed copy leaves nothing behind
+          throw;
+        }
         target.record(row);
-        continue;
       }
-      const fs::path temporary = to.parent_path() / fmt::format(".{}.tmp-{}", run.id, ::getpid());
-      fs::remove_all(temporary);
-      fs::copy(from, temporary, fs::copy_options::recursive);
-      fs::remove_all(to);
-      fs::rename(temporary, to);
-      target.record(row);
+      write_results_files(out, plan, rows);
     }
-    write_results_files(out, plan, rows);
-  }
-  const std::size_t missing = plan.runs.size() - rows.size();
-  if (!quiet) {
-    spdlog::info("sweep merge: {} of {} runs from {} directories into {}", rows.size(),
-                 plan.runs.size(), inputs.size(), out.string());
-  }
-  if (missing > 0) {
-    std::vector<std::string> ids;
-    for (const SweepRun& run : plan.runs) {
-      if (!rows.contains(run.index) && ids.size() < 5) ids.push_back(run.id);
+    missing = plan.runs.size() - rows.size();
+    if (!quiet) {
+      spdlog::info("sweep merge: {} of {} runs from {} directories into {}", rows.size(),
+                   plan.runs.size(), inputs.size(), out.string());
     }
-    spdlog::warn("sweep merge: {} runs of the plan are not finished in any input (e.g. {})",
-                 missing, fmt::join(ids, ", "));
-  }
+    if (missing > 0) {
+      std::vector<std::string> ids;
+      for (const SweepRun& run : plan.runs) {
+        if (!rows.contains(run.index) && ids.size() < 5) ids.push_back(run.id);
+      }
+      spdlog::warn("sweep merge: {} runs of the plan are not finished in any input (e.g. {})",
+                   missing, fmt::join(ids, ", "));
+    }
+  });
   return missing;
 }
 

@@ -60,8 +60,12 @@ enum class RunProgress { New, Checkpointed, Finished };
 class SweepDirectory {
  public:
   /// Throws core::InputError naming `argument` for a directory that is neither new, empty nor
-  /// a sweep directory, one locked by another sweep, or (unless `force`) a run directory
-  /// holding a run of another configuration; with `force` such directories are removed.
+  /// a sweep directory, one locked by another sweep, one whose runs/ is not a directory, or
+  /// (unless `force`) a sweep of another plan (plan.csv differs) or a run directory holding a
+  /// run of another configuration; with `force` the plan is replaced and such run directories
+  /// removed. Everything is checked before anything is written: a refused directory is left
+  /// as it was. A finished run whose files cannot be read is not Finished (run again, and
+  /// reported there). File system errors are InputErrors naming the path.
   SweepDirectory(const SweepPlan& plan, const std::string& sweep_text,
                  const std::filesystem::path& dir, const std::string& argument, bool force);
   ~SweepDirectory();
@@ -118,16 +122,25 @@ int execute_sweep_run(const SweepRun& run, const std::filesystem::path& run_dir,
                       std::size_t threads, std::optional<int> stop_after_generation,
                       StopToken stop);
 
-/// Runs the selected runs of `plan` that are not finished, `options.jobs` at a time.
-/// Throws std::runtime_error naming the failed runs after the others finished (results
-/// written); core::InputError as SweepDirectory.
+/// Runs the selected runs of `plan` that are not finished, `options.jobs` at a time. A run
+/// that fails (a damaged checkpoint, an unreadable file, memory) is reported by name and the
+/// others still run; then it throws, naming every failed run (results of the others written):
+/// core::InputError when every failure is an environment fault (bad input, file system,
+/// memory), std::runtime_error otherwise; core::InputError as SweepDirectory.
 SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text,
                        const std::filesystem::path& dir, const SweepOptions& options);
 
 /// `vssga sweep merge`: the union of the results (and run directories) of `inputs`, which
 /// must hold the same plan, written into `out` as one sweep directory. Returns the number of
 /// runs of the plan that none of the inputs finished.
+/// Everything is checked before anything is written into `out`: the inputs' plans and results,
+/// every run directory to copy (directories and regular files only: a symbolic link, FIFO,
+/// socket or device is refused by name, never followed or read), and `out` itself (a sweep of
+/// another plan is refused unless `force`). A copy that fails leaves no temporary directory;
+/// leftovers of killed merges are removed under the lock. Throws core::InputError for all of
+/// these, and for file system errors (naming the path).
 std::size_t merge_sweeps(const std::filesystem::path& out,
-                         const std::vector<std::filesystem::path>& inputs, bool quiet);
+                         const std::vector<std::filesystem::path>& inputs, bool quiet,
+                         bool force = false);
 
 }  // namespace vssga::app
