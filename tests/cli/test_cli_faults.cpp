@@ -6,12 +6,14 @@
 #include <fmt/format.h>
 #include <signal.h>
 #include <sys/mount.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -282,6 +284,87 @@ TEST_CASE(
       test::run_vssga({"sweep", "--config", spec.string(), "--out", foreign.string(), "--quiet"});
   CHECK(refused.status == 2);
   CHECK(refused.err.find("(not empty, no plan.csv)") != std::string::npos);
+}
+
+/// Every regular file under `dir` with its bytes: what a refused command must leave as it was.
+std::map<std::string, std::string> contents_of(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const std::string& f : test::files_in(dir)) out[f] = test::read_file(dir / f);
+  return out;
+}
+
+TEST_CASE(
+    "faults: a sweep or merge refused (another plan, runs/ a file, a link or FIFO to merge) exits "
+    "2 naming the path, and leaves every directory as it was") {
+  test::TempTree dir("sweep-refusals");
+  const fs::path spec = dir.write("sweep.toml", kTinySweep);
+  std::string changed_text = kTinySweep;
+  changed_text.replace(changed_text.find("generations = 6"), 15, "generations = 5");
+  const fs::path changed = dir.write("changed.toml", changed_text);
+  const auto sweep_args = [&](const fs::path& config, const fs::path& out) {
+    return std::vector<std::string>{"sweep",      "--config", config.string(), "--out",
+                                    out.string(), "--quiet",  "--threads",     "2"};
+  };
+  const fs::path a = dir.path() / "a", b = dir.path() / "b";
+  REQUIRE(test::run_vssga(sweep_args(spec, a)).status == 0);
+  REQUIRE(test::run_vssga(sweep_args(changed, b)).status == 0);
+  const auto a_before = contents_of(a);
+
+  // sweep --config CHANGED --out DIR: refused before sweep.toml and plan.csv are touched.
+  const test::RunResult other_plan = test::run_vssga(sweep_args(changed, a));
+  CHECK(other_plan.status == 2);
+  CHECK(other_plan.err.find("vssga: error: --out: expected a sweep directory of this plan (or "
+                            "--force") == 0);
+  CHECK(other_plan.err.find("\"" + a.string() +
+                            "\" holds a sweep of another plan: run "
+                            "0000-case1-seed1-vss_on has another configuration") !=
+        std::string::npos);
+  CHECK(contents_of(a) == a_before);
+  // sweep merge OUT of another plan: refused without --force, nothing written.
+  const test::RunResult merge_other =
+      test::run_vssga({"sweep", "merge", a.string(), b.string(), "--quiet"});
+  CHECK(merge_other.status == 2);
+  CHECK(merge_other.err.find("OUT: expected a sweep directory of this plan") != std::string::npos);
+  CHECK(contents_of(a) == a_before);
+  // --threads and --jobs: the bounds of tune.
+  for (const char* flag : {"--threads", "--jobs"}) {
+    const test::RunResult r = test::run_vssga(
+        {"sweep", "--config", spec.string(), "--out", (dir.path() / "c").string(), flag, "100000"});
+    CHECK(r.status == 2);
+    CHECK(r.err ==
+          fmt::format("vssga: error: {}: expected an integer in 0..1024, found 100000\n", flag));
+    CHECK_FALSE(fs::exists(dir.path() / "c"));
+  }
+
+  // A merge of a run directory holding a FIFO or a dangling symlink: refused by name before
+  // OUT is created, no temporary directory anywhere.
+  const fs::path run = b / "runs" / "0001-case1-seed1-vss_off" / "case1";
+  const fs::path merged = dir.path() / "merged";
+  REQUIRE(::mkfifo((run / "fifo").c_str(), 0600) == 0);
+  const test::RunResult fifo = test::run_vssga({"sweep", "merge", merged.string(), b.string()});
+  CHECK(fifo.status == 2);
+  CHECK(fifo.err.find("\"" + (run / "fifo").string() + "\" is a FIFO") != std::string::npos);
+  fs::remove(run / "fifo");
+  fs::create_symlink(dir.path() / "nowhere", run / "dangling");
+  fs::create_symlink("/etc/passwd", run / "passwd");
+  const test::RunResult link = test::run_vssga({"sweep", "merge", merged.string(), b.string()});
+  CHECK(link.status == 2);
+  CHECK(link.err.find("never follows symbolic links") != std::string::npos);
+  CHECK(link.err.find("\" is a symbolic link") != std::string::npos);
+  CHECK_FALSE(fs::exists(merged));
+  CHECK_FALSE(temporary_leftovers(b));
+
+  // DIR/runs made a file: exit 2 naming it, not a raw "filesystem error".
+  fs::remove_all(a / "runs");
+  std::ofstream(a / "runs") << "x";
+  const auto a_broken = contents_of(a);
+  const test::RunResult runs_file = test::run_vssga(sweep_args(spec, a));
+  CHECK(runs_file.status == 2);
+  CHECK(runs_file.err ==
+        "vssga: error: --out: expected a sweep directory whose runs/ is a "
+        "directory, found \"" +
+            (a / "runs").string() + "\" is a file\n");
+  CHECK(contents_of(a) == a_broken);
 }
 
 TEST_CASE(

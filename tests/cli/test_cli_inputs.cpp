@@ -61,6 +61,44 @@ BadInput robot_file(const char* what, const std::string& text, const std::string
           "--robot {dir}/r.json: " + message};
 }
 
+/// The sweep and report entries: bounds of --threads/--jobs, and results.csv rows that the
+/// report refuses by line and column.
+void append_sweep_and_report_inputs(std::vector<BadInput>& c) {
+  const std::string sweep_file = "[base.ga]\npopulation = 8\ngenerations = 2\n[axes]\ncase = [1]\n";
+  for (const char* flag : {"--threads", "--jobs"}) {
+    c.push_back({"a sweep with too many threads or jobs",
+                 {"sweep", "--config", "{dir}/s.toml", "--out", "{dir}/out", flag, "100000"},
+                 {{"s.toml", sweep_file}},
+                 2,
+                 std::string(flag) + ": expected an integer in 0..1024, found 100000"});
+  }
+  std::string header = "run_index,run_id,case,seed,vss,config_hash,best_ev,best_diverged";
+  for (const char* kind : {"kv", "kp"}) {
+    for (int i = 1; i <= 6; ++i) header += fmt::format(",{}{}", kind, i);
+  }
+  header +=
+      ",last_improvement_generation,generations_to_1pct,generations,evaluations,cache_hits,"
+      "diverged_evaluations,wall_time_s\n";
+  const auto row = [](const char* vss, const char* best_ev, const char* diverged) {
+    return fmt::format(
+        "0,0000-case1,1,1,{},0123456789abcdef,{},{},1,1,1,1,1,1,1,1,1,1,1,1,2,2,2,"
+        "16,0,0,0.5\n",
+        vss, best_ev, diverged);
+  };
+  const auto report = [&](const char* what, const std::string& rows, const std::string& message) {
+    c.push_back({what, {"report", "{dir}"}, {{"results.csv", header + rows}}, 2, message});
+  };
+  report("a report of a row with vss = maybe", row("maybe", "0.1", "0"),
+         "{dir}/results.csv:2 column vss: expected true or false, found \"maybe\"");
+  report("a report of a row with best_ev = nan", row("true", "nan", "0"),
+         "{dir}/results.csv:2 column best_ev: expected a finite number, found nan");
+  report("a report of a row with best_diverged = yes", row("true", "0.1", "yes"),
+         "{dir}/results.csv:2 column best_diverged: expected 1 or 0, found \"yes\"");
+  report("a report of a repeated run", row("true", "0.1", "0") + row("true", "0.1", "0"),
+         "{dir}/results.csv:3 column run_index: expected one row per run, found \"0\" again (line "
+         "2 too)");
+}
+
 std::vector<BadInput> catalogue() {
   const std::string one_case = "[run]\ncases = [1]\n";
   std::vector<BadInput> c = {
@@ -520,6 +558,7 @@ std::vector<BadInput> catalogue() {
        "--out: expected a new or empty directory (or --force to overwrite), found \"{dir}\" "
        "already exists"},
   };
+  append_sweep_and_report_inputs(c);
   return c;
 }
 

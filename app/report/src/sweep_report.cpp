@@ -332,6 +332,10 @@ fs::path write_sweep_report(const fs::path& dir) {
       r.kv.push_back(number(results.column(fmt::format("kv{}", k))));
       r.kp.push_back(number(results.column(fmt::format("kp{}", k))));
     }
+    runs.push_back(std::move(r));
+  }
+  // Then each run's files: the whole results.csv is checked before any of them is read.
+  for (RunResult& r : runs) {
     const Table history =
         read_table(layout::case_dir(dir / layout::kRuns / r.id, r.case_number) / layout::kHistory);
     const std::size_t c_best = history.column("best_ev");
@@ -346,7 +350,6 @@ fs::path write_sweep_report(const fs::path& dir) {
       const std::size_t c_to = transitions.column("to");
       for (const auto& t : transitions.rows) r.narrowings += t[c_to] == "narrowed";
     }
-    runs.push_back(std::move(r));
   }
   if (runs.empty()) throw InputError(results.path, "at least one finished run", "no rows");
 
