@@ -417,6 +417,13 @@ TEST_CASE(
                     has(results.string() + ":4 column run_index: expected one row per run"));
   // The sweep name comes from the TOML parser: a name with an escaped quote is read whole.
   std::ofstream(results, std::ios::trunc) << good;
+  // plots/ a file: exit 2 naming it, not a raw "filesystem error".
+  std::ofstream(dir / "plots") << "x";
+  CHECK_THROWS_WITH_AS(app::write_sweep_report(dir),
+                       has("DIR: expected paths that can be read and written, found \"" +
+                           (dir / "plots").string() + "\""),
+                       core::InputError);
+  fs::remove(dir / "plots");
   std::ofstream(dir / "sweep.toml", std::ios::trunc)
       << "# name = \"not this\"\n[sweep]\nname = \"VSS \\\"study\\\"\"\n";
   const fs::path report = app::write_sweep_report(dir);

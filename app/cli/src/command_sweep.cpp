@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 #include <new>
+#include <system_error>
 
 #include "vssga/app/cli/stop_signals.hpp"
 #include "vssga/app/io/text_file.hpp"
@@ -86,7 +87,8 @@ int run_sweep_command(const SweepArguments& args) {
 }
 
 /// Runs `f`, turning std::bad_alloc (a memory limit such as ulimit -v, or a machine out of
-/// memory) into an InputError naming the resource: an environment fault, exit 2, not a bug.
+/// memory) and a thread that cannot be started into an InputError naming the resource: an
+/// environment fault, exit 2, not a bug.
 template <class F>
 void out_of_memory_named(const char* command, F&& f) {
   try {
@@ -95,6 +97,17 @@ void out_of_memory_named(const char* command, F&& f) {
     throw core::InputError("memory",
                            fmt::format("enough memory for vssga {} (ulimit -v?)", command),
                            "out of memory (std::bad_alloc)");
+  } catch (const std::system_error& e) {
+    // A thread that cannot be started: EAGAIN (a memory or process limit) or ENOMEM.
+    if (e.code() != std::errc::resource_unavailable_try_again &&
+        e.code() != std::errc::not_enough_memory) {
+      throw;
+    }
+    throw core::InputError(
+        "threads",
+        fmt::format("memory and processes to start the threads of vssga {} (ulimit -v, -u?)",
+                    command),
+        e.what());
   }
 }
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <new>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -257,7 +258,28 @@ std::string test_row(const char* what, const std::vector<double>& on,
 
 }  // namespace
 
+namespace {
+
+fs::path write_report(const fs::path& dir);
+
+}  // namespace
+
 fs::path write_sweep_report(const fs::path& dir) {
+  try {
+    return write_report(dir);
+  } catch (const fs::filesystem_error& e) {
+    // An environment fault (plots/ a file, a permission): exit 2 naming the path.
+    throw InputError("DIR", "paths that can be read and written",
+                     fmt::format("\"{}\" ({})", e.path1().string(), e.code().message()));
+  } catch (const std::bad_alloc&) {
+    throw InputError("memory", "enough memory for vssga report (ulimit -v?)",
+                     "out of memory (std::bad_alloc)");
+  }
+}
+
+namespace {
+
+fs::path write_report(const fs::path& dir) {
   const fs::path results_path = dir / layout::kResults;
   if (!fs::exists(results_path)) {
     throw InputError("DIR", "a sweep directory with results.csv (vssga sweep --out DIR)",
@@ -542,5 +564,7 @@ fs::path write_sweep_report(const fs::path& dir) {
   core::write_file_atomically(report, md);
   return report;
 }
+
+}  // namespace
 
 }  // namespace vssga::app

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <exception>
 #include <memory>
+#include <new>
 #include <stdexcept>
 #include <thread>
 
@@ -108,8 +109,12 @@ void worker(const SweepPlan& plan, const fs::path& dir, const SweepOptions& opti
         report = fmt::format("{}{}{}", index, kSeparator, code);
       }
     } catch (const std::exception& e) {
-      report = fmt::format("{}{}1{}{}{}{}", index, kSeparator, kSeparator, kSeparator, kSeparator,
-                           one_line(e.what()));
+      // Code 2: an environment fault (bad input, file system, memory); 1: anything else.
+      const bool environment = dynamic_cast<const core::InputError*>(&e) != nullptr ||
+                               dynamic_cast<const fs::filesystem_error*>(&e) != nullptr ||
+                               dynamic_cast<const std::bad_alloc*>(&e) != nullptr;
+      report = fmt::format("{}{}{}{}{}{}{}", index, kSeparator, environment ? 2 : 1, kSeparator,
+                           kSeparator, kSeparator, one_line(e.what()));
     }
     send_text(report, 0, kTagReport);
   }
@@ -142,6 +147,7 @@ int coordinate(const SweepPlan& plan, SweepDirectory& directory, const SweepOpti
   int live = workers;
   bool halt = false;
   std::vector<std::string> failures;
+  bool environment_only = true;  // every failure an environment fault (code 2)
   while (live > 0) {
     int flag = 0;
     MPI_Status probed;
@@ -173,6 +179,7 @@ int coordinate(const SweepPlan& plan, SweepDirectory& directory, const SweepOpti
       } else if (code == 130) {
         halt = true;  // stopped with a checkpoint
       } else {
+        environment_only = environment_only && code == 2;
         failures.push_back(
             fmt::format("{} (rank {}): {}", run.id, probed.MPI_SOURCE, f.size() > 4 ? f[4] : "?"));
         spdlog::error("sweep: run {} failed on rank {}: {}", run.id, probed.MPI_SOURCE,
@@ -193,10 +200,12 @@ int coordinate(const SweepPlan& plan, SweepDirectory& directory, const SweepOpti
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!failures.empty()) {
-    // A worker's failure arrives as text: reported as an environment fault (exit 2), like the
-    // serial sweep's damaged checkpoint or unreadable file.
-    throw core::InputError(fmt::format("sweep: {} run(s) failed ({} finished, results written): {}",
-                                       failures.size(), finished, fmt::join(failures, "; ")));
+    // As the serial sweep: exit 2 when every failure is an environment fault, else 1.
+    const std::string message =
+        fmt::format("sweep: {} run(s) failed ({} finished, results written): {}", failures.size(),
+                    finished, fmt::join(failures, "; "));
+    if (environment_only) throw core::InputError(message);
+    throw std::runtime_error(message);
   }
   const bool all_done = skipped + finished == selected;
   if (!options.quiet) {

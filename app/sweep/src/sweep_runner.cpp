@@ -446,7 +446,11 @@ SweepDirectory::SweepDirectory(const SweepPlan& plan, const std::string& sweep_t
         const nlohmann::json best = nlohmann::json::parse(
             read_text_file((case_path / layout::kBest).string(), argument, kMaxRunFileBytes),
             nullptr, false);
-        if (!best.is_discarded() && best.value("config_hash", std::string()) == run.config_hash) {
+        // Finished only with its summary too (written after best.json): a run killed between
+        // the two is run again, which skips its finished case and writes the summary.
+        if (!best.is_discarded() && best.value("config_hash", std::string()) == run.config_hash &&
+            fs::exists(run_path / layout::kSummaryMarkdown) &&
+            fs::exists(run_path / layout::kSummaryCsv)) {
           try {
             rows_[run.index] = read_run_row(plan, run, run_path);
             progress_[run.index] = RunProgress::Finished;
@@ -610,10 +614,23 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, con
       }
     }
   };
+  // A worker thread must not let an exception escape (std::terminate): one thrown while a
+  // failure is being recorded (memory exhausted, so the message cannot be built) stops the
+  // hand-out of runs and is rethrown here, after the other runs in flight have finished.
+  std::atomic<bool> out_of_memory{false};
+  const auto guarded_worker = [&] {
+    try {
+      worker();
+    } catch (...) {
+      out_of_memory.store(true);
+      halt.store(true);
+    }
+  };
   {
     std::vector<std::jthread> pool;
-    for (std::size_t j = 0; j < jobs; ++j) pool.emplace_back(worker);
+    for (std::size_t j = 0; j < jobs; ++j) pool.emplace_back(guarded_worker);
   }
+  if (out_of_memory.load()) throw std::bad_alloc();
   outcome.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!failures.empty()) {
