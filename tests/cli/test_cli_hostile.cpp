@@ -85,7 +85,9 @@ TEST_CASE("hostile: a FIFO given as any input file is refused by name without bl
       {{"tune", "--config", fifo.string(), "--print-config"}, "--config"},
       {{"dynamics", "--pose", "qz", "--robot", fifo.string()}, "--robot"},
       {{"sweep", "--config", fifo.string(), "--print-plan"}, "--config"}};
-  for (const auto& [args, argument] : inputs) {
+  for (const auto& input : inputs) {
+    const std::vector<std::string>& args = input.first;
+    const std::string& argument = input.second;
     const RunResult r = vssga::test::run_vssga(args, quick);
     CAPTURE(args[0]);
     CHECK_FALSE(r.timed_out);

@@ -409,8 +409,20 @@ std::vector<BadInput> catalogue() {
        {"dynamics", "--q", "0,0,0,0,0,0", "--qd", "1e200,0,0,0,0,0"},
        {},
        2,
-       "--q/--qd/--qdd: expected a state whose dynamics are finite in double precision, found a "
-       "non-finite coriolis (the values overflow)"},
+       "--q, --qd: expected a state and robot whose dynamics are finite in double precision, "
+       "found a non-finite coriolis (the values overflow)"},
+      {"a robot whose dynamics overflow at a named pose",
+       {"dynamics", "--pose", "qn", "--robot", "{dir}/heavy.json"},
+       {{"heavy.json", robot([](json& d) { d["links"][1]["m"] = 1e308; })}},
+       2,
+       "--pose qn, --robot {dir}/heavy.json: expected a state and robot whose dynamics are finite "
+       "in double precision, found a non-finite ..."},
+      {"several base cases when the sweep sets case",
+       {"sweep", "--config", "{dir}/s.toml", "--print-plan"},
+       {{"s.toml", "[base.run]\ncases = [1, 2]\n[axes]\ncase = [3]\n"}},
+       2,
+       "base.run.cases: expected no cases in [base] when the sweep sets case (each run is one "
+       "case), found [1, 2]"},
       {"no state",
        {"dynamics"},
        {},

@@ -81,8 +81,13 @@ void run_dynamics(const DynamicsArguments& args) {
   };
   for (const auto& [key, value] : out.items()) {
     if (!finite(value)) {
-      throw core::InputError("--q/--qd/--qdd",
-                             "a state whose dynamics are finite in double precision",
+      // Name what was given: the state (--q or --pose, --qd, --qdd) and the robot file.
+      std::string inputs = args.pose.empty() ? "--q" : "--pose " + args.pose;
+      if (!args.qd.empty()) inputs += ", --qd";
+      if (!args.qdd.empty()) inputs += ", --qdd";
+      if (!args.robot.empty()) inputs += ", --robot " + args.robot;
+      throw core::InputError(inputs,
+                             "a state and robot whose dynamics are finite in double precision",
                              fmt::format("a non-finite {} (the values overflow)", key));
     }
   }

@@ -208,17 +208,15 @@ int coordinate(const SweepPlan& plan, SweepDirectory& directory, const SweepOpti
     throw std::runtime_error(message);
   }
   const bool all_done = skipped + finished == selected;
-  if (!options.quiet) {
-    if (all_done) {
-      spdlog::info("sweep: {} runs finished ({} run now) in {:.1f} s; results in {}", selected,
-                   finished, wall, (directory.path() / layout::kResults).string());
-    } else {
-      spdlog::warn(
-          "sweep: stopped with {} of {} runs finished (checkpoints written); rerun the same "
-          "command "
-          "to continue",
-          skipped + finished, selected);
-    }
+  // --quiet silences the progress, not the news that the sweep stopped unfinished.
+  if (all_done && !options.quiet) {
+    spdlog::info("sweep: {} runs finished ({} run now) in {:.1f} s; results in {}", selected,
+                 finished, wall, (directory.path() / layout::kResults).string());
+  } else if (!all_done) {
+    spdlog::warn(
+        "sweep: stopped with {} of {} runs finished (checkpoints written); rerun the same "
+        "command to continue",
+        skipped + finished, selected);
   }
   return all_done ? 0 : 130;
 }

@@ -642,22 +642,19 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, con
   }
   const bool all_done = outcome.skipped + outcome.finished == outcome.selected;
   outcome.status = all_done ? 0 : 130;
-  if (!options.quiet) {
+  // --quiet silences the progress, not the news that the sweep stopped unfinished.
+  if (all_done && !options.quiet) {
     const double rate = outcome.wall_time_s > 0
                             ? static_cast<double>(outcome.evaluations) / outcome.wall_time_s
                             : 0;
-    if (all_done) {
-      spdlog::info(
-          "sweep: {} runs finished ({} run now) in {}; {:.1f} evaluations/s; results in {}",
-          outcome.selected, outcome.finished, format_duration(outcome.wall_time_s), rate,
-          (dir / layout::kResults).string());
-    } else {
-      spdlog::warn(
-          "sweep: stopped with {} of {} runs finished (checkpoints written); rerun the same "
-          "command "
-          "to continue",
-          outcome.skipped + outcome.finished, outcome.selected);
-    }
+    spdlog::info("sweep: {} runs finished ({} run now) in {}; {:.1f} evaluations/s; results in {}",
+                 outcome.selected, outcome.finished, format_duration(outcome.wall_time_s), rate,
+                 (dir / layout::kResults).string());
+  } else if (!all_done) {
+    spdlog::warn(
+        "sweep: stopped with {} of {} runs finished (checkpoints written); rerun the same "
+        "command to continue",
+        outcome.skipped + outcome.finished, outcome.selected);
   }
   return outcome;
 }

@@ -62,9 +62,13 @@ std::string value_text(const toml::node& node) {
   if (const auto v = node.as_floating_point()) return number_text(v->get());
   if (const auto v = node.as_boolean()) return v->get() ? "true" : "false";
   if (const auto v = node.as_string()) return v->get();
-  if (const auto* a = node.as_array(); a != nullptr && a->size() == 1)
-    return value_text(*a->get(0));
-  return "?";
+  if (const auto* a = node.as_array()) {
+    if (a->size() == 1) return value_text(*a->get(0));
+    std::string items;
+    for (const toml::node& item : *a) items += (items.empty() ? "" : ", ") + value_text(item);
+    return "[" + items + "]";
+  }
+  return toml_type_name(node);
 }
 
 /// A run id component: "case1", "vss_off", "integrator_euler".
@@ -337,7 +341,7 @@ SweepPlan parse_sweep(const std::string& toml_text, const std::string& source) {
         // Name what the user wrote: the axis or explicit run setting, else the base key.
         for (const Setting& s : settings) {
           if (error.field() == s.axis->section + "." + s.axis->key) {
-            throw InputError(fmt::format("{} (run {}): {}", s.origin, run.id, error.what()));
+            throw error.with_context(fmt::format("{} (run {})", s.origin, run.id));
           }
         }
         const auto dot = error.field().find('.');
@@ -345,7 +349,7 @@ SweepPlan parse_sweep(const std::string& toml_text, const std::string& source) {
             base[error.field().substr(0, dot)][error.field().substr(dot + 1)].node() != nullptr) {
           throw InputError(fmt::format("base.{} (run {})", error.what(), run.id));
         }
-        throw InputError(fmt::format("run {}: {}", run.id, error.what()));
+        throw error.with_context(fmt::format("run {}", run.id));
       }
       run.config_hash = config_hash(run.config);
       if (const auto [it, inserted] = id_of_hash.emplace(run.config_hash, run.id); !inserted) {
