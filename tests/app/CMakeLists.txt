@@ -9,6 +9,7 @@ vssga_add_test_suite(test_app
     test_sweep_spec.cpp
     test_sweep_run.cpp
     test_mann_whitney.cpp
+    test_progress_display.cpp
   LIBS vssga::app
   TSAN)
 target_compile_definitions(test_app PRIVATE VSSGA_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../golden")
