@@ -10,7 +10,7 @@ vssga_add_test_suite(test_app
     test_sweep_run.cpp
     test_mann_whitney.cpp
     test_progress_display.cpp
-  LIBS vssga::app
+  LIBS vssga::app spdlog::spdlog
   TSAN)
 target_compile_definitions(test_app PRIVATE VSSGA_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../golden")
 

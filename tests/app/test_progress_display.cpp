@@ -45,7 +45,8 @@ TEST_CASE("progress display: the status line names case, generation, Ev, VSS sta
         "gains outside the original space");
 }
 
-TEST_CASE("progress display: live mode rewrites one line in place and ends it with the final line") {
+TEST_CASE(
+    "progress display: live mode rewrites one line in place and ends it with the final line") {
   std::FILE* file = std::tmpfile();
   REQUIRE(file != nullptr);
   {
