@@ -90,6 +90,34 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 
+# The Python module (app/python, `import vssga`): built when the interpreter with NumPy and its
+# headers and pybind11 are found. Debian's /usr/bin/python3 is preferred: a pyenv or venv
+# interpreter earlier on PATH usually lacks NumPy. The module is a shared library that links
+# the static libraries, so they are compiled position-independent when it is built (no change
+# to the results: -fPIC does not touch floating-point code generation).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the vssga module")
+endif()
+find_package(Python3 3.8 QUIET COMPONENTS Interpreter Development.Module NumPy)
+find_package(pybind11 2.6 CONFIG QUIET)
+if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+  set(_vssga_python_default ON)
+else()
+  set(_vssga_python_default OFF)
+endif()
+option(VSSGA_PYTHON "Build the Python module (pybind11, python3-dev, python3-numpy)"
+  ${_vssga_python_default})
+if(VSSGA_PYTHON)
+  if(NOT _vssga_python_default)
+    message(FATAL_ERROR "VSSGA_PYTHON=ON needs Python 3 with NumPy and development headers and "
+      "pybind11 (Debian: python3-dev python3-numpy pybind11-dev)")
+  endif()
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  message(STATUS "vssga: Python module enabled (${Python3_EXECUTABLE}, pybind11 ${pybind11_VERSION})")
+else()
+  message(STATUS "vssga: Python module disabled (VSSGA_PYTHON=OFF, or Python/NumPy/pybind11 not found)")
+endif()
+
 add_subdirectory(core)
 add_subdirectory(sim)
 if("address" IN_LIST _vssga_sanitizers)
@@ -102,6 +130,9 @@ if("address" IN_LIST _vssga_sanitizers)
 endif()
 add_subdirectory(ga)
 add_subdirectory(app)
+if(VSSGA_PYTHON)
+  add_subdirectory(app/python)
+endif()
 if(VSSGA_SANITIZE)
   target_sources(vssga PRIVATE ${VSSGA_SANITIZER_DEFAULTS})
 endif()

@@ -28,3 +28,17 @@ add_subdirectory(ga)
 add_subdirectory(app)
 add_subdirectory(cli)
 add_subdirectory(fuzz)
+
+# The Python module's pytest files (tests/python), one CTest test per file, run by Debian's
+# interpreter on the built tree (PYTHONPATH) against the built command line (VSSGA_BIN).
+if(VSSGA_PYTHON)
+  file(GLOB _vssga_python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(_test IN LISTS _vssga_python_tests)
+    get_filename_component(_name ${_test} NAME_WE)
+    add_test(NAME "python: ${_name}"
+      COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${_test}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+    set_tests_properties("python: ${_name}" PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/app/python;VSSGA_BIN=$<TARGET_FILE:vssga>;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+endif()

@@ -1,0 +1,122 @@
+"""vssga: variable-search-space GA tuning of the 12 servo gains of a simulated PUMA 560.
+
+The simulator, the batch evaluator and the tuner of the ``vssga`` command line, from Python:
+
+- ``simulate(case, kp, kv, ...)``: one closed-loop run of a case (1-4), as ``vssga simulate``.
+- ``evaluate(gains, case, ...)``: Ev of an (N, 12) array of gain sets on the parallel batch
+  evaluator (the GIL released), bit-identical to ``vssga simulate --json``.
+- ``dynamics(q, qd, qdd, ...)``: the quantities of ``vssga dynamics`` as numpy arrays.
+- ``tune(config, ...)``: a VSS-GA run, as ``vssga tune`` (Ctrl-C stops it after the current
+  generation; ``tune(resume=DIR)`` continues it).
+
+Units are SI throughout: gains Kv in 1/s and Kp in 1/s^2, positions in m, angles in rad,
+torques in N m, times in s. Gain vectors of 12 are ordered as in ``best.json``'s point:
+Kv_1..Kv_6 then Kp_1..Kp_6. Bad input raises ``ValueError`` with the command line's one-line
+message, naming the argument.
+"""
+
+import csv
+import json
+import os
+import tomllib
+
+import numpy as np
+
+from ._vssga import __version__, _tune, dynamics, evaluate, flavour, simulate
+
+__all__ = ["simulate", "evaluate", "dynamics", "tune", "read_run", "__version__", "flavour"]
+
+_HISTORY_FLOATS = ["best_ev", "pop_best_ev", "pop_mean_ev", "pop_median_ev", "pop_worst_ev"]
+_HISTORY_INTS = ["evaluations", "cache_hits", "diverged"]
+_GAIN_NAMES = [f"kv{i}" for i in range(1, 7)] + [f"kp{i}" for i in range(1, 7)]
+
+
+def _read_case(case_dir, case_number):
+    with open(os.path.join(case_dir, "best.json"), encoding="utf-8") as f:
+        best = json.load(f)
+    with open(os.path.join(case_dir, "history.csv"), newline="", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    kv = np.array(best["kv"], dtype=float)
+    kp = np.array(best["kp"], dtype=float)
+    history = {"generation": np.array([int(r["generation"]) for r in rows], dtype=np.int64)}
+    for name in _HISTORY_FLOATS:
+        history[name] = np.array([float(r[name]) for r in rows], dtype=float)
+    history["narrowed"] = np.array([r["vss_state"] == "narrowed" for r in rows], dtype=bool)
+    history["best_gains"] = np.array(
+        [[float(r[g]) for g in _GAIN_NAMES] for r in rows], dtype=float).reshape(-1, 12)
+    for name in _HISTORY_INTS:
+        history[name] = np.array([int(r[name]) for r in rows], dtype=np.int64)
+    history["space_lo"] = np.array(
+        [[float(r[g + "_lo"]) for g in _GAIN_NAMES] for r in rows], dtype=float).reshape(-1, 12)
+    history["space_hi"] = np.array(
+        [[float(r[g + "_hi"]) for g in _GAIN_NAMES] for r in rows], dtype=float).reshape(-1, 12)
+    return {
+        "case": case_number,
+        "Ev": float(best["Ev"]),
+        "diverged": bool(best["diverged"]),
+        "gains": np.concatenate([kv, kp]),
+        "kv": kv,
+        "kp": kp,
+        "found_in_generation": int(best["found_in_generation"]),
+        "generations": int(best["generations"]),
+        "evaluations": int(best["evaluations"]),
+        "cache_hits": int(best["cache_hits"]),
+        "history": history,
+    }
+
+
+def read_run(run_dir):
+    """The results of a finished ``vssga tune`` run directory, as ``tune`` returns them.
+
+    Returns a dict {case number: result}; see ``tune`` for the result's keys.
+    """
+    run_dir = os.fspath(run_dir)
+    with open(os.path.join(run_dir, "config.toml"), "rb") as f:
+        cases = tomllib.load(f)["run"]["cases"]
+    return {c: _read_case(os.path.join(run_dir, f"case{c}"), c) for c in cases}
+
+
+def tune(config=None, *, cases=None, seed=None, generations=None, out=None, threads=0,
+         progress=True, resume=None, force=False, lanes=0, _stop_after_generation=None):
+    """Tune the 12 gains with the VSS-GA, as ``vssga tune`` does.
+
+    config: None (the method's experiment: cases 1-4, Table 1's settings), a dict with the
+        structure of the TOML configuration ({"ga": {"population": 20}, "run": {"cases": [1]}}:
+        unknown sections or keys raise ValueError naming them), or the path of a TOML file.
+    cases, seed, generations: override the configuration's [run] cases, [run] seed and
+        [ga] generations (generations after the initial one).
+    out: a run directory (str or path): the same files as ``vssga tune --out`` (config.toml,
+        per case best.json, history.csv, transitions.csv, timing.csv, plots, the checkpoint
+        while a case runs; summary.md and summary.csv). An existing non-empty directory is
+        refused unless force=True. None: nothing is written.
+    resume: a run directory stopped earlier (Ctrl-C, a kill): continues it to the same result
+        as the uninterrupted run; its config.toml decides everything (no other setting beside).
+    threads: evaluator threads (0: all cores); lanes: gain sets per SIMD batch (0: widest).
+        Results never depend on either.
+    progress: a status line per case on stderr.
+
+    Returns {case number: result}, result a dict: "Ev" (best Ev, the penalty when diverged),
+    "diverged" (bool), "gains" (12,) Kv_1..Kv_6, Kp_1..Kp_6, "kv" (6,) [1/s], "kp" (6,)
+    [1/s^2], "found_in_generation", "generations", "evaluations", "cache_hits", and "history":
+    arrays of length G = generations + 1 (generation 0 first): "generation", "best_ev" (best so
+    far), "pop_best_ev", "pop_mean_ev", "pop_median_ev", "pop_worst_ev", "narrowed" (bool: the
+    VSS state after the generation), "best_gains" (G, 12), "evaluations", "cache_hits",
+    "diverged" (counts per generation), "space_lo"/"space_hi" (G, 12) the search space.
+
+    Ctrl-C (SIGINT) stops the run after the current generation and raises KeyboardInterrupt;
+    with out (or resume) the checkpoint is written first, so ``tune(resume=out)`` finishes it.
+    """
+    if config is not None and not isinstance(config, (dict, str)):
+        if isinstance(config, os.PathLike):
+            config = os.fspath(config)
+    if out is not None:
+        out = os.fspath(out)
+    if resume is not None:
+        resume = os.fspath(resume)
+    if cases is not None:
+        cases = [cases] if isinstance(cases, int) else list(cases)
+    results = _tune(config, cases, seed, generations, out, resume, force, threads, lanes,
+                    progress, _stop_after_generation)
+    if results is None:
+        return read_run(resume if resume is not None else out)
+    return {r["case"]: r for r in results}

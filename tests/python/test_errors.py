@@ -1,0 +1,73 @@
+"""Bad input raises ValueError naming the argument (and the shape or dtype found)."""
+
+import numpy as np
+import pytest
+
+import vssga
+from conftest import tiny_config
+
+GOOD = np.array([[200.0] * 6 + [10000.0] * 6])
+
+
+@pytest.mark.parametrize("gains, found", [
+    (np.ones((3, 11)), "shape (3, 11)"),
+    (np.ones(12), "shape (12,)"),
+    (np.ones((2, 12, 1)), "shape (2, 12, 1)"),
+    (np.array([["a"] * 12]), "dtype <U1"),
+    (np.ones((1, 12), dtype=bool), "dtype bool"),
+])
+def test_evaluate_wrong_shape_or_dtype(gains, found):
+    with pytest.raises(ValueError, match=r"^gains: expected .*found " + found.replace("(", r"\(")
+                       .replace(")", r"\)")):
+        vssga.evaluate(gains, 1)
+
+
+def test_evaluate_nan_and_negative_gains():
+    bad = GOOD.copy()
+    bad[0, 7] = np.nan
+    with pytest.raises(ValueError, match=r"^gains: expected finite gains > 0, found nan at row 0, "
+                                         r"column 7 \(Kp_2\)"):
+        vssga.evaluate(bad, 1)
+    bad[0, 7] = -1
+    with pytest.raises(ValueError, match=r"^gains: .*found -1 at row 0"):
+        vssga.evaluate(bad, 1)
+    with pytest.raises(ValueError, match=r"^kp: expected finite gains > 0, found nan for axis 1"):
+        vssga.simulate(1, kp=[float("nan")] + [1e4] * 5)
+    with pytest.raises(ValueError, match=r"^kv: expected a number \(all axes\) or an array of "
+                                         r"shape \(6,\), found shape \(5,\)"):
+        vssga.simulate(1, kv=[200.0] * 5)
+
+
+def test_unknown_cases_and_settings():
+    with pytest.raises(ValueError, match=r"^case: expected a case number 1, 2, 3 or 4, found 5"):
+        vssga.evaluate(GOOD, 5)
+    with pytest.raises(ValueError, match=r"^case: "):
+        vssga.simulate(0)
+    with pytest.raises(ValueError, match=r"^friction: "):
+        vssga.evaluate(GOOD, 1, friction="sticky")
+    with pytest.raises(ValueError, match=r"^servo_period_s: "):
+        vssga.simulate(1, servo_period_s=-1.0)
+    with pytest.raises(ValueError, match=r"^threads: "):
+        vssga.evaluate(GOOD, 1, threads=-1)
+    with pytest.raises(ValueError, match=r"^cases: expected an integer in 1\.\.4, found 7"):
+        vssga.tune(tiny_config(), cases=[7], progress=False)
+
+
+def test_unknown_configuration_keys():
+    config = tiny_config()
+    config["ga"]["populaton"] = 3
+    with pytest.raises(ValueError, match=r"populaton"):
+        vssga.tune(config, progress=False)
+    with pytest.raises(ValueError, match=r"nosuchsection"):
+        vssga.tune({"nosuchsection": {"a": 1}}, progress=False)
+    with pytest.raises(ValueError, match=r"^config: "):
+        vssga.tune(42, progress=False)
+
+
+def test_dynamics_bad_state():
+    with pytest.raises(ValueError, match=r"^q: expected an array of shape \(6,\), found shape \(5,\)"):
+        vssga.dynamics(np.zeros(5))
+    with pytest.raises(ValueError, match=r"^qd: expected finite numbers, found nan at index 2"):
+        vssga.dynamics(np.zeros(6), [0, 0, np.nan, 0, 0, 0])
+    with pytest.raises(ValueError, match=r"^q: .*\"nope\""):
+        vssga.dynamics("nope")
