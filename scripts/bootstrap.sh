@@ -13,6 +13,8 @@ packages=(
   libopenmpi-dev openmpi-bin   # MPI sweeps (mpirun -np N vssga sweep ...)
   clang libclang-rt-14-dev     # libFuzzer targets (preset fuzz, scripts/fuzz.sh)
   clang-format-14              # the pinned formatter (scripts/check_format.sh, CI)
+  pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module (app/python), its tests
+  python3-scipy python3-matplotlib   # docs/examples/ (scipy differential evolution, tracking plot)
 )
 
 missing=()

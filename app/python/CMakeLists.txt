@@ -21,8 +21,12 @@ if(NOT DEFINED VSSGA_PYTHON_INSTALL_DIR)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c
       "import sysconfig; print(sysconfig.get_path('platlib'))"
     OUTPUT_VARIABLE _vssga_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
-  set(VSSGA_PYTHON_INSTALL_DIR "${_vssga_platlib}" CACHE PATH
-    "Where cmake --install puts the Python package vssga")
+  cmake_path(IS_PREFIX CMAKE_INSTALL_PREFIX "${_vssga_platlib}" NORMALIZE _vssga_under_prefix)
+  if(_vssga_under_prefix)
+    cmake_path(RELATIVE_PATH _vssga_platlib BASE_DIRECTORY "${CMAKE_INSTALL_PREFIX}")
+  endif()
+  set(VSSGA_PYTHON_INSTALL_DIR "${_vssga_platlib}" CACHE STRING
+    "Where cmake --install puts the Python package vssga (relative: to the install prefix)")
 endif()
 install(TARGETS vssga_python LIBRARY DESTINATION ${VSSGA_PYTHON_INSTALL_DIR}/vssga)
 install(FILES ${_vssga_python_sources} DESTINATION ${VSSGA_PYTHON_INSTALL_DIR}/vssga)
