@@ -51,6 +51,16 @@ def test_unknown_cases_and_settings():
         vssga.evaluate(GOOD, 1, threads=-1)
     with pytest.raises(ValueError, match=r"^cases: expected an integer in 1\.\.4, found 7"):
         vssga.tune(tiny_config(), cases=[7], progress=False)
+    with pytest.raises(ValueError, match=r"^cases: expected an integer, found 'a'"):
+        vssga.tune(tiny_config(), cases=["a"], progress=False)
+    with pytest.raises(ValueError, match=r"^seed: expected an integer in 0\.\."):
+        vssga.tune(tiny_config(), seed=-1, progress=False)
+
+
+def test_out_refuses_a_used_directory(tmp_path):
+    (tmp_path / "file").write_text("x")
+    with pytest.raises(ValueError, match=r"^out: .*force=True"):
+        vssga.tune(tiny_config(), out=tmp_path, progress=False)
 
 
 def test_unknown_configuration_keys():

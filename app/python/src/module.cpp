@@ -592,7 +592,16 @@ py::object tune(const py::object& config_obj, const std::optional<std::vector<st
       config.generations = *generations;
     }
     config.validate();
-    if (out) dir = app::prepare_output_directory(*out, "out", force);
+    if (out) {
+      try {
+        dir = app::prepare_output_directory(*out, "out", force);
+      } catch (const core::InputError& e) {  // the Python spelling of the CLI's flag
+        std::string message = e.what();
+        if (const auto at = message.find("--force"); at != std::string::npos)
+          message.replace(at, 7, "force=True");
+        throw core::InputError(message);
+      }
+    }
   }
   const std::size_t thread_count =
       threads == 0 ? core::default_thread_count() : static_cast<std::size_t>(threads);

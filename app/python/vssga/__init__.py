@@ -115,6 +115,13 @@ def tune(config=None, *, cases=None, seed=None, generations=None, out=None, thre
         resume = os.fspath(resume)
     if cases is not None:
         cases = [cases] if isinstance(cases, int) else list(cases)
+    for name, values in (("cases", cases or []), ("seed", [seed] if seed is not None else []),
+                         ("generations", [generations] if generations is not None else [])):
+        for v in values:
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
+                raise ValueError(f"{name}: expected an integer, found {v!r}")
+    if cases is not None:
+        cases = [int(c) for c in cases]
     results = _tune(config, cases, seed, generations, out, resume, force, threads, lanes,
                     progress, _stop_after_generation)
     if results is None:
