@@ -88,8 +88,11 @@ def test_sigint_stops_after_a_generation_and_resume_finishes(tmp_path):
         deadline = time.monotonic() + 30
         while not checkpoint.exists() and time.monotonic() < deadline:
             time.sleep(0.001)
-        os.kill(os.getpid(), signal.SIGINT)
+        if checkpoint.exists():  # never interrupt pytest itself
+            os.kill(os.getpid(), signal.SIGINT)
 
+    # Python's own handler (a parent that ignores SIGINT would have it inherited as ignored).
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     thread = threading.Thread(target=interrupt_once_running)
     thread.start()
     try:
@@ -97,6 +100,7 @@ def test_sigint_stops_after_a_generation_and_resume_finishes(tmp_path):
             vssga.tune(config, out=run, progress=False, threads=1)
     finally:
         thread.join()
+        signal.signal(signal.SIGINT, previous)
     assert checkpoint.exists(), "the interrupted run keeps its checkpoint"
     assert not (run / "case1" / "best.json").exists()
     resumed = vssga.tune(resume=run, progress=False)
