@@ -62,7 +62,7 @@ void GaConfig::validate(std::string_view prefix) const {
                        format_number(h));
     }
   }
-  stagnation.validate(dim, name("stagnation."));
+  stagnation.validate(dim, name("stagnation."), space);
 }
 
 }  // namespace vssga::ga

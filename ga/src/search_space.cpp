@@ -108,6 +108,50 @@ SearchSpace SearchSpace::narrowed_around(std::span<const double> center,
   return SearchSpace(std::move(narrowed), original.bits_);
 }
 
+SearchSpace SearchSpace::recentred_around(std::span<const double> center,
+                                          std::span<const double> half_widths,
+                                          std::span<const Interval> hard_limits,
+                                          std::span<const int> bits) {
+  const std::size_t n = bits.size();
+  if (center.size() != n) {
+    throw InputError("center", fmt::format("{} values", n), fmt::format("{}", center.size()));
+  }
+  if (half_widths.size() != n) {
+    throw InputError("half_widths", fmt::format("{} values", n),
+                     fmt::format("{}", half_widths.size()));
+  }
+  if (hard_limits.size() != n) {
+    throw InputError("hard_limits", fmt::format("{} intervals", n),
+                     fmt::format("{}", hard_limits.size()));
+  }
+  std::vector<Interval> recentred(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Interval& limit = hard_limits[i];
+    recentred[i] = Interval{std::max(limit.lo, center[i] - half_widths[i]),
+                            std::min(limit.hi, center[i] + half_widths[i])};
+    if (!(recentred[i].lo < recentred[i].hi)) {
+      throw InputError(
+          fmt::format("center[{}]", i),
+          fmt::format("a value whose interval +/- {} overlaps the hard limits [{}, {}]",
+                      half_widths[i], limit.lo, limit.hi),
+          format_number(center[i]));
+    }
+  }
+  return SearchSpace(std::move(recentred), std::vector<int>(bits.begin(), bits.end()));
+}
+
+std::size_t SearchSpace::count_outside(std::span<const double> x) const {
+  if (x.size() != dimension()) {
+    throw std::invalid_argument(fmt::format(
+        "SearchSpace::count_outside: expected {} values, found {}", dimension(), x.size()));
+  }
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!(intervals_[i].lo <= x[i] && x[i] <= intervals_[i].hi)) ++n;
+  }
+  return n;
+}
+
 }  // namespace vssga::ga
 
 fmt::format_context::iterator fmt::formatter<vssga::ga::Interval>::format(

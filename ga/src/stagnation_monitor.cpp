@@ -19,7 +19,8 @@ void check_generations(int value, std::string_view prefix, std::string_view name
 
 }  // namespace
 
-void StagnationConfig::validate(std::size_t dimension, std::string_view prefix) const {
+void StagnationConfig::validate(std::size_t dimension, std::string_view prefix,
+                                const SearchSpace& original) const {
   check_generations(window_generations, prefix, "window_generations");
   check_generations(narrowed_generations, prefix, "narrowed_generations");
   if (!(relative_tolerance >= 0.0 && relative_tolerance < 1.0)) {
@@ -38,6 +39,43 @@ void StagnationConfig::validate(std::size_t dimension, std::string_view prefix) 
                              core::format_number(half_widths[i]));
     }
   }
+  if (mode != NarrowingMode::Recentred) return;
+  if (hard_limits.size() != dimension) {
+    throw core::InputError(fmt::format("{}hard_limits", prefix),
+                           fmt::format("{} intervals (one per gene)", dimension),
+                           fmt::format("{}", hard_limits.size()));
+  }
+  const bool check_original = original.dimension() == dimension;
+  for (std::size_t i = 0; i < hard_limits.size(); ++i) {
+    const auto [lo, hi] = hard_limits[i];
+    const auto field = [&](std::string_view member) {
+      return fmt::format("{}hard_limits[{}].{}", prefix, i, member);
+    };
+    if (!std::isfinite(lo)) {
+      throw core::InputError(field("lo"), "a finite number", core::format_number(lo));
+    }
+    if (!std::isfinite(hi) || !(lo < hi) || !std::isfinite(hi - lo)) {
+      throw core::InputError(field("hi"), fmt::format("a finite value greater than lo = {}", lo),
+                             core::format_number(hi));
+    }
+    if (check_original) {
+      const Interval& in = original.interval(i);
+      if (lo > in.lo) {
+        throw core::InputError(field("lo"),
+                               fmt::format("a limit <= the original lower bound {}", in.lo),
+                               core::format_number(lo));
+      }
+      if (hi < in.hi) {
+        throw core::InputError(field("hi"),
+                               fmt::format("a limit >= the original upper bound {}", in.hi),
+                               core::format_number(hi));
+      }
+    }
+  }
+}
+
+std::string_view to_string(NarrowingMode mode) noexcept {
+  return mode == NarrowingMode::Recentred ? "recentred" : "confined";
 }
 
 std::string_view to_string(VssState state) noexcept {
@@ -68,8 +106,12 @@ std::optional<Transition> StagnationMonitor::update(int generation, double best_
   if (state_.state == VssState::Normal) {
     next.stagnant_generations = better ? 0 : state_.stagnant_generations + 1;
     if (next.stagnant_generations >= config_.window_generations) {
-      transition = Transition{generation, VssState::Normal, VssState::Narrowed,
-                              SearchSpace::narrowed_around(best_x, config_.half_widths, original)};
+      transition =
+          Transition{generation, VssState::Normal, VssState::Narrowed,
+                     config_.mode == NarrowingMode::Recentred
+                         ? SearchSpace::recentred_around(best_x, config_.half_widths,
+                                                         config_.hard_limits, original.bits())
+                         : SearchSpace::narrowed_around(best_x, config_.half_widths, original)};
       next.state = VssState::Narrowed;
       next.narrowed_generations = 0;
     }

@@ -7,6 +7,7 @@ vssga_add_test_suite(test_ga
     test_genetic_algorithm.cpp
     test_genome.cpp
     test_operators.cpp
+    test_recentred.cpp
     test_search_space.cpp
     test_stagnation_monitor.cpp
   LIBS vssga::ga

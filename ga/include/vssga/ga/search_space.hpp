@@ -70,6 +70,20 @@ class SearchSpace {
                                                    std::span<const double> half_widths,
                                                    const SearchSpace& original);
 
+  /// The space with interval i = [center_i - half_widths_i, center_i + half_widths_i]
+  /// intersected with `hard_limits[i]` only (not with any original space): the publication's
+  /// "Kp_i,best +/- 10000" (docs/METHOD.md section 6, "recentred"). Bit widths are `bits`'.
+  /// Throws InputError when sizes differ from `bits.size()` or an intersection is empty or a
+  /// single point (center outside its hard limit, zero half-width).
+  [[nodiscard]] static SearchSpace recentred_around(std::span<const double> center,
+                                                    std::span<const double> half_widths,
+                                                    std::span<const Interval> hard_limits,
+                                                    std::span<const int> bits);
+
+  /// Genes of `x` outside this space's intervals (0 when x lies inside; x.size() must equal
+  /// dimension(), else std::invalid_argument).
+  [[nodiscard]] std::size_t count_outside(std::span<const double> x) const;
+
   friend bool operator==(const SearchSpace&, const SearchSpace&) = default;
 
  private:

@@ -7,7 +7,8 @@
 /// "Improved" means best < reference - relative_tolerance * |reference|, where reference is the
 /// best cost at the last counted improvement; with the default tolerance 0 it is the published
 /// rule (the best strictly decreases). Entering NARROWED centres the space on the best-so-far
-/// gains with the configured half-widths, intersected with the original bounds; leaving it
+/// gains with the configured half-widths, intersected with the original bounds ("confined") or
+/// with the hard limits only ("recentred", so the space may leave the original one); leaving it
 /// restores the original bounds and restarts the stagnation counter.
 
 #include <fmt/format.h>
@@ -21,6 +22,17 @@
 
 namespace vssga::ga {
 
+/// How a narrowed interval is bounded (docs/METHOD.md section 6).
+enum class NarrowingMode {
+  /// [best_i - h_i, best_i + h_i] intersected with the original interval i.
+  Confined,
+  /// [best_i - h_i, best_i + h_i] intersected with the hard limit i only.
+  Recentred,
+};
+
+/// "confined" / "recentred".
+[[nodiscard]] std::string_view to_string(NarrowingMode mode) noexcept;
+
 /// Stagnation monitor settings (defaults: docs/METHOD.md section 6).
 struct StagnationConfig {
   /// Off: the space never changes (the "VSS off" baseline).
@@ -33,10 +45,20 @@ struct StagnationConfig {
   std::vector<double> half_widths;
   /// Minimum relative decrease of the best cost that counts as improvement, in [0, 1).
   double relative_tolerance = 0.0;
+  /// Which reading of the narrowing; Confined (the library default) needs no hard limits.
+  NarrowingMode mode = NarrowingMode::Confined;
+  /// Recentred only: per gene, the interval no narrowed space may leave (finite, lo < hi, and
+  /// containing the original interval). Unused (may be empty) when Confined.
+  std::vector<Interval> hard_limits;
 
   /// Throws InputError naming "<prefix><field>" for W or T outside 1..10^7, a tolerance outside
-  /// [0, 1) and, when enabled, half_widths not of size `dimension` or not finite and > 0.
-  void validate(std::size_t dimension, std::string_view prefix = {}) const;
+  /// [0, 1) and, when enabled, half_widths not of size `dimension` or not finite and > 0; when
+  /// enabled and Recentred, hard_limits not of size `dimension` ("<prefix>hard_limits") or a
+  /// limit not finite, lo >= hi, or not containing `original`'s interval
+  /// ("<prefix>hard_limits[i].lo" / ".hi"). `original` may be omitted (empty) by callers that
+  /// check containment themselves.
+  void validate(std::size_t dimension, std::string_view prefix = {},
+                const SearchSpace& original = {}) const;
 };
 
 enum class VssState { Normal, Narrowed };
@@ -80,10 +102,11 @@ class StagnationMonitor {
   [[nodiscard]] static StagnationState initial_state(double initial_best_cost) noexcept;
 
   /// Feeds the best-so-far cost after `generation`; returns the transition it causes, if any.
-  /// `best_x` is the best-so-far point (the centre of a narrowed space) and `original` the
-  /// configured space. Does nothing (returns nullopt) when the monitor is disabled.
-  /// Throws InputError if narrowing around best_x is impossible (see
-  /// SearchSpace::narrowed_around); the state is unchanged then.
+  /// `best_x` is the best-so-far point (the centre of a narrowed space, which may lie outside
+  /// `original` after a recentred narrowing) and `original` the configured space. Does nothing
+  /// (returns nullopt) when the monitor is disabled. Throws InputError if narrowing around best_x
+  /// is impossible (see SearchSpace::narrowed_around / recentred_around); the state is unchanged
+  /// then.
   std::optional<Transition> update(int generation, double best_cost, std::span<const double> best_x,
                                    const SearchSpace& original);
 
