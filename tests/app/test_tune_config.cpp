@@ -90,3 +90,34 @@ TEST_CASE("tune config: wrong types and malformed TOML are named") {
   CHECK(error_of("[run]\ncases = [5]\n") ==
         "run.cases: expected case numbers 1, 2, 3 or 4, found 5");
 }
+
+TEST_CASE("tune config: vss.space and the hard limits, their defaults and their errors") {
+  const app::TuneConfig defaults;
+  CHECK(defaults.vss_space == "recentred");
+  CHECK(defaults.kp_limits == std::array<double, 2>{1.0, 1e7});
+  CHECK(defaults.kv_limits == std::array<double, 2>{1.0, 1e5});
+  const ga::GaConfig ga = app::make_ga_config(defaults);
+  CHECK(ga.stagnation.mode == ga::NarrowingMode::Recentred);
+  REQUIRE(ga.stagnation.hard_limits.size() == 12);
+  CHECK(ga.stagnation.hard_limits[0] == ga::Interval{1.0, 1e5});
+  CHECK(ga.stagnation.hard_limits[11] == ga::Interval{1.0, 1e7});
+  const app::TuneConfig confined =
+      app::parse_tune_config("[vss]\nspace = \"confined\"\nkp_limits = [2, 5e7]\n", "t.toml");
+  CHECK(app::make_ga_config(confined).stagnation.mode == ga::NarrowingMode::Confined);
+  CHECK(confined.kp_limits == std::array<double, 2>{2.0, 5e7});
+  CHECK(app::to_toml(defaults).find("space = \"recentred\"\nkp_limits = [1.0, 10000000.0]\n"
+                                    "kv_limits = [1.0, 100000.0]\n") != std::string::npos);
+  CHECK(error_of("[vss]\nspace = \"inside\"\n") ==
+        "vss.space: expected recentred or confined, found \"inside\"");
+  CHECK(error_of("[vss]\nkp_limits = [1]\n") ==
+        "vss.kp_limits: expected an array of 2 numbers [min, max], found 1 items");
+  CHECK(error_of("[vss]\nkv_limits = 3\n") ==
+        "vss.kv_limits: expected an array of 2 numbers [min, max], found an integer");
+  CHECK(error_of("[vss]\nkv_limits = [0, 100]\n") ==
+        "vss.kv_limits: expected [min, max] with 0 < min < max, both finite, found [0, 100]");
+  CHECK(error_of("[vss]\nkp_limits = [1, 20000]\n") ==
+        "vss.kp_limits: expected limits containing [kp_min, kp_max] = [1000, 35000], found "
+        "[1, 20000]");
+  // Unused under "confined": only their own form is checked.
+  CHECK(error_of("[vss]\nspace = \"confined\"\nkp_limits = [1, 20000]\n") == "(no error)");
+}

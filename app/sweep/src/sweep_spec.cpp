@@ -31,6 +31,7 @@ const std::vector<AxisKey>& axis_keys() {
       if (section == "vss" && key == "enabled") name = "vss";
       if (section == "vss" && (key == "kv_half_width" || key == "kp_half_width"))
         name = "vss_" + key;
+      if (section == "vss" && key == "space") name = "vss_space";
       out.push_back({name, section, key});
     }
     return out;

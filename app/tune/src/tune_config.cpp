@@ -109,6 +109,22 @@ std::vector<Field> fields(TuneConfig& c) {
                      put(t, section, key, toml::array{field[0], field[1], field[2]});
                    }});
   };
+  const auto add_limits = [&](const char* section, const char* key, std::array<double, 2>& field) {
+    out.push_back(
+        {section, key,
+         [&field](const toml::node& n, const std::string& name) {
+           const auto* array = n.as_array();
+           if (!array || array->size() != 2) {
+             throw InputError(name, "an array of 2 numbers [min, max]",
+                              array ? fmt::format("{} items", array->size()) : toml_type_name(n));
+           }
+           for (std::size_t i = 0; i < 2; ++i) field[i] = read_double(*array->get(i), name);
+         },
+         [&field] { return fmt::format("[{}, {}]", number_text(field[0]), number_text(field[1])); },
+         [section, key, &field](toml::table& t) {
+           put(t, section, key, toml::array{field[0], field[1]});
+         }});
+  };
   out.push_back({"run", "cases",
                  [&c](const toml::node& n, const std::string& name) {
                    const auto* array = n.as_array();
@@ -162,6 +178,9 @@ std::vector<Field> fields(TuneConfig& c) {
   add_double("vss", "kv_half_width", c.vss_kv_half_width);
   add_double("vss", "kp_half_width", c.vss_kp_half_width);
   add_double("vss", "relative_tolerance", c.relative_tolerance);
+  add_string("vss", "space", c.vss_space);
+  add_limits("vss", "kp_limits", c.kp_limits);
+  add_limits("vss", "kv_limits", c.kv_limits);
   add_double("simulation", "servo_period_s", c.servo_period_s);
   add_integer("simulation", "substeps", c.substeps);
   add_string("simulation", "integrator", c.integrator);
@@ -231,6 +250,20 @@ void TuneConfig::validate() const {
   half_width(vss_kp_half_width, "vss.kp_half_width", false);
   require(relative_tolerance >= 0 && relative_tolerance < 1, "vss.relative_tolerance",
           "a value in [0, 1)", core::format_number(relative_tolerance));
+  const ga::NarrowingMode mode = parse_vss_space(vss_space, "vss.space");
+  const auto limits = [&](const std::array<double, 2>& l, const char* field, const char* gain,
+                          double lo, double hi) {
+    require(std::isfinite(l[0]) && std::isfinite(l[1]) && l[0] > 0 && l[0] < l[1], field,
+            "[min, max] with 0 < min < max, both finite", fmt::format("[{}, {}]", l[0], l[1]));
+    // Only "recentred" uses the limits; they must then hold the original space.
+    if (mode == ga::NarrowingMode::Recentred) {
+      require(l[0] <= lo && l[1] >= hi, field,
+              fmt::format("limits containing [{0}_min, {0}_max] = [{1}, {2}]", gain, lo, hi),
+              fmt::format("[{}, {}]", l[0], l[1]));
+    }
+  };
+  limits(kp_limits, "vss.kp_limits", "kp", kp_min, kp_max);
+  limits(kv_limits, "vss.kv_limits", "kv", kv_min, kv_max);
   kPopulationRange.check(population, "ga.population");
   kGenerationsRange.check(generations, "ga.generations");
   // Bounded memory: the evaluation cache and the checkpoint grow with the evaluations of a
@@ -352,7 +385,18 @@ ga::GaConfig make_ga_config(const TuneConfig& c) {
   g.stagnation.half_widths.assign(6, c.vss_kv_half_width);
   g.stagnation.half_widths.resize(12, c.vss_kp_half_width);
   g.stagnation.relative_tolerance = c.relative_tolerance;
+  // An unknown word is refused by validate(); here it falls back to the library default.
+  g.stagnation.mode =
+      c.vss_space == "recentred" ? ga::NarrowingMode::Recentred : ga::NarrowingMode::Confined;
+  g.stagnation.hard_limits.assign(6, ga::Interval{c.kv_limits[0], c.kv_limits[1]});
+  g.stagnation.hard_limits.resize(12, ga::Interval{c.kp_limits[0], c.kp_limits[1]});
   return g;
+}
+
+ga::NarrowingMode parse_vss_space(const std::string& text, const std::string& field) {
+  if (text == "recentred") return ga::NarrowingMode::Recentred;
+  if (text == "confined") return ga::NarrowingMode::Confined;
+  throw InputError(field, "recentred or confined", fmt::format("\"{}\"", text));
 }
 
 sim::SimulationConfig make_simulation_config(const TuneConfig& c) {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "vssga/app/io/run_layout.hpp"
@@ -15,9 +16,40 @@ namespace vssga::app {
 
 namespace {
 const char* kAxes[6] = {"1", "2", "3", "4", "5", "6"};
+
+/// Intervals of `space` reaching beyond `original`'s.
+std::size_t intervals_beyond(const ga::SearchSpace& space, const ga::SearchSpace& original) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < space.dimension() && i < original.dimension(); ++i) {
+    const ga::Interval& a = space.interval(i);
+    const ga::Interval& o = original.interval(i);
+    if (a.lo < o.lo || a.hi > o.hi) ++n;
+  }
+  return n;
+}
+}  // namespace
+
+int underdamped_axes(std::span<const double> x) {
+  int n = 0;
+  for (std::size_t i = 0; i < 6 && i + 6 < x.size(); ++i) {
+    if (x[i] < 2.0 * std::sqrt(x[i + 6])) ++n;
+  }
+  return n;
 }
 
-void write_history_files(const std::filesystem::path& case_dir, const ga::GaState& state) {
+std::vector<std::string> genes_outside(std::span<const double> x, const ga::SearchSpace& original) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < x.size() && i < original.dimension(); ++i) {
+    const ga::Interval& in = original.interval(i);
+    if (!(in.lo <= x[i] && x[i] <= in.hi)) {
+      out.push_back(fmt::format("{}{}", i < 6 ? "kv" : "kp", kAxes[i % 6]));
+    }
+  }
+  return out;
+}
+
+void write_history_files(const std::filesystem::path& case_dir, const ga::GaState& state,
+                         const ga::SearchSpace& original) {
   std::string history =
       "generation,best_ev,pop_best_ev,pop_mean_ev,pop_median_ev,pop_worst_ev,vss_state";
   for (const char* kind : {"kv", "kp"}) {
@@ -27,7 +59,7 @@ void write_history_files(const std::filesystem::path& case_dir, const ga::GaStat
   for (const char* kind : {"kv", "kp"}) {
     for (const char* axis : kAxes) history += fmt::format(",{0}{1}_lo,{0}{1}_hi", kind, axis);
   }
-  history += '\n';
+  history += ",best_outside\n";
   std::string timing = "generation,wall_time_s,evaluations_per_s\n";
   for (const ga::GenerationRecord& r : state.history) {
     history += fmt::format("{},{},{},{},{},{},{}", r.generation, r.best_cost, r.pop_best,
@@ -35,7 +67,7 @@ void write_history_files(const std::filesystem::path& case_dir, const ga::GaStat
     for (const double v : r.best_x) history += fmt::format(",{}", v);
     history += fmt::format(",{},{},{}", r.evaluations, r.cache_hits, r.penalized);
     for (const ga::Interval& i : r.space.intervals()) history += fmt::format(",{},{}", i.lo, i.hi);
-    history += '\n';
+    history += fmt::format(",{}\n", original.count_outside(r.best_x));
     const double rate = r.wall_time_s > 0 ? static_cast<double>(r.evaluations) / r.wall_time_s : 0;
     timing += fmt::format("{},{:.6f},{:.2f}\n", r.generation, r.wall_time_s, rate);
   }
@@ -46,13 +78,17 @@ void write_history_files(const std::filesystem::path& case_dir, const ga::GaStat
   for (const char* kind : {"kv", "kp"}) {
     for (const char* axis : kAxes) transitions += fmt::format(",{0}{1}_lo,{0}{1}_hi", kind, axis);
   }
-  transitions += '\n';
+  transitions += ",best_outside,space_outside\n";
   for (const ga::Transition& t : state.transitions) {
     transitions +=
         fmt::format("{},{},{}", t.generation, ga::to_string(t.from), ga::to_string(t.to));
     for (const ga::Interval& i : t.space_after.intervals())
       transitions += fmt::format(",{},{}", i.lo, i.hi);
-    transitions += '\n';
+    // The centre of a narrowing is the best of that generation (history[generation]).
+    const auto g = static_cast<std::size_t>(t.generation);
+    const std::size_t best_outside =
+        g < state.history.size() ? original.count_outside(state.history[g].best_x) : 0;
+    transitions += fmt::format(",{},{}\n", best_outside, intervals_beyond(t.space_after, original));
   }
   core::write_file_atomically(case_dir / layout::kTransitions, transitions);
 }
@@ -74,11 +110,15 @@ void write_best_json(const std::filesystem::path& case_dir, const ga::GaState& s
   j["vss"] = config.vss;
   j["version"] = VSSGA_VERSION_STRING;
   j["config_hash"] = hash;
+  j["vss_space"] = config.vss_space;
+  j["outside_original"] = genes_outside(x, make_ga_config(config).space);
+  j["underdamped"] = underdamped_axes(x);
   core::write_file_atomically(case_dir / layout::kBest, j.dump(2) + "\n");
 }
 
 void write_tune_plots(const std::filesystem::path& case_dir, const ga::GaState& state,
-                      int case_number, const PlotOptions& plot_options) {
+                      const ga::SearchSpace& original, int case_number,
+                      const PlotOptions& plot_options) {
   double lo = 1e300, hi = -1e300;
   for (const ga::GenerationRecord& r : state.history) {
     lo = std::min(lo, r.best_cost);
@@ -103,47 +143,79 @@ void write_tune_plots(const std::filesystem::path& case_dir, const ga::GaState& 
     points += fmt::format("{} {} {}\n", state.best.x[static_cast<std::size_t>(i) + 6],
                           state.best.x[static_cast<std::size_t>(i)], i + 1);
   }
-  render_plot(case_dir, "gains",
-              fmt::format("set title 'case {}: best gains (below the curve: under-damped)'\n"
-                          "set xlabel 'Kp_i'\nset ylabel 'Kv_i'\nset grid\nset xrange [0:36000]\n"
-                          "set yrange [0:400]\nset key top left\n"
-                          "$best << EOD\n{}EOD\n"
-                          "plot 2*sqrt(x) lw 2 title 'critical damping Kv = 2 sqrt(Kp)', "
-                          "$best using 1:2 with points pt 7 ps 1.5 title 'best (Kp_i, Kv_i)', "
-                          "$best using 1:2:(sprintf('%d', $3)) with labels offset 1,1 notitle",
-                          case_number, points),
-              plot_options);
+  // The axes cover the original space (as before: [0, 36000] x [0, 400] for the default one)
+  // and every best gain, which a recentred run may carry past the original bounds.
+  double kp_hi = 36000, kv_hi = 400, kp_lo = 1e300, kp_box_hi = 0, kv_lo = 1e300, kv_box_hi = 0;
+  for (std::size_t i = 0; i < 6 && i + 6 < original.dimension(); ++i) {
+    kv_lo = std::min(kv_lo, original.interval(i).lo);
+    kv_box_hi = std::max(kv_box_hi, original.interval(i).hi);
+    kp_lo = std::min(kp_lo, original.interval(i + 6).lo);
+    kp_box_hi = std::max(kp_box_hi, original.interval(i + 6).hi);
+  }
+  kp_hi = std::max(kp_hi, kp_box_hi * 1.03);
+  kv_hi = std::max(kv_hi, kv_box_hi * 1.1);
+  for (std::size_t i = 0; i < 6; ++i) {
+    kp_hi = std::max(kp_hi, state.best.x[i + 6] * 1.05);
+    kv_hi = std::max(kv_hi, state.best.x[i] * 1.1);
+  }
+  const std::size_t outside = original.count_outside(state.best.x);
+  render_plot(
+      case_dir, "gains",
+      fmt::format("set title 'case {}: best gains (below the curve: under-damped; {} outside the "
+                  "original space, dashed)'\n"
+                  "set xlabel 'Kp_i'\nset ylabel 'Kv_i'\nset grid\nset xrange [0:{}]\n"
+                  "set yrange [0:{}]\nset key top left\nset samples 500\n"
+                  "set object 1 rect from {},{} to {},{} fs empty border lc rgb '#888888' dt 2\n"
+                  "$best << EOD\n{}EOD\n"
+                  "plot 2*sqrt(x) lw 2 title 'critical damping Kv = 2 sqrt(Kp)', "
+                  "$best using 1:2 with points pt 7 ps 1.5 title 'best (Kp_i, Kv_i)', "
+                  "$best using 1:2:(sprintf('%d', $3)) with labels offset 1,1 notitle",
+                  case_number, outside, kp_hi, kv_hi, kp_lo, kv_lo, kp_box_hi, kv_box_hi, points),
+      plot_options);
 }
 
 void write_summary(const std::filesystem::path& run_dir, const TuneConfig& config) {
   std::string md =
       "# vssga tune: best Ev per case\n\n| case | Ev | diverged | generations | "
-      "evaluations | Kv | Kp |\n|---|---|---|---|---|---|---|\n";
+      "evaluations | Kv | Kp | under-damped axes | gains outside the original space |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
   std::string csv = "case,Ev,diverged,generations,evaluations";
   for (const char* kind : {"kv", "kp"}) {
     for (const char* axis : kAxes) csv += fmt::format(",{}{}", kind, axis);
   }
-  csv += '\n';
+  csv += ",underdamped,gains_outside\n";
+  const ga::SearchSpace original = make_ga_config(config).space;
+  int underdamped_total = 0;
   for (const int c : config.cases) {
     const auto path = layout::case_dir(run_dir, c) / layout::kBest;
     const nlohmann::json best =
         nlohmann::json::parse(read_text_file(path.string(), "summary", kMaxRunFileBytes));
     const auto kv = best["kv"].get<std::vector<double>>();
     const auto kp = best["kp"].get<std::vector<double>>();
-    md += fmt::format("| {} | {:.6g} | {} | {} | {} | {:.1f} | {:.0f} |\n", c,
-                      best["Ev"].get<double>(), best["diverged"].get<bool>() ? "yes" : "no",
-                      best["generations"].get<int>(), best["evaluations"].get<std::size_t>(),
-                      fmt::join(kv, ", "), fmt::join(kp, ", "));
+    std::vector<double> x = kv;
+    x.insert(x.end(), kp.begin(), kp.end());
+    const int underdamped = underdamped_axes(x);
+    underdamped_total += underdamped;
+    const std::vector<std::string> outside = genes_outside(x, original);
+    md += fmt::format(
+        "| {} | {:.6g} | {} | {} | {} | {:.1f} | {:.0f} | {} of 6 | {} |\n", c,
+        best["Ev"].get<double>(), best["diverged"].get<bool>() ? "yes" : "no",
+        best["generations"].get<int>(), best["evaluations"].get<std::size_t>(), fmt::join(kv, ", "),
+        fmt::join(kp, ", "), underdamped,
+        outside.empty() ? std::string("none") : fmt::format("{}", fmt::join(outside, ", ")));
     csv += fmt::format("{},{},{},{},{}", c, best["Ev"].get<double>(),
                        best["diverged"].get<bool>() ? 1 : 0, best["generations"].get<int>(),
                        best["evaluations"].get<std::size_t>());
     for (const double v : kv) csv += fmt::format(",{}", v);
     for (const double v : kp) csv += fmt::format(",{}", v);
-    csv += '\n';
+    csv += fmt::format(",{},{}\n", underdamped, outside.size());
   }
   md +=
       fmt::format("\nSeed {}, population {}, generations {}, VSS {}. Configuration: config.toml.\n",
                   config.seed, config.population, config.generations, config.vss ? "on" : "off");
+  md +=
+      fmt::format("Under-damped (Kv_i < 2 sqrt(Kp_i)): {} of the {} best axes; VSS space \"{}\".\n",
+                  underdamped_total, 6 * config.cases.size(), config.vss_space);
   core::write_file_atomically(run_dir / layout::kSummaryMarkdown, md);
   core::write_file_atomically(run_dir / layout::kSummaryCsv, csv);
 }

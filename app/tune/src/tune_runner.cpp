@@ -103,7 +103,8 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
               fmt::join(f.x.begin() + 6, f.x.end(), ", "), f.cause);
         });
     core::BatchEvaluator evaluator(problem, threads);
-    const ga::GeneticAlgorithm algorithm(make_ga_config(config), problem, evaluator);
+    const ga::GaConfig ga_config = make_ga_config(config);
+    const ga::GeneticAlgorithm algorithm(ga_config, problem, evaluator);
     const auto checkpoint = case_dir / layout::kCheckpoint;
 
     ga::GaState state;
@@ -132,6 +133,7 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
       sample.generations = config.generations;
       sample.best_ev = r.best_cost;
       sample.vss_state = r.vss_state;
+      sample.gains_outside = static_cast<int>(ga_config.space.count_outside(r.best_x));
       sample.evaluations_per_s =
           r.wall_time_s > 0 ? static_cast<double>(r.evaluations) / r.wall_time_s : 0;
       // Estimates from this session's generations (a resumed case has no earlier timings).
@@ -146,7 +148,7 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
                         state.next_generation - 1 >= *options.stop_after_generation;
       if (options.stop.stop_requested() || hook) {
         display.close_line();
-        write_history_files(case_dir, state);
+        write_history_files(case_dir, state, ga_config.space);
         if (problem.failures() > 0) {
           spdlog::warn("case {}: {} evaluations failed in this session and were given the penalty",
                        case_number, problem.failures());
@@ -162,11 +164,11 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
       write_checkpoint(checkpoint, state, {hash, case_number});
     }
     display.close_line();
-    write_history_files(case_dir, state);
+    write_history_files(case_dir, state, ga_config.space);
     // gnuplot is killed on a stop request (and past its time limit), so a signal during the
     // plots is honoured at once.
     const PlotOptions plot_options{options.stop, {}};
-    write_tune_plots(case_dir, state, case_number, plot_options);
+    write_tune_plots(case_dir, state, ga_config.space, case_number, plot_options);
     // Tracking of the best gains, for the plots (and the CSV behind them).
     TraceRecorder recorder;
     sim::SimulationWorkspace ws;

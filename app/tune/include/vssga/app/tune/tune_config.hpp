@@ -53,6 +53,13 @@ struct TuneConfig {
   std::int64_t narrowed_generations = 10;
   double vss_kv_half_width = 50, vss_kp_half_width = 10000;
   double relative_tolerance = 0;
+  /// "recentred" (the publication's Kp_best +/- h, limited only by the hard limits below) or
+  /// "confined" (intersected with the original space); docs/METHOD.md section 6.
+  std::string vss_space = "recentred";
+  /// Hard limits [min, max] of every Kp and Kv gene under "recentred": they keep gains
+  /// positive and finite; instability inside them is the divergence penalty's job.
+  std::array<double, 2> kp_limits{1.0, 1e7};
+  std::array<double, 2> kv_limits{1.0, 1e5};
   // [simulation]
   double servo_period_s = 1e-3;
   std::int64_t substeps = 1;
@@ -102,6 +109,8 @@ struct TuneConfig {
 
 /// The GA settings of the configuration (12 genes: Kv1..Kv6 then Kp1..Kp6).
 [[nodiscard]] ga::GaConfig make_ga_config(const TuneConfig& config);
+/// "recentred" / "confined" to the GA's enum; InputError naming `field` otherwise.
+[[nodiscard]] ga::NarrowingMode parse_vss_space(const std::string& text, const std::string& field);
 [[nodiscard]] sim::SimulationConfig make_simulation_config(const TuneConfig& config);
 [[nodiscard]] sim::TrajectoryConfig make_trajectory_config(const TuneConfig& config,
                                                            int case_number);

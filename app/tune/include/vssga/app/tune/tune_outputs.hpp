@@ -4,6 +4,7 @@
 /// non-deterministic file) and plots; per run `summary.md` and `summary.csv`.
 
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -13,20 +14,36 @@
 
 namespace vssga::app {
 
-/// history.csv, transitions.csv, timing.csv of a case directory.
-void write_history_files(const std::filesystem::path& case_dir, const ga::GaState& state);
+/// Axes i (0..5) of a 12-gene point (Kv1..Kv6, Kp1..Kp6) with Kv_i < 2 sqrt(Kp_i): the
+/// under-damped ones (docs/METHOD.md section 6).
+[[nodiscard]] int underdamped_axes(std::span<const double> x);
 
-/// best.json: Ev, kp, kv, diverged, seed, generations, evaluations, version, config hash.
+/// Names ("kv1".."kp6") of the genes of a 12-gene point outside `original`.
+[[nodiscard]] std::vector<std::string> genes_outside(std::span<const double> x,
+                                                     const ga::SearchSpace& original);
+
+/// history.csv, transitions.csv, timing.csv of a case directory. `original` is the configured
+/// space: history.csv ends with `best_outside` (genes of the best outside it), transitions.csv
+/// with `best_outside` and `space_outside` (intervals reaching beyond it).
+void write_history_files(const std::filesystem::path& case_dir, const ga::GaState& state,
+                         const ga::SearchSpace& original);
+
+/// best.json: Ev, kp, kv, diverged, seed, generations, evaluations, version, config hash, then
+/// vss_space, outside_original (gene names outside the configured space) and underdamped
+/// (axes with Kv_i < 2 sqrt(Kp_i)).
 void write_best_json(const std::filesystem::path& case_dir, const ga::GaState& state,
                      const TuneConfig& config, int case_number, const std::string& hash);
 
 /// Convergence plot (best Ev per generation, NARROWED generations shaded) and the gains plot
 /// (best Kv_i against Kp_i with the critical damping curve Kv = 2 sqrt(Kp)). A plot that cannot
 /// be rendered (or is stopped, or times out) is a warning (render_plot), never an error.
+/// The gains plot's axes cover every best gain and the original space (drawn as a box).
 void write_tune_plots(const std::filesystem::path& case_dir, const ga::GaState& state,
-                      int case_number, const PlotOptions& plot_options = {});
+                      const ga::SearchSpace& original, int case_number,
+                      const PlotOptions& plot_options = {});
 
-/// summary.md and summary.csv from the best.json of every case of the run (Table 2 layout).
+/// summary.md and summary.csv from the best.json of every case of the run (Table 2 layout);
+/// their last columns: the under-damped axes and the gains outside the original space.
 void write_summary(const std::filesystem::path& run_dir, const TuneConfig& config);
 
 }  // namespace vssga::app
