@@ -102,7 +102,8 @@ TEST_CASE("recentring leaves the original space at an elite on the bound") {
     if (t.to != VssState::Narrowed) continue;
     // Every narrowed space is [best_i - h_i, best_i + h_i] within the hard limits, whatever
     // the original space, centred on the best-so-far of that generation.
-    const std::vector<double>& best = state.history.at(static_cast<std::size_t>(t.generation)).best_x;
+    const std::vector<double>& best =
+        state.history.at(static_cast<std::size_t>(t.generation)).best_x;
     for (std::size_t i = 0; i < 12; ++i) {
       const double h = config.stagnation.half_widths[i];
       const Interval& limit = config.stagnation.hard_limits[i];
