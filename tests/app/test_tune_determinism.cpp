@@ -70,21 +70,94 @@ TEST_CASE("tune resume: interrupted after generation 5 and resumed, every output
   check_same_outputs(whole, interrupted);
 }
 
-TEST_CASE("tune golden: the shipped golden run is reproduced exactly (portable build)") {
+TEST_CASE("tune golden: the shipped golden runs are reproduced exactly (portable build)") {
   if (std::strcmp(VSSGA_FLAVOUR_NAME, "portable") != 0) {
     MESSAGE("golden files hold portable-flavour bits; skipped in the native flavour");
     return;
   }
-  const std::filesystem::path golden = std::filesystem::path(VSSGA_GOLDEN_DIR) / "small";
+  for (const char* name : {"small", "small_confined"}) {
+    INFO("golden run " << name);
+    const std::filesystem::path golden = std::filesystem::path(VSSGA_GOLDEN_DIR) / name;
+    const app::TuneConfig config = app::parse_tune_config(test::file_text(golden / "config.toml"),
+                                                          (golden / "config.toml").string());
+    test::ScratchDir scratch(std::string("golden-") + name);
+    REQUIRE(run(config, scratch.path(), 2) == 0);
+    int checked = 0;
+    for (const std::string& f : test::files_under(golden / "expected")) {
+      INFO("golden file " << f);
+      CHECK(test::file_text(golden / "expected" / f) == test::file_text(scratch.path() / f));
+      ++checked;
+    }
+    CHECK(checked >= 4);
+  }
+}
+
+namespace {
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = text.find('\n', start);
+    out.push_back(text.substr(start, end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "tune golden: vss.space = \"confined\" reproduces the files of the old default bit for bit") {
+  // small_confined/legacy/ holds the golden files of small/ as they were before vss.space
+  // existed (the confined reading was the only one). The confined run must give the same
+  // values in the same places: every old CSV line is the new line or its prefix (new columns
+  // are appended); every old best.json line but config_hash is the new one (new keys come
+  // after it; the hash changes because the configuration gained keys); every old config.toml
+  // line is in the new config.toml, in the same order.
+  if (std::strcmp(VSSGA_FLAVOUR_NAME, "portable") != 0) {
+    MESSAGE("golden files hold portable-flavour bits; skipped in the native flavour");
+    return;
+  }
+  const std::filesystem::path golden = std::filesystem::path(VSSGA_GOLDEN_DIR) / "small_confined";
   const app::TuneConfig config = app::parse_tune_config(test::file_text(golden / "config.toml"),
                                                         (golden / "config.toml").string());
-  test::ScratchDir scratch("golden");
+  REQUIRE(config.vss_space == "confined");
+  test::ScratchDir scratch("golden-legacy");
   REQUIRE(run(config, scratch.path(), 2) == 0);
   int checked = 0;
-  for (const std::string& f : test::files_under(golden / "expected")) {
-    INFO("golden file " << f);
-    CHECK(test::file_text(golden / "expected" / f) == test::file_text(scratch.path() / f));
+  for (const std::string& f : test::files_under(golden / "legacy")) {
+    INFO("legacy file " << f);
+    const std::vector<std::string> old_lines = lines(test::file_text(golden / "legacy" / f));
+    const std::vector<std::string> new_lines = lines(test::file_text(scratch.path() / f));
+    if (f.ends_with(".csv")) {
+      REQUIRE(old_lines.size() == new_lines.size());
+      for (std::size_t i = 0; i < old_lines.size(); ++i) {
+        INFO("line " << i + 1);
+        CHECK((new_lines[i] == old_lines[i] || new_lines[i].starts_with(old_lines[i] + ",")));
+      }
+    } else if (f.ends_with("best.json")) {
+      REQUIRE(new_lines.size() >= old_lines.size());
+      for (std::size_t i = 0; i < old_lines.size(); ++i) {
+        INFO("line " << i + 1);
+        if (old_lines[i].find("\"config_hash\"") != std::string::npos) {
+          CHECK(new_lines[i].starts_with("  \"config_hash\": "));
+        } else if (old_lines[i] == "}") {
+          CHECK(new_lines.back() == "}");
+        } else {
+          CHECK(new_lines[i] == old_lines[i]);
+        }
+      }
+    } else {
+      std::size_t at = 0;
+      for (const std::string& line : old_lines) {
+        INFO("config line " << line);
+        while (at < new_lines.size() && new_lines[at] != line) ++at;
+        CHECK(at < new_lines.size());
+      }
+    }
     ++checked;
   }
-  CHECK(checked >= 4);
+  CHECK(checked == 8);
 }
