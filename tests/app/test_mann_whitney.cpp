@@ -150,3 +150,19 @@ TEST_CASE("quantile: type 7 (R and NumPy default)") {
   CHECK_THROWS_AS((void)quantile(std::vector<double>{}, 0.5), std::invalid_argument);
   CHECK_THROWS_AS((void)quantile(v, 1.5), std::invalid_argument);
 }
+
+TEST_CASE("Holm: step-down adjusted p-values in input order (R's p.adjust(method = \"holm\"))") {
+  // p.adjust(c(0.01, 0.04, 0.03, 0.005), "holm") = 0.03 0.06 0.06 0.02
+  const std::vector<double> p{0.01, 0.04, 0.03, 0.005};
+  const std::vector<double> adjusted = vssga::app::holm_adjusted(p);
+  REQUIRE(adjusted.size() == 4);
+  CHECK(adjusted[0] == doctest::Approx(0.03).epsilon(1e-12));
+  CHECK(adjusted[1] == doctest::Approx(0.06).epsilon(1e-12));
+  CHECK(adjusted[2] == doctest::Approx(0.06).epsilon(1e-12));
+  CHECK(adjusted[3] == doctest::Approx(0.02).epsilon(1e-12));
+  // Capped at 1, monotone; one p is unchanged; none is empty.
+  CHECK(vssga::app::holm_adjusted(std::vector<double>{0.6, 0.5}) == std::vector<double>{1.0, 1.0});
+  CHECK(vssga::app::holm_adjusted(std::vector<double>{0.2}) == std::vector<double>{0.2});
+  CHECK(vssga::app::holm_adjusted(std::vector<double>{}).empty());
+  CHECK_THROWS_AS((void)vssga::app::holm_adjusted(std::vector<double>{1.5}), std::invalid_argument);
+}

@@ -429,3 +429,72 @@ TEST_CASE(
   const fs::path report = app::write_sweep_report(dir);
   CHECK(test::file_text(report).rfind("# VSS \"study\"\n", 0) == 0);
 }
+
+TEST_CASE("report --arms: every arm against the reference, Holm-corrected, one plot per case") {
+  test::ScratchDir scratch("sweep-report-arms");
+  const WithoutPlots no_plots(scratch.path() / "bin");
+  const std::string toml = R"([sweep]
+name = "arms"
+[base.ga]
+population = 8
+generations = 3
+elites = 2
+[base.trajectory]
+total_time_s = 0.5
+ramp_time_s = 0.125
+[[runs]]
+name = "off"
+vss = false
+[[runs]]
+name = "confined"
+vss_space = "confined"
+[[runs]]
+name = "recentred"
+vss_space = "recentred"
+[axes]
+case = [1]
+seed = [1, 2]
+)";
+  const app::SweepPlan plan = app::parse_sweep(toml, "arms.toml");
+  const fs::path dir = scratch.path() / "sweep";
+  app::SweepOptions options;
+  options.jobs = 2;
+  options.threads = 1;
+  options.quiet = true;
+  REQUIRE(app::run_sweep(plan, toml, dir, options).status == 0);
+  const fs::path report = app::write_sweep_report(dir, app::ReportArms{"vss_space", ""});
+  const std::string md = test::file_text(report);
+  CHECK(md.find("3 arms by `vss_space`") != std::string::npos);
+  CHECK(md.find("Reference arm: **VSS off**") != std::string::npos);
+  CHECK(md.find("| case 1 | VSS off (reference) | 2 | ") != std::string::npos);
+  CHECK(md.find("| case 1 | vss_space confined | 2 | ") != std::string::npos);
+  CHECK(md.find("| case 1 | vss_space recentred | 2 | ") != std::string::npos);
+  CHECK(md.find("| arm | case 1 |\n") != std::string::npos);  // Table 2 layout, a row per arm
+  CHECK(md.find("plots/case_1_arms_convergence.png") != std::string::npos);
+  // The plot's data: generation, then median, q1, q3 of each of the 3 arms; 4 generations.
+  const std::string data = test::file_text(dir / "plots" / "case_1_arms_convergence.dat");
+  std::istringstream in(data);
+  std::string line;
+  std::getline(in, line);
+  CHECK(line.find("[VSS off] [vss_space confined] [vss_space recentred]") != std::string::npos);
+  int rows = 0;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    int n = 0;
+    for (std::string f; fields >> f;) ++n;
+    CHECK(n == 10);
+    ++rows;
+  }
+  CHECK(rows == 4);
+  // Another reference, by its bare value; unknown axes and arms are named.
+  const std::string by_confined =
+      test::file_text(app::write_sweep_report(dir, app::ReportArms{"vss_space", "confined"}));
+  CHECK(by_confined.find("| case 1 | vss_space confined (reference) | 2 | ") != std::string::npos);
+  CHECK_THROWS_WITH_AS(app::write_sweep_report(dir, app::ReportArms{"bogus", ""}),
+                       "--arms: expected an axis of the sweep: vss, vss_space, found \"bogus\"",
+                       core::InputError);
+  CHECK_THROWS_WITH_AS(app::write_sweep_report(dir, app::ReportArms{"vss_space", "nope"}),
+                       "--reference: expected an arm of the sweep: VSS off, vss_space confined, "
+                       "vss_space recentred, found \"nope\"",
+                       core::InputError);
+}

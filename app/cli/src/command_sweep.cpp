@@ -165,6 +165,7 @@ void register_report_command(CLI::App& app) {
   struct ReportArguments {
     std::string dir;
     bool quiet = false;
+    std::string arms, reference;
   };
   auto args = std::make_shared<ReportArguments>();
   CLI::App* cmd = app.add_subcommand("report",
@@ -172,8 +173,19 @@ void register_report_command(CLI::App& app) {
                                      "off, Mann-Whitney tests, best per case");
   cmd->add_option("DIR", args->dir, "sweep directory (with results.csv and runs/)")->required();
   cmd->add_flag("--quiet", args->quiet, "do not print the report");
+  cmd->add_option("--arms", args->arms,
+                  "compare every value of this axis (e.g. vss_space; the runs with VSS off are "
+                  "one more arm): medians, IQR, Mann-Whitney U against --reference with Holm "
+                  "correction, one convergence plot per case");
+  cmd->add_option("--reference", args->reference,
+                  "the arm the others are tested against (default: VSS off, else the first)");
   cmd->callback([args] {
-    const std::filesystem::path report = write_sweep_report(args->dir);
+    if (!args->reference.empty() && args->arms.empty()) {
+      throw core::InputError("--reference", "--arms AXIS with it", "--reference alone");
+    }
+    const std::filesystem::path report =
+        args->arms.empty() ? write_sweep_report(args->dir)
+                           : write_sweep_report(args->dir, ReportArms{args->arms, args->reference});
     if (!args->quiet) std::cout << read_text_file(report.string(), "report", kMaxRunFileBytes);
   });
 }

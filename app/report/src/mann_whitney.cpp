@@ -1,5 +1,7 @@
 #include "vssga/app/report/mann_whitney.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -82,6 +84,26 @@ MannWhitneyResult mann_whitney_u(std::span<const double> x, std::span<const doub
   }
   r.p = r.p_exact.value_or(r.p_normal);
   return r;
+}
+
+std::vector<double> holm_adjusted(std::span<const double> p) {
+  for (const double v : p) {
+    if (!(v >= 0.0 && v <= 1.0)) {
+      throw std::invalid_argument(fmt::format("holm_adjusted: p = {} is outside [0, 1]", v));
+    }
+  }
+  const std::size_t m = p.size();
+  std::vector<std::size_t> order(m);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  std::vector<double> out(m);
+  double running = 0.0;
+  for (std::size_t j = 0; j < m; ++j) {
+    running = std::max(running, std::min(1.0, static_cast<double>(m - j) * p[order[j]]));
+    out[order[j]] = running;
+  }
+  return out;
 }
 
 }  // namespace vssga::app

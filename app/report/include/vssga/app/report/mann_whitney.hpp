@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <optional>
 #include <span>
+#include <vector>
 
 namespace vssga::app {
 
@@ -40,6 +41,11 @@ inline constexpr std::size_t kExactLimit = 60;
 /// Throws std::invalid_argument for an empty sample or a non-finite value.
 [[nodiscard]] MannWhitneyResult mann_whitney_u(std::span<const double> x,
                                                std::span<const double> y);
+
+/// Holm's step-down adjustment of m p-values for the family-wise error rate: with p sorted
+/// ascending, p~_(i) = max over j <= i of min(1, (m - j + 1) p_(j)); returned in the input
+/// order. Ties keep their input order. Throws std::invalid_argument for a p outside [0, 1].
+[[nodiscard]] std::vector<double> holm_adjusted(std::span<const double> p);
 
 /// Upper tail of the standard normal, 1 - Phi(z), accurate in the tails (erfc).
 [[nodiscard]] double normal_upper_tail(double z);

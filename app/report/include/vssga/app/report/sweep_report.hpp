@@ -2,6 +2,7 @@
 /// `vssga report DIR`: what a sweep says about the variable search space.
 
 #include <filesystem>
+#include <string>
 
 #include "vssga/app/plot/plots.hpp"
 
@@ -18,6 +19,27 @@ namespace vssga::app {
 /// Group labels (axis values from results.csv) reach gnuplot only as gnuplot_text; a plot that
 /// cannot be rendered is a warning (render_plot) under `plot_options`.
 std::filesystem::path write_sweep_report(const std::filesystem::path& dir,
+                                         const PlotOptions& plot_options = {});
+
+/// How to compare more than two arms (`vssga report --arms AXIS [--reference ARM]`).
+struct ReportArms {
+  /// An axis column of results.csv (not seed or case): each of its values is an arm, and the
+  /// runs with vss = false form the arm "VSS off" whatever their value.
+  std::string axis;
+  /// The arm every other is tested against; empty: "VSS off" when there is one, else the
+  /// first arm in run order.
+  std::string reference;
+};
+
+/// The multi-arm report: DIR/report.md with, per group of runs (the same values of every axis
+/// but seed, vss and `arms.axis`; usually one per case), each arm's median and IQR of the
+/// final best Ev and of the generations to 1%, the two-sided Mann-Whitney U of every arm
+/// against the reference arm with Holm-corrected p (per group and measure), one convergence
+/// plot per group with each arm's median and IQR band, and the best Ev per case and arm (the
+/// publication's Table 2 layout, one row per arm). Throws core::InputError naming "--arms" or
+/// "--reference" for an axis or arm that the sweep does not have, and as write_sweep_report
+/// for bad files.
+std::filesystem::path write_sweep_report(const std::filesystem::path& dir, const ReportArms& arms,
                                          const PlotOptions& plot_options = {});
 
 }  // namespace vssga::app
