@@ -31,7 +31,7 @@ vssga_add_app_room(plot
   PRIVATE spdlog::spdlog)
 
 vssga_add_app_room(tune
-  SOURCES tune_config.cpp simulation_setup.cpp robot_source.cpp gain_tuning_problem.cpp
+  SOURCES tune_config.cpp algorithm_choice.cpp simulation_setup.cpp robot_source.cpp gain_tuning_problem.cpp
           checkpoint.cpp tune_outputs.cpp progress_display.cpp tune_runner.cpp
   PUBLIC vssga::app_plot vssga::app_io vssga::sim vssga::ga vssga::core
   PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json spdlog::spdlog)
@@ -61,6 +61,24 @@ vssga_add_app_room(report
   SOURCES sweep_report.cpp mann_whitney.cpp quantiles.cpp
   PUBLIC vssga::app_plot vssga::app_io)
 
+# Equal-budget baselines (ga.algorithm = "sga", "de", ..., docs/BASELINES.md): pagmo2, ESA's
+# optimisation library, Debian's libpagmo-dev. Built when pagmo is found; vssga::app_baselines
+# is the only target that includes pagmo headers. It registers its runner with tune through a
+# function pointer (tune/algorithm_choice.hpp), so tune builds and runs without pagmo.
+find_package(Pagmo CONFIG QUIET)
+option(VSSGA_PAGMO "Build the pagmo baselines (needs pagmo, e.g. libpagmo-dev)" ${Pagmo_FOUND})
+if(VSSGA_PAGMO)
+  find_package(Pagmo CONFIG REQUIRED)
+  vssga_add_app_room(baselines
+    SOURCES pagmo_baselines.cpp
+    PUBLIC vssga::app_tune
+    PRIVATE Pagmo::pagmo)
+  target_compile_definitions(vssga_app_baselines PUBLIC VSSGA_HAVE_PAGMO=1)
+  message(STATUS "vssga: pagmo baselines enabled (pagmo ${Pagmo_VERSION})")
+else()
+  message(STATUS "vssga: pagmo baselines disabled (VSSGA_PAGMO=OFF or no pagmo found)")
+endif()
+
 vssga_add_app_room(cli
   SOURCES cli_values.cpp option_checks.cpp stop_signals.cpp command_dynamics.cpp command_simulate.cpp
           command_tune.cpp command_verify.cpp command_sweep.cpp
@@ -71,6 +89,9 @@ target_compile_definitions(vssga_app_cli PRIVATE
   VSSGA_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden")
 if(VSSGA_MPI)
   target_link_libraries(vssga_app_cli PRIVATE vssga::app_sweep_mpi)
+endif()
+if(VSSGA_PAGMO)
+  target_link_libraries(vssga_app_cli PRIVATE vssga::app_baselines)
 endif()
 
 # Everything but main(), for the suites that drive the commands (tests/app, tests/cli).

@@ -13,10 +13,15 @@
 #include "vssga/app/io/output_directory.hpp"
 #include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/io/text_file.hpp"
+#include "vssga/app/tune/algorithm_choice.hpp"
 #include "vssga/app/tune/robot_source.hpp"
 #include "vssga/app/tune/tune_runner.hpp"
 #include "vssga/core/error.hpp"
 #include "vssga/sim/simulator.hpp"
+
+#ifdef VSSGA_HAVE_PAGMO
+#include "vssga/app/baselines/pagmo_baselines.hpp"
+#endif
 
 namespace vssga::app {
 namespace {
@@ -25,6 +30,7 @@ struct TuneArguments {
   std::string config_file, out, resume;
   std::vector<int> cases;
   std::optional<std::uint64_t> seed;
+  std::optional<std::string> algorithm;
   std::optional<std::int64_t> generations, population;
   std::size_t threads = 0;
   int lanes = 0;
@@ -74,6 +80,7 @@ int run_tune(const TuneArguments& args) {
   if (args.generations) config.generations = *args.generations;
   if (args.population) config.population = *args.population;
   if (args.no_vss) config.vss = false;
+  if (args.algorithm) config.algorithm = *args.algorithm;
   config.validate();
   if (args.print_config) {
     std::cout << to_toml(config);
@@ -85,9 +92,11 @@ int run_tune(const TuneArguments& args) {
       fmt::format("continue with: vssga tune --resume {} (or, if it stopped before writing {}, "
                   "the same command again)",
                   dir.string(), (dir / layout::kConfig).string()));
-  spdlog::info("vssga tune: cases {}, seed {}, population {}, generations {}, VSS {}, output {}",
+  spdlog::info("vssga tune: cases {}, seed {}, population {}, generations {}, {}, output {}",
                fmt::join(config.cases, ","), config.seed, config.population, config.generations,
-               config.vss ? "on" : "off", dir.string());
+               is_baseline(config) ? "pagmo " + config.algorithm
+                                   : std::string(config.vss ? "VSS on" : "VSS off"),
+               dir.string());
   const int status = run_tuning(config, dir, options);
   if (status == 0 && !args.quiet) {
     std::cout << read_text_file((dir / layout::kSummaryMarkdown).string(), "summary",
@@ -99,6 +108,10 @@ int run_tune(const TuneArguments& args) {
 }  // namespace
 
 void register_tune_command(CLI::App& app) {
+#ifdef VSSGA_HAVE_PAGMO
+  // tune and sweep run ga.algorithm = <pagmo name> through the baselines room's runner.
+  register_pagmo_baselines();
+#endif
   auto args = std::make_shared<TuneArguments>();
   CLI::App* cmd = app.add_subcommand(
       "tune", "Tune the 12 gains with the VSS-GA (default: the method's experiment, cases 1-4)");
@@ -127,6 +140,10 @@ void register_tune_command(CLI::App& app) {
       ->check(in_range(kLanesRange));
   settings.push_back(
       cmd->add_flag("--no-vss", args->no_vss, "the same GA without the variable search space"));
+  // Checked by TuneConfig::validate, which names the valid algorithms (ga.algorithm).
+  settings.push_back(cmd->add_option("--algorithm", args->algorithm,
+                                     "vss-ga (default) or a pagmo baseline: sga, de, sade, "
+                                     "de1220, pso, pso_gen, cmaes, xnes, gaco, sea"));
   settings.push_back(
       cmd->add_option("--out", args->out, "output directory (default runs/<date>-<time>)"));
   settings.push_back(

@@ -10,6 +10,7 @@
 
 #include "vssga/app/io/fnv1a.hpp"
 #include "vssga/app/io/toml_schema.hpp"
+#include "vssga/app/tune/algorithm_choice.hpp"
 #include "vssga/app/tune/simulation_setup.hpp"
 #include "vssga/core/error.hpp"
 #include "vssga/sim/inverse_kinematics.hpp"
@@ -146,6 +147,7 @@ std::vector<Field> fields(TuneConfig& c) {
   add_double("ga", "crossover_probability", c.crossover_probability);
   add_double("ga", "swap_probability", c.swap_probability);
   add_double("ga", "mutation_probability", c.mutation_probability);
+  add_string("ga", "algorithm", c.algorithm);
   add_double("gains", "kv_min", c.kv_min);
   add_double("gains", "kv_max", c.kv_max);
   add_double("gains", "kp_min", c.kp_min);
@@ -232,6 +234,7 @@ void TuneConfig::validate() const {
   require(relative_tolerance >= 0 && relative_tolerance < 1, "vss.relative_tolerance",
           "a value in [0, 1)", core::format_number(relative_tolerance));
   kPopulationRange.check(population, "ga.population");
+  check_algorithm_settings(*this);
   kGenerationsRange.check(generations, "ga.generations");
   // Bounded memory: the evaluation cache and the checkpoint grow with the evaluations of a
   // case (at most about 1.5 KiB each at the peak of a checkpoint write, docs/RELIABILITY.md).
@@ -308,6 +311,7 @@ std::string to_toml(const TuneConfig& config) {
   std::string out = "# vssga tune configuration (every field; defaults are the method's)\n";
   std::string current;
   for (const Field& f : fields(copy)) {
+    if (f.section == "ga" && f.key == "algorithm" && !is_baseline(config)) continue;
     if (f.section != current) {
       out += fmt::format("{}[{}]\n", current.empty() ? "" : "\n", f.section);
       current = f.section;

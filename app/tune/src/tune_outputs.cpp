@@ -58,7 +58,8 @@ void write_history_files(const std::filesystem::path& case_dir, const ga::GaStat
 }
 
 void write_best_json(const std::filesystem::path& case_dir, const ga::GaState& state,
-                     const TuneConfig& config, int case_number, const std::string& hash) {
+                     const TuneConfig& config, int case_number, const std::string& hash,
+                     const std::vector<std::pair<std::string, std::string>>& baseline_info) {
   const std::vector<double>& x = state.best.x;
   nlohmann::ordered_json j;
   j["case"] = case_number;
@@ -71,7 +72,14 @@ void write_best_json(const std::filesystem::path& case_dir, const ga::GaState& s
   j["generations"] = state.next_generation - 1;
   j["evaluations"] = state.evaluations;
   j["cache_hits"] = state.cache_hits;
-  j["vss"] = config.vss;
+  if (config.algorithm != "vss-ga") {
+    j["algorithm"] = config.algorithm;
+    nlohmann::ordered_json info = nlohmann::ordered_json::object();
+    for (const auto& [name, value] : baseline_info) info[name] = value;
+    j["baseline"] = std::move(info);
+  } else {
+    j["vss"] = config.vss;
+  }
   j["version"] = VSSGA_VERSION_STRING;
   j["config_hash"] = hash;
   core::write_file_atomically(case_dir / layout::kBest, j.dump(2) + "\n");

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -13,6 +14,7 @@
 #include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/io/text_file.hpp"
 #include "vssga/app/plot/tracking_report.hpp"
+#include "vssga/app/tune/algorithm_choice.hpp"
 #include "vssga/app/tune/checkpoint.hpp"
 #include "vssga/app/tune/gain_tuning_problem.hpp"
 #include "vssga/app/tune/progress_display.hpp"
@@ -53,6 +55,11 @@ void check_finished_case(const std::filesystem::path& best_path, const std::stri
 int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
                const TuneRunOptions& options) {
   const std::string hash = config_hash(config);
+  if (is_baseline(config) && baseline_runner() == nullptr) {
+    throw core::InputError("ga.algorithm",
+                           "vss-ga (this build has no pagmo baselines: VSSGA_PAGMO is OFF)",
+                           fmt::format("\"{}\"", config.algorithm));
+  }
   std::filesystem::create_directories(run_dir);
   // One process per run directory; under the lock, any temporary file is a leftover of a
   // killed run (never read: only complete files are renamed into place) and is removed.
@@ -103,24 +110,6 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
               fmt::join(f.x.begin() + 6, f.x.end(), ", "), f.cause);
         });
     core::BatchEvaluator evaluator(problem, threads);
-    const ga::GeneticAlgorithm algorithm(make_ga_config(config), problem, evaluator);
-    const auto checkpoint = case_dir / layout::kCheckpoint;
-
-    ga::GaState state;
-    if (std::filesystem::exists(checkpoint)) {
-      state = read_checkpoint(checkpoint, {hash, case_number});
-      try {
-        algorithm.check_compatible(state);
-      } catch (const std::invalid_argument& e) {
-        throw core::InputError(fmt::format("checkpoint {}", checkpoint.string()),
-                               "a GA state of this configuration", e.what());
-      }
-      display.message(fmt::format("case {}: resuming after generation {}", case_number,
-                                  state.next_generation - 1));
-    } else {
-      state = algorithm.initialize();
-      write_checkpoint(checkpoint, state, {hash, case_number});
-    }
     double elapsed_s = 0;
     int generations_timed = 0;
     const auto report = [&](const ga::GenerationRecord& r) {
@@ -136,30 +125,71 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
           r.wall_time_s > 0 ? static_cast<double>(r.evaluations) / r.wall_time_s : 0;
       // Estimates from this session's generations (a resumed case has no earlier timings).
       const double per_generation = elapsed_s / generations_timed;
-      sample.case_eta_s = (config.generations - r.generation) * per_generation;
+      sample.case_eta_s = std::max(0.0, (config.generations - r.generation) * per_generation);
       sample.job_eta_s = sample.case_eta_s + static_cast<double>(cases_after) *
                                                  (config.generations + 1) * per_generation;
       display.update(sample);
     };
-    while (true) {
-      const bool hook = options.stop_after_generation &&
-                        state.next_generation - 1 >= *options.stop_after_generation;
-      if (options.stop.stop_requested() || hook) {
+    const auto checkpoint = case_dir / layout::kCheckpoint;
+    ga::GaState state;
+    std::vector<std::pair<std::string, std::string>> baseline_info;
+    if (is_baseline(config)) {
+      // A pagmo run keeps no checkpoint: its algorithm's state is not saved, so a stopped
+      // case restarts from generation 0 on --resume (same seed, so the same files).
+      if (std::filesystem::exists(case_dir / layout::kHistory)) {
+        display.message(fmt::format(
+            "case {}: a {} run restarts from generation 0 (pagmo runs are not checkpointed)",
+            case_number, config.algorithm));
+      }
+      BaselineRun run = baseline_runner()(config, problem, evaluator, report, options.stop);
+      state = std::move(run.state);
+      baseline_info = std::move(run.info);
+      if (run.stopped) {
         display.close_line();
         write_history_files(case_dir, state);
-        if (problem.failures() > 0) {
-          spdlog::warn("case {}: {} evaluations failed in this session and were given the penalty",
-                       case_number, problem.failures());
-        }
         if (!options.quiet)
           spdlog::warn(
-              "stopped after generation {} of case {}; resume with: vssga tune --resume {}",
-              state.next_generation - 1, case_number, run_dir.string());
+              "stopped after generation {} of case {}; vssga tune --resume {} restarts this "
+              "case ({} runs are not checkpointed)",
+              state.next_generation - 1, case_number, run_dir.string(), config.algorithm);
         return 130;
       }
-      if (algorithm.finished(state)) break;
-      algorithm.step(state, report);
-      write_checkpoint(checkpoint, state, {hash, case_number});
+    } else {
+      const ga::GeneticAlgorithm algorithm(make_ga_config(config), problem, evaluator);
+      if (std::filesystem::exists(checkpoint)) {
+        state = read_checkpoint(checkpoint, {hash, case_number});
+        try {
+          algorithm.check_compatible(state);
+        } catch (const std::invalid_argument& e) {
+          throw core::InputError(fmt::format("checkpoint {}", checkpoint.string()),
+                                 "a GA state of this configuration", e.what());
+        }
+        display.message(fmt::format("case {}: resuming after generation {}", case_number,
+                                    state.next_generation - 1));
+      } else {
+        state = algorithm.initialize();
+        write_checkpoint(checkpoint, state, {hash, case_number});
+      }
+      while (true) {
+        const bool hook = options.stop_after_generation &&
+                          state.next_generation - 1 >= *options.stop_after_generation;
+        if (options.stop.stop_requested() || hook) {
+          display.close_line();
+          write_history_files(case_dir, state);
+          if (problem.failures() > 0) {
+            spdlog::warn("case {}: {} evaluations failed in this session and were given the penalty",
+                         case_number, problem.failures());
+          }
+          if (!options.quiet)
+            spdlog::warn(
+                "stopped after generation {} of case {}; resume with: vssga tune --resume {}",
+                state.next_generation - 1, case_number, run_dir.string());
+          return 130;
+        }
+        if (algorithm.finished(state)) break;
+        algorithm.step(state, report);
+        write_checkpoint(checkpoint, state, {hash, case_number});
+      }
     }
     display.close_line();
     write_history_files(case_dir, state);
@@ -183,7 +213,7 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
       return 130;
     }
     // best.json last: its presence marks the case finished.
-    write_best_json(case_dir, state, config, case_number, hash);
+    write_best_json(case_dir, state, config, case_number, hash, baseline_info);
     std::filesystem::remove(checkpoint);
     if (problem.failures() > 0) {
       spdlog::warn(

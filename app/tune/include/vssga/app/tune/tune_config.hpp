@@ -42,6 +42,9 @@ struct TuneConfig {
   double crossover_probability = 0.875;
   double swap_probability = 0.5;
   double mutation_probability = 0.01;
+  /// "vss-ga" or a pagmo baseline (algorithm_choice.hpp); written to TOML only when not
+  /// "vss-ga", so the configurations (and hashes) of VSS-GA runs are those of before.
+  std::string algorithm = "vss-ga";
   // [gains]: Kv and Kp search spaces, gene widths, manual gains and the initial box
   double kv_min = 50, kv_max = 220, kp_min = 1000, kp_max = 35000;
   std::int64_t kv_bits = 8, kp_bits = 16;

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vssga/app/plot/plots.hpp"
@@ -16,9 +17,12 @@ namespace vssga::app {
 /// history.csv, transitions.csv, timing.csv of a case directory.
 void write_history_files(const std::filesystem::path& case_dir, const ga::GaState& state);
 
-/// best.json: Ev, kp, kv, diverged, seed, generations, evaluations, version, config hash.
+/// best.json: Ev, kp, kv, diverged, seed, generations, evaluations, version, config hash;
+/// for a pagmo baseline also "algorithm" and "baseline" (the (name, value) pairs of
+/// `baseline_info`: what pagmo ran). A VSS-GA run's best.json is as before (no "algorithm").
 void write_best_json(const std::filesystem::path& case_dir, const ga::GaState& state,
-                     const TuneConfig& config, int case_number, const std::string& hash);
+                     const TuneConfig& config, int case_number, const std::string& hash,
+                     const std::vector<std::pair<std::string, std::string>>& baseline_info = {});
 
 /// Convergence plot (best Ev per generation, NARROWED generations shaded) and the gains plot
 /// (best Kv_i against Kp_i with the critical damping curve Kv = 2 sqrt(Kp)). A plot that cannot

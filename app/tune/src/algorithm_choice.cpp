@@ -1,0 +1,88 @@
+#include "vssga/app/tune/algorithm_choice.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <atomic>
+#include <sstream>
+
+#include "vssga/core/error.hpp"
+
+namespace vssga::app {
+namespace {
+
+/// pagmo's algorithms and the smallest population each runs with here. The initial
+/// population is built by the VSS-GA's initialisation, whose elites (6, a default a baseline
+/// keeps) need 8 individuals; that also covers pagmo's own minimums (de, sade and de1220 draw
+/// up to 7 distinct individuals per mutation, cmaes and xnes need 5 samples).
+struct Baseline {
+  const char* name;
+  std::int64_t min_population;
+};
+constexpr Baseline kBaselines[] = {{"sga", 8},  {"de", 8},      {"sade", 8},  {"de1220", 8},
+                                   {"pso", 8},  {"pso_gen", 8}, {"cmaes", 8}, {"xnes", 8},
+                                   {"gaco", 8}, {"sea", 8}};
+
+/// [ga] keys of the VSS-GA's operators, which no pagmo algorithm reads.
+constexpr const char* kGaOnlyKeys[] = {"elites", "tournament_size", "crossover_probability",
+                                       "swap_probability", "mutation_probability"};
+
+std::atomic<BaselineRunner> g_runner{nullptr};
+
+}  // namespace
+
+const std::vector<std::string>& algorithm_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out{kVssGaAlgorithm};
+    for (const Baseline& b : kBaselines) out.emplace_back(b.name);
+    return out;
+  }();
+  return names;
+}
+
+bool is_baseline(const TuneConfig& config) { return config.algorithm != kVssGaAlgorithm; }
+
+void check_algorithm_settings(const TuneConfig& config) {
+  const auto& names = algorithm_names();
+  if (std::find(names.begin(), names.end(), config.algorithm) == names.end()) {
+    throw core::InputError("ga.algorithm", fmt::format("one of {}", fmt::join(names, ", ")),
+                           fmt::format("\"{}\"", config.algorithm));
+  }
+  if (!is_baseline(config)) return;
+  // Generic over the schema: a [vss] key added later is covered without a change here.
+  const toml::table mine = to_toml_table(config);
+  const toml::table defaults = to_toml_table(TuneConfig{});
+  const auto check = [&](const std::string& section, const std::string& key) {
+    const auto text = [](const toml::table& t, const std::string& s, const std::string& k) {
+      std::ostringstream out;
+      if (const toml::node* n = t[s][k].node()) out << toml::node_view<const toml::node>(n);
+      return out.str();
+    };
+    const std::string value = text(mine, section, key);
+    if (value != text(defaults, section, key)) {
+      throw core::InputError(
+          fmt::format("{}.{}", section, key),
+          fmt::format("its default with ga.algorithm = \"{}\" (a setting of the VSS-GA only)",
+                      config.algorithm),
+          value);
+    }
+  };
+  if (const toml::table* vss = defaults["vss"].as_table()) {
+    for (const auto& [key, node] : *vss) check("vss", std::string(key.str()));
+  }
+  for (const char* key : kGaOnlyKeys) check("ga", key);
+  for (const Baseline& b : kBaselines) {
+    if (config.algorithm == b.name && config.population < b.min_population) {
+      throw core::InputError("ga.population",
+                             fmt::format("at least {} for {}", b.min_population, b.name),
+                             std::to_string(config.population));
+    }
+  }
+}
+
+void set_baseline_runner(BaselineRunner runner) noexcept { g_runner.store(runner); }
+
+BaselineRunner baseline_runner() noexcept { return g_runner.load(); }
+
+}  // namespace vssga::app
