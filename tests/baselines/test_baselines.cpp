@@ -1,0 +1,258 @@
+// pagmo's algorithms as equal-budget baselines: complete run directories, the budget, the
+// same files for the same seed (and any thread count), the adapter's fitness, bad input.
+#include <doctest/doctest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "vssga/app/baselines/pagmo_baselines.hpp"
+#include "vssga/app/tune/gain_tuning_problem.hpp"
+#include "vssga/app/tune/simulation_setup.hpp"
+#include "vssga/app/tune/tune_runner.hpp"
+#include "vssga/core/batch_evaluator.hpp"
+#include "vssga/core/contained_problem.hpp"
+#include "vssga/core/error.hpp"
+#include "vssga/core/rng_streams.hpp"
+#include "vssga/sim/puma560.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace vssga;
+
+const char* kAlgorithms[] = {"sga",     "de",    "sade", "de1220", "pso",
+                             "pso_gen", "cmaes", "xnes", "gaco",   "sea"};
+
+class Scratch {
+ public:
+  explicit Scratch(const std::string& name)
+      : path_(fs::temp_directory_path() /
+              ("vssga-test-baselines-" + name + "-" + std::to_string(::getpid()))) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~Scratch() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  [[nodiscard]] const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::string text_of(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream out;
+  out << in.rdbuf();
+  return out.str();
+}
+
+std::vector<std::string> files_under(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out.push_back(fs::relative(e.path(), dir).string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/// Two cases, population 8, 2 generations (budget 24), a 0.5 s trajectory.
+app::TuneConfig tiny_config(const std::string& algorithm) {
+  app::TuneConfig config;
+  config.cases = {1, 3};
+  config.seed = 7;
+  config.population = 8;
+  config.generations = 2;
+  config.total_time_s = 0.5;
+  config.ramp_time_s = 0.125;
+  config.algorithm = algorithm;
+  return config;
+}
+
+int run(const app::TuneConfig& config, const fs::path& dir, std::size_t threads) {
+  app::register_pagmo_baselines();
+  app::TuneRunOptions options;
+  options.threads = threads;
+  options.quiet = true;
+  return app::run_tuning(config, dir, options);
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  for (std::string f; std::getline(in, f, ',');) out.push_back(f);
+  return out;
+}
+
+/// history.csv: one row per generation, best-so-far never rising; returns the evaluations.
+std::size_t check_history(const fs::path& path, double best_ev) {
+  std::istringstream in(text_of(path));
+  std::string line;
+  REQUIRE(std::getline(in, line));
+  const std::vector<std::string> header = split(line);
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    REQUIRE(it != header.end());
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t c_gen = column("generation"), c_best = column("best_ev"),
+                    c_eval = column("evaluations");
+  std::size_t evaluations = 0;
+  int expected_generation = 0;
+  double previous = 1e300;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = split(line);
+    REQUIRE(f.size() == header.size());
+    CHECK(std::stoi(f[c_gen]) == expected_generation++);
+    const double best = std::stod(f[c_best]);
+    CHECK(best <= previous);
+    previous = best;
+    evaluations += std::stoul(f[c_eval]);
+  }
+  CHECK(expected_generation >= 2);
+  CHECK(previous == doctest::Approx(best_ev).epsilon(1e-12));
+  return evaluations;
+}
+
+bool deterministic(const std::string& relative) {
+  return relative.find("timing.csv") == std::string::npos &&
+         relative.find(".png") == std::string::npos && relative.find(".svg") == std::string::npos;
+}
+
+}  // namespace
+
+TEST_CASE("baselines: every pagmo algorithm writes a complete run within the budget, "
+          "the same files for the same seed at 1 and 3 threads") {
+  for (const char* algorithm : kAlgorithms) {
+    INFO("algorithm " << algorithm);
+    Scratch scratch(algorithm);
+    const app::TuneConfig config = tiny_config(algorithm);
+    const std::size_t budget = 8 * 3;
+    const fs::path a = scratch.path() / "a", b = scratch.path() / "b";
+    REQUIRE(run(config, a, 1) == 0);
+    for (const char* file : {"config.toml", "summary.md", "summary.csv"})
+      CHECK(fs::is_regular_file(a / file));
+    CHECK(text_of(a / "config.toml").find(fmt::format("algorithm = \"{}\"", algorithm)) !=
+          std::string::npos);
+    for (const int c : config.cases) {
+      const fs::path case_dir = a / fmt::format("case{}", c);
+      for (const char* file : {"best.json", "history.csv", "transitions.csv", "timing.csv"})
+        CHECK(fs::is_regular_file(case_dir / file));
+      CHECK_FALSE(fs::exists(case_dir / "checkpoint.json"));
+      const nlohmann::json best = nlohmann::json::parse(text_of(case_dir / "best.json"));
+      CHECK(best["algorithm"] == algorithm);
+      CHECK(best["baseline"]["pagmo_version"].is_string());
+      CHECK(best["baseline"]["parameters"].get<std::string>().find("Seed") != std::string::npos);
+      const std::size_t evaluations = best["evaluations"].get<std::size_t>();
+      CHECK(evaluations <= budget);
+      CHECK(evaluations + (std::string(algorithm) == "sea" ? 1 : 8) > budget);  // budget used
+      CHECK(check_history(case_dir / "history.csv", best["Ev"].get<double>()) == evaluations);
+      CHECK(best["kv"].size() == 6);
+      CHECK(best["kp"].size() == 6);
+    }
+    REQUIRE(run(config, b, 3) == 0);
+    const std::vector<std::string> files = files_under(a);
+    CHECK(files == files_under(b));
+    for (const std::string& f : files) {
+      if (!deterministic(f)) continue;
+      INFO("file " << f);
+      CHECK(text_of(a / f) == text_of(b / f));
+    }
+  }
+}
+
+TEST_CASE("baselines: generation 0 is the VSS-GA's initial population (same Ev, same points)") {
+  Scratch scratch("generation0");
+  app::TuneConfig ga_config = tiny_config("vss-ga");
+  ga_config.cases = {1};
+  app::TuneConfig de_config = tiny_config("de");
+  de_config.cases = {1};
+  REQUIRE(run(ga_config, scratch.path() / "ga", 2) == 0);
+  REQUIRE(run(de_config, scratch.path() / "de", 2) == 0);
+  const auto row1 = [](const fs::path& history) {
+    std::istringstream in(text_of(history));
+    std::string header, row;
+    std::getline(in, header);
+    std::getline(in, row);
+    return row;
+  };
+  CHECK(row1(scratch.path() / "ga/case1/history.csv") ==
+        row1(scratch.path() / "de/case1/history.csv"));
+}
+
+TEST_CASE("baselines: the adapter's fitness is GainTuningProblem::evaluate; batch == serial") {
+  const app::TuneConfig config = tiny_config("pso_gen");
+  const sim::SimulationConfig sim_config = app::make_simulation_config(config);
+  auto simulator = std::make_shared<const sim::Simulator>(
+      sim::puma560(), sim::puma560(), app::make_trajectory_config(config, 1), sim_config);
+  const app::GainTuningProblem tuning(simulator);
+  const core::ContainedProblem problem(tuning, sim_config.penalty, {});
+  core::BatchEvaluator evaluator(problem, 3);
+  std::vector<double> lower(6, config.kv_min), upper(6, config.kv_max);
+  lower.resize(12, config.kp_min);
+  upper.resize(12, config.kp_max);
+  // Ten points across the box, one of them a corner (low gains: likely penalized).
+  std::vector<double> points;
+  core::Rng rng(42);
+  for (int i = 0; i < 10; ++i)
+    for (std::size_t j = 0; j < 12; ++j)
+      points.push_back(i == 0 ? lower[j] : rng.uniform(lower[j], upper[j]));
+  const std::vector<double> serial =
+      app::pagmo_fitness(problem, evaluator, lower, upper, points, false);
+  const std::vector<double> batch = app::pagmo_fitness(problem, evaluator, lower, upper, points, true);
+  REQUIRE(serial.size() == 10);
+  REQUIRE(batch.size() == 10);
+  const auto ws = tuning.make_workspace();
+  for (std::size_t i = 0; i < 10; ++i) {
+    INFO("point " << i);
+    const core::EvaluationResult direct =
+        tuning.evaluate(std::span<const double>(points).subspan(i * 12, 12), *ws);
+    CHECK(std::bit_cast<std::uint64_t>(serial[i]) == std::bit_cast<std::uint64_t>(direct.cost));
+    CHECK(std::bit_cast<std::uint64_t>(batch[i]) == std::bit_cast<std::uint64_t>(serial[i]));
+  }
+}
+
+TEST_CASE("baselines: bad input is refused before anything is written") {
+  app::TuneConfig config = tiny_config("cmaes-ish");
+  try {
+    config.validate();
+    FAIL("an unknown algorithm was accepted");
+  } catch (const core::InputError& e) {
+    const std::string what = e.what();
+    CHECK(what.find("ga.algorithm") != std::string::npos);
+    for (const char* name : kAlgorithms) CHECK(what.find(name) != std::string::npos);
+    CHECK(what.find("vss-ga") != std::string::npos);
+  }
+  config = tiny_config("cmaes");
+  config.vss = false;
+  CHECK_THROWS_WITH_AS(config.validate(), doctest::Contains("vss.enabled"), core::InputError);
+  config = tiny_config("de");
+  config.window_generations = 3;
+  CHECK_THROWS_WITH_AS(config.validate(), doctest::Contains("vss.window_generations"),
+                       core::InputError);
+  config = tiny_config("sga");
+  config.mutation_probability = 0.2;
+  CHECK_THROWS_WITH_AS(config.validate(), doctest::Contains("ga.mutation_probability"),
+                       core::InputError);
+  config = tiny_config("sade");
+  config.population = 5;
+  CHECK_THROWS_WITH_AS(config.validate(), doctest::Contains("ga.population"), core::InputError);
+  // The VSS-GA keeps every setting.
+  config = tiny_config("vss-ga");
+  config.vss = false;
+  config.window_generations = 3;
+  CHECK_NOTHROW(config.validate());
+}
+
+TEST_CASE("baselines: a VSS-GA configuration's TOML (and hash) has no algorithm line") {
+  const app::TuneConfig ga = tiny_config("vss-ga");
+  CHECK(app::to_toml(ga).find("algorithm") == std::string::npos);
+  CHECK(app::parse_tune_config(app::to_toml(tiny_config("gaco")), "test").algorithm == "gaco");
+}
