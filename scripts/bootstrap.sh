@@ -13,6 +13,9 @@ packages=(
   libopenmpi-dev openmpi-bin   # MPI sweeps (mpirun -np N vssga sweep ...)
   clang libclang-rt-14-dev     # libFuzzer targets (preset fuzz, scripts/fuzz.sh)
   clang-format-14              # the pinned formatter (scripts/check_format.sh, CI)
+  # optional: the pagmo baselines (ga.algorithm = "de", ...; docs/BASELINES.md). pagmo's CMake
+  # config needs Boost.Serialization and Eigen (already above); without it VSSGA_PAGMO is OFF.
+  libpagmo-dev libboost-serialization-dev
 )
 
 missing=()

@@ -128,8 +128,9 @@ bool deterministic(const std::string& relative) {
 
 }  // namespace
 
-TEST_CASE("baselines: every pagmo algorithm writes a complete run within the budget, "
-          "the same files for the same seed at 1 and 3 threads") {
+TEST_CASE(
+    "baselines: every pagmo algorithm writes a complete run within the budget, "
+    "the same files for the same seed at 1 and 3 threads") {
   for (const char* algorithm : kAlgorithms) {
     INFO("algorithm " << algorithm);
     Scratch scratch(algorithm);
@@ -206,7 +207,8 @@ TEST_CASE("baselines: the adapter's fitness is GainTuningProblem::evaluate; batc
       points.push_back(i == 0 ? lower[j] : rng.uniform(lower[j], upper[j]));
   const std::vector<double> serial =
       app::pagmo_fitness(problem, evaluator, lower, upper, points, false);
-  const std::vector<double> batch = app::pagmo_fitness(problem, evaluator, lower, upper, points, true);
+  const std::vector<double> batch =
+      app::pagmo_fitness(problem, evaluator, lower, upper, points, true);
   REQUIRE(serial.size() == 10);
   REQUIRE(batch.size() == 10);
   const auto ws = tuning.make_workspace();
@@ -255,4 +257,27 @@ TEST_CASE("baselines: a VSS-GA configuration's TOML (and hash) has no algorithm 
   const app::TuneConfig ga = tiny_config("vss-ga");
   CHECK(app::to_toml(ga).find("algorithm") == std::string::npos);
   CHECK(app::parse_tune_config(app::to_toml(tiny_config("gaco")), "test").algorithm == "gaco");
+}
+
+TEST_CASE("baselines: a stopped pagmo case restarts on resume and ends with the same files") {
+  Scratch scratch("resume");
+  const app::TuneConfig config = tiny_config("pso_gen");
+  const fs::path whole = scratch.path() / "whole", stopped = scratch.path() / "stopped";
+  REQUIRE(run(config, whole, 2) == 0);
+  app::StopSource source;
+  source.request();
+  app::TuneRunOptions options;
+  options.threads = 2;
+  options.quiet = true;
+  options.stop = app::StopToken(source);
+  REQUIRE(app::run_tuning(config, stopped, options) == 130);
+  CHECK(fs::exists(stopped / "case1" / "history.csv"));
+  CHECK_FALSE(fs::exists(stopped / "case1" / "best.json"));
+  CHECK_FALSE(fs::exists(stopped / "case1" / "checkpoint.json"));
+  REQUIRE(run(config, stopped, 2) == 0);  // what --resume does: the same config, same directory
+  for (const std::string& f : files_under(whole)) {
+    if (!deterministic(f)) continue;
+    INFO("file " << f);
+    CHECK(text_of(whole / f) == text_of(stopped / f));
+  }
 }

@@ -146,8 +146,8 @@ std::shared_ptr<Context> make_context(const core::EvaluationProblem& problem,
 /// pso_gen and gaco evaluate through the batch evaluator.
 pagmo::algorithm make_algorithm(const std::string& name, unsigned seed, unsigned population) {
   if (name == "sga")
-    return pagmo::algorithm{pagmo::sga(1u, .90, 1., .02, 1., 2u, "exponential", "polynomial",
-                                       "tournament", seed)};
+    return pagmo::algorithm{
+        pagmo::sga(1u, .90, 1., .02, 1., 2u, "exponential", "polynomial", "tournament", seed)};
   if (name == "de") return pagmo::algorithm{pagmo::de(1u, 0.8, 0.9, 2u, 1e-6, 1e-6, seed)};
   if (name == "sade") return pagmo::algorithm{pagmo::sade(1u, 2u, 1u, 1e-6, 1e-6, true, seed)};
   if (name == "de1220")
@@ -165,8 +165,8 @@ pagmo::algorithm make_algorithm(const std::string& name, unsigned seed, unsigned
   if (name == "xnes")
     return pagmo::algorithm{pagmo::xnes(1u, -1, -1, -1, -1, 1e-6, 1e-6, true, true, seed)};
   if (name == "gaco") {
-    pagmo::gaco a(1u, std::min(63u, population), 1.0, 0., 0.01, 1u, 7u, 100000u, 100000u, 0.,
-                  true, seed);
+    pagmo::gaco a(1u, std::min(63u, population), 1.0, 0., 0.01, 1u, 7u, 100000u, 100000u, 0., true,
+                  seed);
     a.set_bfe(pagmo::bfe{TuningBfe{}});
     return pagmo::algorithm{std::move(a)};
   }
@@ -197,7 +197,9 @@ std::string one_line(std::string text) {
 
 }  // namespace
 
-void register_pagmo_baselines() noexcept { set_baseline_runner(&run_pagmo_baseline); }
+void register_pagmo_baselines() noexcept {
+  set_baseline_runner(&run_pagmo_baseline);
+}
 
 BaselineRun run_pagmo_baseline(const TuneConfig& config, const core::EvaluationProblem& problem,
                                core::BatchEvaluator& evaluator,
@@ -205,8 +207,8 @@ BaselineRun run_pagmo_baseline(const TuneConfig& config, const core::EvaluationP
                                const StopToken& stop) {
   const ga::GaConfig ga_config = make_ga_config(config);
   const std::size_t population = ga_config.population;
-  const std::size_t budget =
-      static_cast<std::size_t>(config.population) * static_cast<std::size_t>(config.generations + 1);
+  const std::size_t budget = static_cast<std::size_t>(config.population) *
+                             static_cast<std::size_t>(config.generations + 1);
   std::vector<double> lower, upper;
   for (const ga::Interval& i : ga_config.space.intervals()) {
     lower.push_back(i.lo);
@@ -288,8 +290,9 @@ BaselineRun run_pagmo_baseline(const TuneConfig& config, const core::EvaluationP
       {"algorithm", algorithm.get_name()},
       {"parameters", one_line(algorithm.get_extra_info())},
       {"evolve", "one call per generation (gen = 1), memory = true where pagmo has it"},
-      {"batch_evaluator", (config.algorithm == "pso_gen" || config.algorithm == "gaco") ? "core::BatchEvaluator (pagmo::bfe)"
-                                                  : "none: pagmo evaluates serially"},
+      {"batch_evaluator", (config.algorithm == "pso_gen" || config.algorithm == "gaco")
+                              ? "core::BatchEvaluator (pagmo::bfe)"
+                              : "none: pagmo evaluates serially"},
       {"algorithm_seed", std::to_string(algorithm_seed)},
       {"budget_evaluations", std::to_string(budget)},
       {"evaluations", std::to_string(state.evaluations)},

@@ -41,7 +41,9 @@ const std::vector<std::string>& algorithm_names() {
   return names;
 }
 
-bool is_baseline(const TuneConfig& config) { return config.algorithm != kVssGaAlgorithm; }
+bool is_baseline(const TuneConfig& config) {
+  return config.algorithm != kVssGaAlgorithm;
+}
 
 void check_algorithm_settings(const TuneConfig& config) {
   const auto& names = algorithm_names();
@@ -81,8 +83,12 @@ void check_algorithm_settings(const TuneConfig& config) {
   }
 }
 
-void set_baseline_runner(BaselineRunner runner) noexcept { g_runner.store(runner); }
+void set_baseline_runner(BaselineRunner runner) noexcept {
+  g_runner.store(runner);
+}
 
-BaselineRunner baseline_runner() noexcept { return g_runner.load(); }
+BaselineRunner baseline_runner() noexcept {
+  return g_runner.load();
+}
 
 }  // namespace vssga::app

@@ -177,8 +177,9 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
           display.close_line();
           write_history_files(case_dir, state);
           if (problem.failures() > 0) {
-            spdlog::warn("case {}: {} evaluations failed in this session and were given the penalty",
-                         case_number, problem.failures());
+            spdlog::warn(
+                "case {}: {} evaluations failed in this session and were given the penalty",
+                case_number, problem.failures());
           }
           if (!options.quiet)
             spdlog::warn(

@@ -48,11 +48,10 @@ struct BaselineRun {
 
 /// Runs one case of a baseline: `problem` (the contained tuning problem) evaluated through
 /// `evaluator`, the observer called once per generation as the GA's.
-using BaselineRunner = BaselineRun (*)(const TuneConfig& config,
-                                       const core::EvaluationProblem& problem,
-                                       core::BatchEvaluator& evaluator,
-                                       const std::function<void(const ga::GenerationRecord&)>& observer,
-                                       const StopToken& stop);
+using BaselineRunner = BaselineRun (*)(
+    const TuneConfig& config, const core::EvaluationProblem& problem,
+    core::BatchEvaluator& evaluator,
+    const std::function<void(const ga::GenerationRecord&)>& observer, const StopToken& stop);
 
 /// Installs the runner (the baselines room does, through cli); null uninstalls.
 void set_baseline_runner(BaselineRunner runner) noexcept;
