@@ -34,7 +34,7 @@ vssga_add_app_room(tune
   SOURCES tune_config.cpp algorithm_choice.cpp simulation_setup.cpp robot_source.cpp gain_tuning_problem.cpp
           checkpoint.cpp tune_outputs.cpp progress_display.cpp tune_runner.cpp
   PUBLIC vssga::app_plot vssga::app_io vssga::sim vssga::ga vssga::core
-  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json spdlog::spdlog)
+  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json spdlog::spdlog ${CMAKE_DL_LIBS})
 
 vssga_add_app_room(sweep
   SOURCES sweep_spec.cpp sweep_runner.cpp
@@ -62,19 +62,39 @@ vssga_add_app_room(report
   PUBLIC vssga::app_plot vssga::app_io)
 
 # Equal-budget baselines (ga.algorithm = "sga", "de", ..., docs/BASELINES.md): pagmo2, ESA's
-# optimisation library, Debian's libpagmo-dev. Built when pagmo is found; vssga::app_baselines
-# is the only target that includes pagmo headers. It registers its runner with tune through a
-# function pointer (tune/algorithm_choice.hpp), so tune builds and runs without pagmo.
+# optimisation library, Debian's libpagmo-dev. Built when pagmo is found; the baselines are the
+# only code that includes pagmo headers. Merely loading libpagmo costs about 35 MiB of resident
+# memory (its relocated tables and static initialisers), so the vssga binary does not link it:
+# the baselines are a plugin (vssga_baselines.so next to the binary) that tune loads with
+# dlopen only when a run names a pagmo algorithm (tune/algorithm_choice.cpp); the plugin
+# resolves our symbols against the executable (ENABLE_EXPORTS). vssga::app_baselines, the same
+# objects as a static room, serves the tests.
 find_package(Pagmo CONFIG QUIET)
 option(VSSGA_PAGMO "Build the pagmo baselines (needs pagmo, e.g. libpagmo-dev)" ${Pagmo_FOUND})
 if(VSSGA_PAGMO)
   find_package(Pagmo CONFIG REQUIRED)
-  vssga_add_app_room(baselines
-    SOURCES pagmo_baselines.cpp
-    PUBLIC vssga::app_tune
-    PRIVATE Pagmo::pagmo)
-  target_compile_definitions(vssga_app_baselines PUBLIC VSSGA_HAVE_PAGMO=1)
-  message(STATUS "vssga: pagmo baselines enabled (pagmo ${Pagmo_VERSION})")
+  # Compiled once, position-independent, with the usage requirements of tune (headers and
+  # flags of tune and below; an object library takes no code from what it links).
+  add_library(vssga_baselines_objects OBJECT baselines/src/pagmo_baselines.cpp
+    baselines/src/baselines_plugin.cpp)
+  set_target_properties(vssga_baselines_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(vssga_baselines_objects PUBLIC
+    ${CMAKE_CURRENT_SOURCE_DIR}/baselines/include)
+  target_link_libraries(vssga_baselines_objects PRIVATE vssga::app_tune vssga::options
+    Pagmo::pagmo fmt::fmt)
+
+  add_library(vssga_app_baselines STATIC $<TARGET_OBJECTS:vssga_baselines_objects>)
+  add_library(vssga::app_baselines ALIAS vssga_app_baselines)
+  target_include_directories(vssga_app_baselines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/baselines/include)
+  target_link_libraries(vssga_app_baselines PUBLIC vssga::app_tune vssga::options
+    PRIVATE Pagmo::pagmo fmt::fmt)
+
+  # The plugin: the same objects, pagmo and fmt (shared libraries); nothing of ours.
+  add_library(vssga_baselines MODULE $<TARGET_OBJECTS:vssga_baselines_objects>)
+  set_target_properties(vssga_baselines PROPERTIES PREFIX "" OUTPUT_NAME vssga_baselines
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} LINKER_LANGUAGE CXX)
+  target_link_libraries(vssga_baselines PRIVATE Pagmo::pagmo fmt::fmt)
+  message(STATUS "vssga: pagmo baselines enabled (pagmo ${Pagmo_VERSION}, plugin vssga_baselines.so)")
 else()
   message(STATUS "vssga: pagmo baselines disabled (VSSGA_PAGMO=OFF or no pagmo found)")
 endif()
@@ -90,9 +110,6 @@ target_compile_definitions(vssga_app_cli PRIVATE
 if(VSSGA_MPI)
   target_link_libraries(vssga_app_cli PRIVATE vssga::app_sweep_mpi)
 endif()
-if(VSSGA_PAGMO)
-  target_link_libraries(vssga_app_cli PRIVATE vssga::app_baselines)
-endif()
 
 # Everything but main(), for the suites that drive the commands (tests/app, tests/cli).
 add_library(vssga_app INTERFACE)
@@ -101,5 +118,11 @@ target_link_libraries(vssga_app INTERFACE vssga::app_cli)
 
 add_executable(vssga main.cpp)
 target_link_libraries(vssga PRIVATE vssga::app_cli spdlog::spdlog fmt::fmt vssga::options)
+if(VSSGA_PAGMO)
+  # The plugin's undefined symbols (tune, ga, core) resolve against the executable.
+  set_target_properties(vssga PROPERTIES ENABLE_EXPORTS ON)
+  add_dependencies(vssga vssga_baselines)
+  install(TARGETS vssga_baselines LIBRARY DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 
 install(TARGETS vssga RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

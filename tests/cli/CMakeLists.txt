@@ -15,3 +15,8 @@ if(VSSGA_SANITIZE)
   target_compile_definitions(test_cli PRIVATE VSSGA_SANITIZED=1)
 endif()
 add_dependencies(test_cli vssga)
+if(VSSGA_PAGMO)
+  # The pagmo baselines through the binary, as a user runs them: the plugin next to it.
+  target_compile_definitions(test_cli PRIVATE VSSGA_HAVE_PAGMO=1)
+  add_dependencies(test_cli vssga_baselines)
+endif()

@@ -665,3 +665,37 @@ TEST_CASE(
   }
   MESSAGE("bad inputs tried: " << tried);
 }
+
+#ifdef VSSGA_HAVE_PAGMO
+namespace fs = std::filesystem;
+
+TEST_CASE(
+    "inputs: tune --algorithm runs a pagmo baseline from the plugin; bad names and "
+    "VSS-GA-only settings are refused by name") {
+  test::TempTree dir("algorithm");
+  const fs::path config = dir.write("c.toml",
+                                    "[run]\ncases = [1]\n[ga]\npopulation = 8\ngenerations = 2\n"
+                                    "[trajectory]\ntotal_time_s = 0.5\nramp_time_s = 0.125\n");
+  const test::RunResult ok =
+      test::run_vssga({"tune", "--config", config.string(), "--algorithm", "pso_gen", "--out",
+                       (dir.path() / "run").string(), "--quiet"});
+  REQUIRE_MESSAGE(ok.status == 0, ok.err);
+  const std::string best = test::read_file(dir.path() / "run" / "case1" / "best.json");
+  CHECK(best.find("\"algorithm\": \"pso_gen\"") != std::string::npos);
+
+  const test::RunResult unknown =
+      test::run_vssga({"tune", "--config", config.string(), "--algorithm", "nsga9", "--out",
+                       (dir.path() / "bad").string(), "--quiet"});
+  CHECK(unknown.status == 2);
+  CHECK(unknown.err.find("ga.algorithm") != std::string::npos);
+  CHECK(unknown.err.find("cmaes") != std::string::npos);
+
+  const fs::path vss = dir.write("v.toml", test::tiny_tune_config(8, 2));
+  const test::RunResult refused =
+      test::run_vssga({"tune", "--config", vss.string(), "--algorithm", "cmaes", "--out",
+                       (dir.path() / "vss").string(), "--quiet"});
+  CHECK(refused.status == 2);
+  CHECK(refused.err.find("vss.") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir.path() / "vss"));
+}
+#endif

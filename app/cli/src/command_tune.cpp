@@ -19,10 +19,6 @@
 #include "vssga/core/error.hpp"
 #include "vssga/sim/simulator.hpp"
 
-#ifdef VSSGA_HAVE_PAGMO
-#include "vssga/app/baselines/pagmo_baselines.hpp"
-#endif
-
 namespace vssga::app {
 namespace {
 
@@ -82,6 +78,7 @@ int run_tune(const TuneArguments& args) {
   if (args.no_vss) config.vss = false;
   if (args.algorithm) config.algorithm = *args.algorithm;
   config.validate();
+  if (is_baseline(config)) (void)require_baseline_runner();  // before the output directory
   if (args.print_config) {
     std::cout << to_toml(config);
     return 0;
@@ -108,10 +105,6 @@ int run_tune(const TuneArguments& args) {
 }  // namespace
 
 void register_tune_command(CLI::App& app) {
-#ifdef VSSGA_HAVE_PAGMO
-  // tune and sweep run ga.algorithm = <pagmo name> through the baselines room's runner.
-  register_pagmo_baselines();
-#endif
   auto args = std::make_shared<TuneArguments>();
   CLI::App* cmd = app.add_subcommand(
       "tune", "Tune the 12 gains with the VSS-GA (default: the method's experiment, cases 1-4)");

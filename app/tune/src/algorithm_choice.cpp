@@ -1,10 +1,13 @@
 #include "vssga/app/tune/algorithm_choice.hpp"
 
+#include <dlfcn.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include <algorithm>
 #include <atomic>
+#include <filesystem>
+#include <mutex>
 #include <sstream>
 
 #include "vssga/core/error.hpp"
@@ -89,6 +92,36 @@ void set_baseline_runner(BaselineRunner runner) noexcept {
 
 BaselineRunner baseline_runner() noexcept {
   return g_runner.load();
+}
+
+BaselineRunner require_baseline_runner() {
+  // Loaded once, on first use: a VSS-GA run never maps pagmo (about 35 MiB resident).
+  static std::once_flag once;
+  static std::string failure;
+  std::call_once(once, [] {
+    if (g_runner.load() != nullptr) return;  // linked in (the tests)
+    std::error_code ec;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    const std::string plugin = (exe.parent_path() / kBaselinesPlugin).string();
+    void* handle = ec ? nullptr : ::dlopen(plugin.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) {
+      const char* why = ec ? nullptr : ::dlerror();
+      failure = fmt::format("cannot load {}: {}", plugin, why ? why : ec.message());
+      return;
+    }
+    using Entry = void (*)();
+    const auto entry = reinterpret_cast<Entry>(::dlsym(handle, "vssga_register_baselines"));
+    if (entry == nullptr) {
+      failure = fmt::format("{} has no vssga_register_baselines", plugin);
+      return;
+    }
+    entry();  // the handle stays open for the life of the process
+  });
+  if (const BaselineRunner runner = g_runner.load()) return runner;
+  throw core::InputError("ga.algorithm",
+                         fmt::format("vss-ga (this build has no pagmo baselines: {})",
+                                     failure.empty() ? "VSSGA_PAGMO is OFF" : failure),
+                         "a pagmo algorithm");
 }
 
 }  // namespace vssga::app

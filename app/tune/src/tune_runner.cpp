@@ -55,11 +55,8 @@ void check_finished_case(const std::filesystem::path& best_path, const std::stri
 int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
                const TuneRunOptions& options) {
   const std::string hash = config_hash(config);
-  if (is_baseline(config) && baseline_runner() == nullptr) {
-    throw core::InputError("ga.algorithm",
-                           "vss-ga (this build has no pagmo baselines: VSSGA_PAGMO is OFF)",
-                           fmt::format("\"{}\"", config.algorithm));
-  }
+  // Before anything is written: a build or installation without the baselines refuses.
+  const BaselineRunner baseline = is_baseline(config) ? require_baseline_runner() : nullptr;
   std::filesystem::create_directories(run_dir);
   // One process per run directory; under the lock, any temporary file is a leftover of a
   // killed run (never read: only complete files are renamed into place) and is removed.
@@ -141,7 +138,7 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
             "case {}: a {} run restarts from generation 0 (pagmo runs are not checkpointed)",
             case_number, config.algorithm));
       }
-      BaselineRun run = baseline_runner()(config, problem, evaluator, report, options.stop);
+      BaselineRun run = baseline(config, problem, evaluator, report, options.stop);
       state = std::move(run.state);
       baseline_info = std::move(run.info);
       if (run.stopped) {

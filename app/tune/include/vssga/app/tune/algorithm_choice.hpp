@@ -2,9 +2,10 @@
 /// The choice of optimiser (`ga.algorithm`): this project's VSS-GA, or one of pagmo's
 /// single-objective algorithms run as an equal-budget baseline (docs/BASELINES.md).
 ///
-/// This header knows no pagmo type: the baselines room (vssga::app_baselines, the only target
-/// that includes pagmo) registers its runner here at start-up (cli), so tune runs a baseline
-/// through a function pointer and builds without pagmo.
+/// This header knows no pagmo type: the baselines (app/baselines, the only code that includes
+/// pagmo) install their runner here, so tune runs a baseline through a function pointer and
+/// builds without pagmo. The vssga binary does not link them: require_baseline_runner()
+/// loads the plugin vssga_baselines.so on first use, so a VSS-GA run never maps libpagmo.
 
 #include <cstddef>
 #include <functional>
@@ -53,9 +54,17 @@ using BaselineRunner = BaselineRun (*)(
     core::BatchEvaluator& evaluator,
     const std::function<void(const ga::GenerationRecord&)>& observer, const StopToken& stop);
 
-/// Installs the runner (the baselines room does, through cli); null uninstalls.
+/// The plugin that holds the baselines, next to the executable (app/CMakeLists.txt).
+inline constexpr const char* kBaselinesPlugin = "vssga_baselines.so";
+
+/// Installs the runner (the plugin's entry point, or a test linking the baselines); null
+/// uninstalls.
 void set_baseline_runner(BaselineRunner runner) noexcept;
-/// The installed runner, or null when this build has no pagmo.
+/// The installed runner, or null.
 [[nodiscard]] BaselineRunner baseline_runner() noexcept;
+/// The installed runner; if none, loads the plugin once (dlopen) and lets it install its
+/// runner. Throws core::InputError ("ga.algorithm") when there is none (no pagmo build, or a
+/// plugin that does not load, with dlerror's reason).
+[[nodiscard]] BaselineRunner require_baseline_runner();
 
 }  // namespace vssga::app
