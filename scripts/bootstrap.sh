@@ -15,6 +15,9 @@ packages=(
   clang-format-14              # the pinned formatter (scripts/check_format.sh, CI)
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module (app/python), its tests
   python3-scipy python3-matplotlib   # docs/examples/ (scipy differential evolution, tracking plot)
+  # optional: the pagmo baselines (ga.algorithm = "de", ...; docs/BASELINES.md). pagmo's CMake
+  # config needs Boost.Serialization and Eigen (already above); without it VSSGA_PAGMO is OFF.
+  libpagmo-dev libboost-serialization-dev
 )
 
 missing=()

@@ -27,6 +27,9 @@ add_subdirectory(core)
 add_subdirectory(ga)
 add_subdirectory(app)
 add_subdirectory(cli)
+if(VSSGA_PAGMO)
+  add_subdirectory(baselines)
+endif()
 add_subdirectory(fuzz)
 
 # The Python module's pytest files (tests/python), one CTest test per file, run by Debian's

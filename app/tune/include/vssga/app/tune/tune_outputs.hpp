@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vssga/app/plot/plots.hpp"
@@ -31,8 +32,11 @@ void write_history_files(const std::filesystem::path& case_dir, const ga::GaStat
 /// best.json: Ev, kp, kv, diverged, seed, generations, evaluations, version, config hash, then
 /// vss_space, outside_original (gene names outside the configured space) and underdamped
 /// (axes with Kv_i < 2 sqrt(Kp_i)).
+/// For a pagmo baseline also "algorithm" and "baseline" (the (name, value) pairs of
+/// `baseline_info`: what pagmo ran); a VSS-GA run's best.json has no "algorithm".
 void write_best_json(const std::filesystem::path& case_dir, const ga::GaState& state,
-                     const TuneConfig& config, int case_number, const std::string& hash);
+                     const TuneConfig& config, int case_number, const std::string& hash,
+                     const std::vector<std::pair<std::string, std::string>>& baseline_info = {});
 
 /// Convergence plot (best Ev per generation, NARROWED generations shaded) and the gains plot
 /// (best Kv_i against Kp_i with the critical damping curve Kv = 2 sqrt(Kp)). A plot that cannot
