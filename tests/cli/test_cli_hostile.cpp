@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -168,5 +169,19 @@ TEST_CASE("hostile: verify compares against the whole golden set") {
     fs::create_directories(golden / "small" / "expected");
     const RunResult r = vssga::test::run_vssga({"verify", "--golden", golden.string()});
     CHECK(r.status == 1);
+  }
+}
+
+TEST_CASE("hostile: a path too long for the file system keeps its cause in the message") {
+  TempTree dir("hostile-long-path");
+  const std::string name = (dir.path() / std::string(300, 'x')).string();
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"simulate", "--case", "1", "--out", name},
+        std::vector<std::string>{"tune", "--config", name, "--print-config"}}) {
+    const RunResult r = vssga::test::run_vssga(args);
+    CAPTURE(args[0]);
+    CHECK(r.status == 2);
+    CHECK(r.err.find("(File name too long)") != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
   }
 }

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <system_error>
 
+#include "vssga/app/io/path_text.hpp"
 #include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/io/text_file.hpp"
 #include "vssga/core/atomic_file.hpp"
@@ -40,23 +41,25 @@ std::filesystem::path prepare_output_directory(const std::string& path, const st
   if (ec && ec != std::errc::no_such_file_or_directory) {
     // ENAMETOOLONG, ELOOP, EACCES on a parent, ...: say which.
     throw core::InputError(argument, "a directory that can be created",
-                           fmt::format("\"{}\" ({})", path, ec.message()));
+                           fmt::format("{} ({})", quoted_path(path), ec.message()));
   }
   if (fs::exists(status)) {
     if (!fs::is_directory(status)) {
-      throw core::InputError(argument, "a directory", fmt::format("\"{}\" is a file", path));
+      throw core::InputError(argument, "a directory",
+                             fmt::format("{} is a file", quoted_path(path)));
     }
     if (!allow_existing && !holds_nothing_written(dir)) {
       throw core::InputError(argument, "a new or empty directory (or --force to overwrite)",
-                             fmt::format("\"{}\" already exists", path));
+                             fmt::format("{} already exists", quoted_path(path)));
     }
   } else if (!fs::create_directories(dir, ec) || ec) {
     throw core::InputError(argument, "a directory that can be created",
-                           fmt::format("\"{}\" ({})", path, ec.message()));
+                           fmt::format("{} ({})", quoted_path(path), ec.message()));
   }
   if (::access(dir.c_str(), W_OK) != 0) {
-    throw core::InputError(argument, "a writable directory",
-                           fmt::format("\"{}\" ({})", path, std::system_category().message(errno)));
+    throw core::InputError(
+        argument, "a writable directory",
+        fmt::format("{} ({})", quoted_path(path), std::system_category().message(errno)));
   }
   return dir;
 }

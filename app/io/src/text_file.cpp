@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <system_error>
 
+#include "vssga/app/io/path_text.hpp"
 #include "vssga/core/error.hpp"
 
 namespace vssga::app {
@@ -40,7 +41,7 @@ void require_non_empty_path(const std::string& path, const std::string& argument
 std::string read_text_file(const std::string& path, const std::string& argument,
                            std::size_t max_bytes) {
   require_non_empty_path(path, argument);
-  const std::string shown = fmt::format("\"{}\"", path);
+  const std::string shown = quoted_path(path);
   // O_NONBLOCK: opening a FIFO for reading must not wait for a writer; the kind is checked on
   // the open descriptor, so nothing can be swapped in between the check and the read.
   const Descriptor file{::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK)};
