@@ -82,6 +82,13 @@ if(VSSGA_PAGMO)
     ${CMAKE_CURRENT_SOURCE_DIR}/baselines/include)
   target_link_libraries(vssga_baselines_objects PRIVATE vssga::app_tune vssga::options
     Pagmo::pagmo fmt::fmt)
+  if("address" IN_LIST _vssga_sanitizers)
+    # Under AddressSanitizer Eigen stops assuming glibc's 16-byte malloc alignment
+    # (__SANITIZE_ADDRESS__) and frees through its own aligned allocator, while Debian's libpagmo,
+    # built without it, allocates the Eigen members of its algorithms (cmaes, xnes) with plain
+    # malloc. The code that destroys pagmo's objects must agree with the library that made them.
+    target_compile_definitions(vssga_baselines_objects PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  endif()
 
   add_library(vssga_app_baselines STATIC $<TARGET_OBJECTS:vssga_baselines_objects>)
   add_library(vssga::app_baselines ALIAS vssga_app_baselines)
