@@ -139,6 +139,24 @@ std::string median_iqr(const std::vector<double>& v, bool integer) {
 }
 
 /// Convergence plot: median and inter-quartile band of best Ev per generation, both arms.
+/// " median q1 q3" of the best-so-far Ev at generation index k over `runs` (" NaN NaN NaN"
+/// when no run reached it), widening [lo, hi] to the band: one row cell of a convergence plot.
+void append_median_band(std::string& data, const std::vector<const RunResult*>& runs, std::size_t k,
+                        double& lo, double& hi) {
+  std::vector<double> at;
+  for (const RunResult* r : runs) {
+    if (k < r->best_ev_history.size()) at.push_back(r->best_ev_history[k]);
+  }
+  if (at.empty()) {
+    data += " NaN NaN NaN";
+    return;
+  }
+  const double q1 = quantile(at, 0.25), q3 = quantile(at, 0.75);
+  lo = std::min(lo, q1);
+  hi = std::max(hi, q3);
+  data += fmt::format(" {} {} {}", quantile(at, 0.5), q1, q3);
+}
+
 void convergence_plot(const fs::path& plots, const Group& g, const PlotOptions& plot_options) {
   std::size_t generations = 0;
   for (const auto* arm : {&g.on, &g.off}) {
@@ -149,18 +167,7 @@ void convergence_plot(const fs::path& plots, const Group& g, const PlotOptions& 
   for (std::size_t k = 0; k < generations; ++k) {
     data += std::to_string(k);
     for (const auto* arm : {&g.on, &g.off}) {
-      std::vector<double> at;
-      for (const RunResult* r : *arm) {
-        if (k < r->best_ev_history.size()) at.push_back(r->best_ev_history[k]);
-      }
-      if (at.empty()) {
-        data += " NaN NaN NaN";
-        continue;
-      }
-      const double q1 = quantile(at, 0.25), q3 = quantile(at, 0.75);
-      lo = std::min(lo, q1);
-      hi = std::max(hi, q3);
-      data += fmt::format(" {} {} {}", quantile(at, 0.5), q1, q3);
+      append_median_band(data, *arm, k, lo, hi);
     }
     data += '\n';
   }
@@ -295,18 +302,7 @@ void arms_convergence_plot(const fs::path& plots, const ArmGroup& g,
   for (std::size_t k = 0; k < generations; ++k) {
     data += std::to_string(k);
     for (const Arm& arm : g.arms) {
-      std::vector<double> at;
-      for (const RunResult* r : arm.runs) {
-        if (k < r->best_ev_history.size()) at.push_back(r->best_ev_history[k]);
-      }
-      if (at.empty()) {
-        data += " NaN NaN NaN";
-        continue;
-      }
-      const double q1 = quantile(at, 0.25), q3 = quantile(at, 0.75);
-      lo = std::min(lo, q1);
-      hi = std::max(hi, q3);
-      data += fmt::format(" {} {} {}", quantile(at, 0.5), q1, q3);
+      append_median_band(data, arm.runs, k, lo, hi);
     }
     data += '\n';
   }
