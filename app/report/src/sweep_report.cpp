@@ -139,6 +139,19 @@ std::string median_iqr(const std::vector<double>& v, bool integer) {
 }
 
 /// Convergence plot: median and inter-quartile band of best Ev per generation, both arms.
+/// "case 1, integrator euler": the group a results row belongs to, from the values of its
+/// grouping columns ("all runs" when there are none).
+std::string group_label(const Table& results, std::size_t row,
+                        const std::vector<std::size_t>& group_columns) {
+  std::vector<std::string> parts;
+  for (const std::size_t c : group_columns) {
+    parts.push_back(results.header[c] == "case"
+                        ? fmt::format("case {}", results.rows[row][c])
+                        : fmt::format("{} {}", results.header[c], results.rows[row][c]));
+  }
+  return parts.empty() ? "all runs" : fmt::format("{}", fmt::join(parts, ", "));
+}
+
 /// " median q1 q3" of the best-so-far Ev at generation index k over `runs` (" NaN NaN NaN"
 /// when no run reached it), widening [lo, hi] to the band: one row cell of a convergence plot.
 void append_median_band(std::string& data, const std::vector<const RunResult*>& runs, std::size_t k,
@@ -393,14 +406,7 @@ fs::path write_arms_report(const fs::path& dir, const Table& results,
   std::vector<ArmGroup> groups;
   std::map<std::string, std::size_t> group_of;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    std::vector<std::string> parts;
-    for (const std::size_t c : group_columns) {
-      parts.push_back(results.header[c] == "case"
-                          ? fmt::format("case {}", results.rows[i][c])
-                          : fmt::format("{} {}", results.header[c], results.rows[i][c]));
-    }
-    const std::string label =
-        parts.empty() ? "all runs" : fmt::format("{}", fmt::join(parts, ", "));
+    const std::string label = group_label(results, i, group_columns);
     auto [it, inserted] = group_of.emplace(label, groups.size());
     if (inserted) {
       ArmGroup g{label, slug_of(label), {}};
@@ -700,14 +706,7 @@ fs::path write_report(const fs::path& dir, const PlotOptions& plot_options,
   std::vector<Group> groups;
   std::map<std::string, std::size_t> group_of;
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    std::vector<std::string> parts;
-    for (const std::size_t c : group_columns) {
-      parts.push_back(results.header[c] == "case"
-                          ? fmt::format("case {}", results.rows[i][c])
-                          : fmt::format("{} {}", results.header[c], results.rows[i][c]));
-    }
-    const std::string label =
-        parts.empty() ? "all runs" : fmt::format("{}", fmt::join(parts, ", "));
+    const std::string label = group_label(results, i, group_columns);
     auto [it, inserted] = group_of.emplace(label, groups.size());
     if (inserted) groups.push_back(Group{label, slug_of(label), runs[i].case_number, {}, {}});
     Group& g = groups[it->second];
