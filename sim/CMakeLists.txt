@@ -4,6 +4,7 @@ add_library(vssga_sim STATIC
   src/robot_json.cpp
   src/kinematics.cpp
   src/dynamics.cpp
+  src/state_dynamics.cpp
   src/inverse_kinematics.cpp
   src/trajectory.cpp
   src/controller.cpp

@@ -410,7 +410,7 @@ std::vector<BadInput> catalogue() {
        {},
        2,
        "--q, --qd: expected a state and robot whose dynamics are finite in double precision, "
-       "found a non-finite coriolis (the values overflow)"},
+       "found a non-finite tau, coriolis, jdot_qd (the values overflow)"},
       {"a robot whose dynamics overflow at a named pose",
        {"dynamics", "--pose", "qn", "--robot", "{dir}/heavy.json"},
        {{"heavy.json", robot([](json& d) { d["links"][1]["m"] = 1e308; })}},

@@ -81,3 +81,10 @@ def test_dynamics_bad_state():
         vssga.dynamics(np.zeros(6), [0, 0, np.nan, 0, 0, 0])
     with pytest.raises(ValueError, match=r"^q: .*\"nope\""):
         vssga.dynamics("nope")
+
+
+def test_dynamics_overflow_names_the_fields():
+    with pytest.raises(ValueError, match=r"^q/qd/qdd: expected a state whose dynamics are finite in "
+                                         r"double precision, found a non-finite tau, coriolis, "
+                                         r"jdot_qd \(the values overflow\)$"):
+        vssga.dynamics(np.zeros(6), [1e200, 0, 0, 0, 0, 0])

@@ -1,18 +1,16 @@
 #include "vssga/app/cli/command_dynamics.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
-#include <algorithm>
-#include <cmath>
-#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "vssga/app/cli/cli_values.hpp"
 #include "vssga/app/tune/robot_source.hpp"
 #include "vssga/core/error.hpp"
-#include "vssga/sim/dynamics.hpp"
 #include "vssga/sim/puma560.hpp"
+#include "vssga/sim/state_dynamics.hpp"
 
 namespace vssga::app {
 namespace {
@@ -59,38 +57,28 @@ void run_dynamics(const DynamicsArguments& args) {
 
   const sim::DynamicsOptions options{
       true, !args.no_motor, args.no_friction ? sim::FrictionMode::None : sim::FrictionMode::Full};
-  sim::DynamicsWorkspace ws;
-  nlohmann::json out;
-  out["tau"] = to_json(sim::inverse_dynamics(model, q, qd, qdd, options, ws));
-  out["M"] = to_json(sim::mass_matrix(model, q, options.motor_inertia, ws));
-  out["gravity"] = to_json(sim::gravity_torque(model, q, ws));
-  out["coriolis"] = to_json(sim::coriolis_torque(model, q, qd, ws));
-  out["friction"] = to_json(sim::friction_torque(model, qd, options.friction));
-  sim::compute_joint_trig(model, q, ws.trig);
-  sim::forward_kinematics(model, ws.trig, ws.frames);
-  out["pose"] = to_json(sim::end_effector_pose(ws.frames));
-  sim::Matrix6 jacobian;
-  sim::geometric_jacobian(ws.frames, jacobian);
-  out["jacobian"] = to_json(jacobian);
-  out["jdot_qd"] = to_json(sim::jacobian_dot_times_qd(ws.frames, qd));
-  // Finite inputs can still overflow (|qd| = 1e200 squares to inf); JSON has no inf and
-  // would print null. Refuse the state instead of printing a result that is not one.
-  const std::function<bool(const nlohmann::json&)> finite = [&](const nlohmann::json& j) {
-    if (j.is_array()) return std::all_of(j.begin(), j.end(), finite);
-    return !j.is_number_float() || std::isfinite(j.get<double>());
-  };
-  for (const auto& [key, value] : out.items()) {
-    if (!finite(value)) {
-      // Name what was given: the state (--q or --pose, --qd, --qdd) and the robot file.
-      std::string inputs = args.pose.empty() ? "--q" : "--pose " + args.pose;
-      if (!args.qd.empty()) inputs += ", --qd";
-      if (!args.qdd.empty()) inputs += ", --qdd";
-      if (!args.robot.empty()) inputs += ", --robot " + args.robot;
-      throw core::InputError(inputs,
-                             "a state and robot whose dynamics are finite in double precision",
-                             fmt::format("a non-finite {} (the values overflow)", key));
-    }
+  const sim::StateDynamics d = sim::state_dynamics(model, q, qd, qdd, options);
+  const std::vector<std::string_view> overflowed = sim::non_finite_fields(d);
+  if (!overflowed.empty()) {
+    // JSON has no inf and would print null: refuse the state instead of printing a result that
+    // is not one, naming what was given (the state and the robot file).
+    std::string inputs = args.pose.empty() ? "--q" : "--pose " + args.pose;
+    if (!args.qd.empty()) inputs += ", --qd";
+    if (!args.qdd.empty()) inputs += ", --qdd";
+    if (!args.robot.empty()) inputs += ", --robot " + args.robot;
+    throw core::InputError(
+        inputs, "a state and robot whose dynamics are finite in double precision",
+        fmt::format("a non-finite {} (the values overflow)", fmt::join(overflowed, ", ")));
   }
+  nlohmann::json out;
+  out["tau"] = to_json(d.tau);
+  out["M"] = to_json(d.mass);
+  out["gravity"] = to_json(d.gravity);
+  out["coriolis"] = to_json(d.coriolis);
+  out["friction"] = to_json(d.friction);
+  out["pose"] = to_json(d.pose);
+  out["jacobian"] = to_json(d.jacobian);
+  out["jdot_qd"] = to_json(d.jdot_qd);
   std::cout << out.dump(2) << '\n';
 }
 

@@ -8,6 +8,8 @@
 /// and honoured as `vssga tune` honours SIGINT: after the current generation, checkpoint
 /// written, then KeyboardInterrupt.
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -43,6 +45,7 @@
 #include "vssga/sim/kinematics.hpp"
 #include "vssga/sim/puma560.hpp"
 #include "vssga/sim/simulator.hpp"
+#include "vssga/sim/state_dynamics.hpp"
 
 namespace py = pybind11;
 
@@ -291,37 +294,22 @@ py::dict dynamics(const py::object& q_obj, const py::object& qd_obj, const py::o
       qdd_obj.is_none() ? sim::JointVector::Zero() : joint_vector(qdd_obj, "qdd");
   const sim::DynamicsOptions options{true, motor,
                                      friction ? sim::FrictionMode::Full : sim::FrictionMode::None};
-  sim::DynamicsWorkspace ws;
-  const sim::JointVector tau = sim::inverse_dynamics(model, q, qd, qdd, options, ws);
-  const sim::Matrix6 mass = sim::mass_matrix(model, q, options.motor_inertia, ws);
-  const sim::JointVector gravity = sim::gravity_torque(model, q, ws);
-  const sim::JointVector coriolis = sim::coriolis_torque(model, q, qd, ws);
-  const sim::JointVector friction_tau = sim::friction_torque(model, qd, options.friction);
-  sim::compute_joint_trig(model, q, ws.trig);
-  sim::forward_kinematics(model, ws.trig, ws.frames);
-  const auto pose = sim::end_effector_pose(ws.frames);
-  sim::Matrix6 jacobian;
-  sim::geometric_jacobian(ws.frames, jacobian);
-  const sim::JointVector jdot_qd = sim::jacobian_dot_times_qd(ws.frames, qd);
-  py::dict d;
-  d["tau"] = to_numpy(tau);
-  d["M"] = to_numpy(mass);
-  d["gravity"] = to_numpy(gravity);
-  d["coriolis"] = to_numpy(coriolis);
-  d["friction"] = to_numpy(friction_tau);
-  d["pose"] = to_numpy(pose);
-  d["jacobian"] = to_numpy(jacobian);
-  d["jdot_qd"] = to_numpy(jdot_qd);
-  for (const auto& [key, value] : d) {
-    const auto a = value.cast<py::array_t<double>>();
-    for (py::ssize_t i = 0; i < a.size(); ++i) {
-      if (!std::isfinite(a.data()[i])) {
-        throw core::InputError(
-            "q/qd/qdd", "a state whose dynamics are finite in double precision",
-            fmt::format("a non-finite {} (the values overflow)", key.cast<std::string>()));
-      }
-    }
+  const sim::StateDynamics dyn = sim::state_dynamics(model, q, qd, qdd, options);
+  const std::vector<std::string_view> overflowed = sim::non_finite_fields(dyn);
+  if (!overflowed.empty()) {
+    throw core::InputError(
+        "q/qd/qdd", "a state whose dynamics are finite in double precision",
+        fmt::format("a non-finite {} (the values overflow)", fmt::join(overflowed, ", ")));
   }
+  py::dict d;
+  d["tau"] = to_numpy(dyn.tau);
+  d["M"] = to_numpy(dyn.mass);
+  d["gravity"] = to_numpy(dyn.gravity);
+  d["coriolis"] = to_numpy(dyn.coriolis);
+  d["friction"] = to_numpy(dyn.friction);
+  d["pose"] = to_numpy(dyn.pose);
+  d["jacobian"] = to_numpy(dyn.jacobian);
+  d["jdot_qd"] = to_numpy(dyn.jdot_qd);
   return d;
 }
 
