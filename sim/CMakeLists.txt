@@ -8,6 +8,7 @@ add_library(vssga_sim STATIC
   src/inverse_kinematics.cpp
   src/trajectory.cpp
   src/controller.cpp
+  src/condition_bound.cpp
   src/simulator.cpp
   src/lanes_sse2.cpp
   src/lanes_avx2.cpp

@@ -3,6 +3,7 @@
 #include <utility>
 
 #include "vssga/core/error.hpp"
+#include "vssga/sim/condition_bound.hpp"
 
 namespace vssga::sim {
 
@@ -47,7 +48,11 @@ ControlOutput ResolvedAccelerationController::control(const JointVector& q, cons
                 jacobian_dot_times_qd(dyn.frames, qd);
 
   ws.lu.compute(ws.jacobian);
-  if (!(ws.lu.rcond() >= min_reciprocal_condition_)) {
+  // The estimate only where the cheap certificate cannot vouch for the condition (rarely);
+  // the decision is the estimate's either way. The norm is PartialPivLU's own expression.
+  const double l1_norm = ws.jacobian.cwiseAbs().colwise().sum().maxCoeff();
+  if (!rcond_certainly_at_least(ws.lu, l1_norm, min_reciprocal_condition_) &&
+      !(ws.lu.rcond() >= min_reciprocal_condition_)) {
     out.singular = true;
     out.tau.setZero();
     return out;

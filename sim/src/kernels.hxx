@@ -721,6 +721,39 @@ inline T lu_rcond(const Lu<T>& lu) {
   return select(lu.l1_norm == T(0.0), T(0.0), select(inverse_norm == T(0.0), T(0.0), rcond));
 }
 
+/// True (per lane) where lu_rcond(lu) is certain to be >= min_rcond, from a bound that costs two
+/// positive triangular solves instead of the estimate's up to ten solves; false means "not
+/// known", and the caller then computes the estimate. Why it holds: with P A = L U,
+/// |U^-1| <= M(U)^-1 and |L^-1| <= M(L)^-1 elementwise (M(.): the comparison matrix, |diagonal|
+/// and -|off-diagonal|), so every vector the estimate solves for (a right-hand side of 1-norm
+/// 1) has a 1-norm of at most ||M(U)^-1||_1 ||M(L)^-1||_1 <= bound_u bound_l, where bound_u and
+/// bound_l sum (rather than take the largest of) the entries of M(U)^-T e and M(L)^-T e, so that
+/// a NaN or inf reaches the result. The rounding of the solves and of this product is far
+/// below the factor 1 + 1e-6 kept in reserve. A zero pivot or a NaN gives false. The decision
+/// "singular" is therefore the same as with the estimate alone, bit for bit.
+template <class T>
+inline MaskOf<T> lu_rcond_at_least(const Lu<T>& lu, double min_rcond) {
+  const T (&a)[6][6] = lu.a;
+  T y[6];  // M(U)^T y = e, forward substitution
+  T bound_u(0.0);
+  for (int i = 0; i < 6; ++i) {
+    T s(1.0);
+    for (int k = 0; k < i; ++k) s = s + kabs(a[k][i]) * y[k];
+    y[i] = s / kabs(a[i][i]);
+    bound_u = bound_u + y[i];
+  }
+  T z[6];  // M(L)^T z = e, back substitution (unit diagonal)
+  T bound_l(0.0);
+  for (int i = 5; i >= 0; --i) {
+    T s(1.0);
+    for (int k = i + 1; k < 6; ++k) s = s + kabs(a[k][i]) * z[k];
+    z[i] = s;
+    bound_l = bound_l + z[i];
+  }
+  const T condition_bound = (bound_u * bound_l) * lu.l1_norm;
+  return condition_bound * T(min_rcond * (1.0 + 1e-6)) <= T(1.0);
+}
+
 // ---------------------------------------------------------------- forward dynamics
 
 template <class T>
@@ -807,7 +840,11 @@ inline MaskOf<T> control(const RunInputs& in, const T* q, const T* qd, const Des
     task[i] = start + ((kv[i] * error_rate[i] + kp[i] * error[i]) - jdot[i]);
   }
   lu_compute(ws.jacobian, ws.lu);
-  const MaskOf<T> singular = !(lu_rcond(ws.lu) >= T(in.min_reciprocal_condition));
+  // The estimate only where the cheap bound cannot vouch for the condition (rarely).
+  const MaskOf<T> certain = lu_rcond_at_least(ws.lu, in.min_reciprocal_condition);
+  const MaskOf<T> singular =
+      all_of(certain) ? !LaneTraits<T>::all_true()
+                      : (!certain) & (!(lu_rcond(ws.lu) >= T(in.min_reciprocal_condition)));
   if constexpr (LaneTraits<T>::kLanes == 1) {
     if (singular) {
       for (int i = 0; i < 6; ++i) tau[i] = 0.0;

@@ -6,6 +6,7 @@ vssga_add_test_suite(test_sim
     test_robot_model.cpp
     test_dynamics_properties.cpp
     test_state_dynamics.cpp
+    test_condition_bound.cpp
     test_inverse_kinematics.cpp
     test_no_allocation.cpp
     test_trajectory.cpp
