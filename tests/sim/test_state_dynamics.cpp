@@ -44,8 +44,8 @@ TEST_CASE("state_dynamics: options switch friction and the armature off") {
   const JointVector q = sim::puma560_named_pose("qn").value();
   const JointVector qd = JointVector::Constant(0.5);
   const sim::StateDynamics with = sim::state_dynamics(sim::puma560(), q, qd, qd, {});
-  const sim::StateDynamics without = sim::state_dynamics(
-      sim::puma560(), q, qd, qd, {true, false, sim::FrictionMode::None});
+  const sim::StateDynamics without =
+      sim::state_dynamics(sim::puma560(), q, qd, qd, {true, false, sim::FrictionMode::None});
   CHECK(without.friction == JointVector::Zero());
   CHECK(with.friction != JointVector::Zero());
   // (M + a) - M equals a up to the rounding of the sum.
