@@ -17,7 +17,9 @@ namespace {
 using namespace vssga;
 using sim::Matrix6;
 
-double l1_norm(const Matrix6& a) { return a.cwiseAbs().colwise().sum().maxCoeff(); }
+double l1_norm(const Matrix6& a) {
+  return a.cwiseAbs().colwise().sum().maxCoeff();
+}
 
 /// A random orthogonal matrix (Q of the QR of a random matrix).
 Matrix6 random_orthogonal(test::TestRng& rng) {

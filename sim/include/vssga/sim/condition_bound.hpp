@@ -17,7 +17,7 @@ namespace vssga::sim {
 /// hence its ||A^-1||_1; the rounding of the solves is covered by a reserve of 1 + 1e-6. NaN,
 /// inf and zero pivots give false. The same test runs in the lane kernels
 /// (sim/src/kernels.hxx, lu_rcond_at_least), operation for operation.
-[[nodiscard]] bool rcond_certainly_at_least(const Eigen::PartialPivLU<Matrix6>& lu,
-                                            double l1_norm, double min_rcond);
+[[nodiscard]] bool rcond_certainly_at_least(const Eigen::PartialPivLU<Matrix6>& lu, double l1_norm,
+                                            double min_rcond);
 
 }  // namespace vssga::sim
