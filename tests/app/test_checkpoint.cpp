@@ -57,3 +57,31 @@ TEST_CASE("checkpoint: a truncated or corrupted file is detected") {
   CHECK_THROWS_WITH_AS((void)app::read_checkpoint(path, {hash, 1}),
                        doctest::Contains("the file is truncated or corrupted"), core::InputError);
 }
+
+TEST_CASE(
+    "checkpoint: a baseline's state travels beside the GA state; without one no field is "
+    "written; a baseline field that is not a string is refused") {
+  test::ScratchDir scratch("checkpoint-baseline");
+  const auto path = interrupted_run(scratch);
+  const std::string hash = app::config_hash(test::small_config());
+  const ga::GaState state = app::read_checkpoint(path, {hash, 1});
+  CHECK(app::read_checkpoint_contents(path, {hash, 1}).baseline_state.empty());
+  CHECK(test::file_text(path).find("\"baseline\"") == std::string::npos);
+
+  const auto with = scratch.path() / "with.vck";
+  const std::string opaque = R"({"format":"x","costs":"3ff0000000000000"})";
+  app::write_checkpoint(with, state, {hash, 1}, opaque);
+  const app::CheckpointContents read = app::read_checkpoint_contents(with, {hash, 1});
+  CHECK(read.state == state);
+  CHECK(read.baseline_state == opaque);
+
+  // The same state line with a baseline member of the wrong type (a valid checksum).
+  std::string text = test::file_text(path);
+  const std::string line = text.substr(text.find('\n') + 1);
+  const std::string edited = "{\"baseline\":42," + line.substr(1, line.size() - 2);
+  std::ofstream(with, std::ios::binary | std::ios::trunc)
+      << app::checkpoint_file_text(edited, {hash, 1});
+  CHECK_THROWS_WITH_AS((void)app::read_checkpoint_contents(with, {hash, 1}),
+                       doctest::Contains("\"baseline\": expected a non-empty string, found 42"),
+                       core::InputError);
+}

@@ -21,6 +21,9 @@ using nlohmann::json;
 // 2: the evaluation cache as one string of fixed-width records (1: an array of arrays).
 // Format 3: the header names the case (a checkpoint copied to another case is refused).
 constexpr const char* kFormat = "vssga-checkpoint-3";
+// A pagmo baseline's checkpoint adds this member (CheckpointContents::baseline_state); the
+// format stays 3, as every checkpoint of format 3 still reads (the member is optional).
+constexpr const char* kBaselineField = "baseline";
 
 // Doubles travel as the hex of their bit patterns: exact, and NaN-proof.
 std::string bits_of(double v) {
@@ -300,12 +303,14 @@ std::string checkpoint_file_text(std::string_view state_json, const CheckpointOw
 }
 
 void write_checkpoint(const std::filesystem::path& path, const ga::GaState& state,
-                      const CheckpointOwner& owner) {
+                      const CheckpointOwner& owner, std::string_view baseline_state) {
   // The state without its cache, then the cache spliced in as the object's last member: the
   // line stays one JSON object, and the bulk of it skips nlohmann's per-character escaping.
   const int dimension = cache_dimension(state.cache);
   json document = state_to_json(state);
   document["cache_dimension"] = dimension;
+  // Only a baseline's checkpoint has the field: a VSS-GA checkpoint keeps its bytes.
+  if (!baseline_state.empty()) document[kBaselineField] = std::string(baseline_state);
   std::string state_json = document.dump();
   state_json.pop_back();  // the object's closing brace
   state_json += ",\"cache\":\"";
@@ -316,8 +321,8 @@ void write_checkpoint(const std::filesystem::path& path, const ga::GaState& stat
   core::write_file_atomically(path, parts);
 }
 
-ga::GaState parse_checkpoint(std::string_view text, const std::string& name,
-                             const CheckpointOwner& owner) {
+CheckpointContents parse_checkpoint_contents(std::string_view text, const std::string& name,
+                                             const CheckpointOwner& owner) {
   const std::string& config_hash = owner.config_hash;
   const std::size_t newline = text.find('\n');
   if (newline == std::string_view::npos) {
@@ -363,15 +368,34 @@ ga::GaState parse_checkpoint(std::string_view text, const std::string& name,
         fmt::format("{} (the file is truncated or corrupted)", fnv1a_64_hex(body)));
   }
   try {
-    return state_of_json(json::parse(body));
+    const json document = json::parse(body);
+    CheckpointContents contents{state_of_json(document), {}};
+    if (const auto it = document.find(kBaselineField); it != document.end()) {
+      if (!it->is_string() || it->get_ref<const std::string&>().empty()) {
+        throw std::invalid_argument(fmt::format("\"{}\": expected a non-empty string, found {}",
+                                                kBaselineField, it->dump().substr(0, 40)));
+      }
+      contents.baseline_state = it->get<std::string>();
+    }
+    return contents;
   } catch (const std::exception& e) {
     throw core::InputError(name, "a complete GA state", e.what());
   }
 }
 
+ga::GaState parse_checkpoint(std::string_view text, const std::string& name,
+                             const CheckpointOwner& owner) {
+  return parse_checkpoint_contents(text, name, owner).state;
+}
+
+CheckpointContents read_checkpoint_contents(const std::filesystem::path& path,
+                                            const CheckpointOwner& owner) {
+  return parse_checkpoint_contents(read_text_file(path.string(), "--resume", kMaxRunFileBytes),
+                                   fmt::format("checkpoint {}", path.string()), owner);
+}
+
 ga::GaState read_checkpoint(const std::filesystem::path& path, const CheckpointOwner& owner) {
-  return parse_checkpoint(read_text_file(path.string(), "--resume", kMaxRunFileBytes),
-                          fmt::format("checkpoint {}", path.string()), owner);
+  return read_checkpoint_contents(path, owner).state;
 }
 
 }  // namespace vssga::app

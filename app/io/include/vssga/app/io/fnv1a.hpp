@@ -8,8 +8,13 @@
 
 namespace vssga::app {
 
-[[nodiscard]] constexpr std::uint64_t fnv1a_64(std::string_view bytes) noexcept {
-  std::uint64_t hash = 0xcbf29ce484222325ull;
+/// The hash of nothing, FNV-1a's offset basis.
+inline constexpr std::uint64_t kFnv1a64Start = 0xcbf29ce484222325ull;
+
+/// The hash of `bytes`; with `hash` the hash of earlier bytes, that of both in a row (so a long
+/// sequence can be hashed piece by piece).
+[[nodiscard]] constexpr std::uint64_t fnv1a_64(std::string_view bytes,
+                                               std::uint64_t hash = kFnv1a64Start) noexcept {
   for (const char c : bytes) {
     hash ^= static_cast<unsigned char>(c);
     hash *= 0x100000001b3ull;

@@ -1,7 +1,8 @@
 #pragma once
-/// A GA run's complete state on disk: written atomically after every generation, checksummed,
-/// tagged with the program version and the configuration hash, so that a resume continues
-/// bit for bit and a foreign, truncated or corrupted file is refused, never silently used.
+/// A run's complete state on disk: written atomically after every generation (a pagmo baseline:
+/// see tune_runner.cpp), checksummed, tagged with the program version and the configuration
+/// hash, so that a resume continues bit for bit and a foreign, truncated or corrupted file is
+/// refused, never silently used.
 
 #include <filesystem>
 #include <string>
@@ -18,9 +19,17 @@ struct CheckpointOwner {
   int case_number = 0;
 };
 
-/// Writes `state` to `path` (temporary name, then rename).
+/// What a checkpoint holds: the run as a GA state and, for a pagmo baseline, the state that the
+/// baselines plugin needs beside it to continue (opaque here; written by the plugin). A VSS-GA
+/// run has none: its checkpoint then has no "baseline" field, byte for byte as before.
+struct CheckpointContents {
+  ga::GaState state;
+  std::string baseline_state;
+};
+
+/// Writes `state` and, when not empty, `baseline_state` to `path` (temporary name, then rename).
 void write_checkpoint(const std::filesystem::path& path, const ga::GaState& state,
-                      const CheckpointOwner& owner);
+                      const CheckpointOwner& owner, std::string_view baseline_state = {});
 
 /// Reads a checkpoint written by write_checkpoint. Throws core::InputError naming the file for
 /// a bad checksum, another version, another configuration hash or case, or malformed content.
@@ -28,10 +37,17 @@ void write_checkpoint(const std::filesystem::path& path, const ga::GaState& stat
 /// ga::GeneticAlgorithm::check_compatible.
 [[nodiscard]] ga::GaState read_checkpoint(const std::filesystem::path& path,
                                           const CheckpointOwner& owner);
+/// read_checkpoint, keeping the baseline state too.
+[[nodiscard]] CheckpointContents read_checkpoint_contents(const std::filesystem::path& path,
+                                                          const CheckpointOwner& owner);
 
 /// read_checkpoint on text already in memory; `name` is the field of the errors.
 [[nodiscard]] ga::GaState parse_checkpoint(std::string_view text, const std::string& name,
                                            const CheckpointOwner& owner);
+/// parse_checkpoint, keeping the baseline state too.
+[[nodiscard]] CheckpointContents parse_checkpoint_contents(std::string_view text,
+                                                           const std::string& name,
+                                                           const CheckpointOwner& owner);
 
 /// The file text of a checkpoint whose state line is `state_json` (header with format,
 /// version, configuration hash and the state's checksum). For tools and fuzzing.
