@@ -81,7 +81,7 @@ if(VSSGA_PAGMO)
   target_include_directories(vssga_baselines_objects PUBLIC
     ${CMAKE_CURRENT_SOURCE_DIR}/baselines/include)
   target_link_libraries(vssga_baselines_objects PRIVATE vssga::app_tune vssga::options
-    Pagmo::pagmo fmt::fmt)
+    Pagmo::pagmo fmt::fmt nlohmann_json::nlohmann_json)
   if("address" IN_LIST _vssga_sanitizers)
     # Under AddressSanitizer Eigen stops assuming glibc's 16-byte malloc alignment
     # (__SANITIZE_ADDRESS__) and frees through its own aligned allocator, while Debian's libpagmo,
@@ -94,7 +94,7 @@ if(VSSGA_PAGMO)
   add_library(vssga::app_baselines ALIAS vssga_app_baselines)
   target_include_directories(vssga_app_baselines PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/baselines/include)
   target_link_libraries(vssga_app_baselines PUBLIC vssga::app_tune vssga::options
-    PRIVATE Pagmo::pagmo fmt::fmt)
+    PRIVATE Pagmo::pagmo fmt::fmt nlohmann_json::nlohmann_json)
 
   # The plugin: the same objects, pagmo and fmt (shared libraries); nothing of ours.
   add_library(vssga_baselines MODULE $<TARGET_OBJECTS:vssga_baselines_objects>)

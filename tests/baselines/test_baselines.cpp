@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "vssga/app/baselines/pagmo_baselines.hpp"
+#include "vssga/app/tune/checkpoint.hpp"
 #include "vssga/app/tune/gain_tuning_problem.hpp"
 #include "vssga/app/tune/simulation_setup.hpp"
 #include "vssga/app/tune/tune_runner.hpp"
@@ -132,7 +133,7 @@ TEST_CASE(
     "baselines: every pagmo algorithm writes a complete run within the budget, "
     "the same files for the same seed at 1 and 3 threads") {
   for (const char* algorithm : kAlgorithms) {
-    INFO("algorithm " << algorithm);
+    INFO("algorithm " << std::string(algorithm));
     Scratch scratch(algorithm);
     const app::TuneConfig config = tiny_config(algorithm);
     const std::size_t budget = 8 * 3;
@@ -259,25 +260,148 @@ TEST_CASE("baselines: a VSS-GA configuration's TOML (and hash) has no algorithm 
   CHECK(app::parse_tune_config(app::to_toml(tiny_config("gaco")), "test").algorithm == "gaco");
 }
 
-TEST_CASE("baselines: a stopped pagmo case restarts on resume and ends with the same files") {
-  Scratch scratch("resume");
-  const app::TuneConfig config = tiny_config("pso_gen");
-  const fs::path whole = scratch.path() / "whole", stopped = scratch.path() / "stopped";
-  REQUIRE(run(config, whole, 2) == 0);
-  app::StopSource source;
-  source.request();
+namespace {
+
+/// One case, population 10, 6 generations: a budget of 70 evaluations (sea: 60 generations
+/// after generation 0).
+app::TuneConfig resume_config(const std::string& algorithm) {
+  app::TuneConfig config = tiny_config(algorithm);
+  config.cases = {1};
+  config.population = 10;
+  config.generations = 6;
+  return config;
+}
+
+int run_stopped(const app::TuneConfig& config, const fs::path& dir, std::size_t threads,
+                int stop_after) {
+  app::register_pagmo_baselines();
   app::TuneRunOptions options;
-  options.threads = 2;
+  options.threads = threads;
   options.quiet = true;
-  options.stop = app::StopToken(source);
-  REQUIRE(app::run_tuning(config, stopped, options) == 130);
-  CHECK(fs::exists(stopped / "case1" / "history.csv"));
-  CHECK_FALSE(fs::exists(stopped / "case1" / "best.json"));
-  CHECK_FALSE(fs::exists(stopped / "case1" / "checkpoint.json"));
-  REQUIRE(run(config, stopped, 2) == 0);  // what --resume does: the same config, same directory
-  for (const std::string& f : files_under(whole)) {
-    if (!deterministic(f)) continue;
-    INFO("file " << f);
-    CHECK(text_of(whole / f) == text_of(stopped / f));
+  options.stop_after_generation = stop_after;
+  return app::run_tuning(config, dir, options);
+}
+
+/// The checkpoint's state line as JSON, and the file rebuilt from an edited one (a valid
+/// header and checksum, so that only the content is judged).
+nlohmann::json state_line(const fs::path& checkpoint) {
+  const std::string text = text_of(checkpoint);
+  const std::size_t newline = text.find('\n');
+  return nlohmann::json::parse(text.substr(newline + 1));
+}
+void write_state_line(const fs::path& checkpoint, const nlohmann::json& state,
+                      const std::string& hash) {
+  std::ofstream(checkpoint, std::ios::binary | std::ios::trunc)
+      << app::checkpoint_file_text(state.dump(), {hash, 1});
+}
+
+std::string refusal(const app::TuneConfig& config, const fs::path& dir) {
+  try {
+    (void)run(config, dir, 2);
+  } catch (const core::InputError& e) {
+    return e.what();
   }
+  return "accepted";
+}
+
+}  // namespace
+
+TEST_CASE(
+    "baselines: every pagmo algorithm stopped after generation 3 and resumed continues from its "
+    "checkpoint to the files of an uninterrupted run, byte for byte (pso_gen and gaco at 1 and "
+    "2 threads)") {
+  for (const char* algorithm : kAlgorithms) {
+    const bool batch = std::string(algorithm) == "pso_gen" || std::string(algorithm) == "gaco";
+    for (const std::size_t threads :
+         batch ? std::vector<std::size_t>{1, 2} : std::vector<std::size_t>{2}) {
+      INFO("algorithm " << std::string(algorithm) << ", " << threads << " threads");
+      Scratch scratch(fmt::format("resume-{}-{}", algorithm, threads));
+      const app::TuneConfig config = resume_config(algorithm);
+      const fs::path whole = scratch.path() / "whole", stopped = scratch.path() / "stopped";
+      REQUIRE(run(config, whole, threads) == 0);
+      REQUIRE(run_stopped(config, stopped, threads, 3) == 130);
+      const fs::path case_dir = stopped / "case1";
+      REQUIRE(fs::exists(case_dir / "checkpoint.vck"));
+      CHECK_FALSE(fs::exists(case_dir / "best.json"));
+      const std::string history = text_of(case_dir / "history.csv");
+      CHECK(std::count(history.begin(), history.end(), '\n') == 5);  // header, generations 0-3
+      const nlohmann::json saved = state_line(case_dir / "checkpoint.vck");
+      CHECK(saved["next_generation"] == 4);
+      CHECK(saved["baseline"].is_string());
+      // The first session's wall times: a resume that ran generations 0 to 3 again would
+      // measure them anew.
+      const std::string first_timing = text_of(case_dir / "timing.csv");
+      REQUIRE(run(config, stopped, threads) == 0);  // what --resume does
+      CHECK_FALSE(fs::exists(case_dir / "checkpoint.vck"));
+      CHECK(text_of(case_dir / "timing.csv").rfind(first_timing, 0) == 0);
+      const std::vector<std::string> files = files_under(whole);
+      CHECK(files == files_under(stopped));
+      for (const std::string& f : files) {
+        if (!deterministic(f)) continue;
+        INFO("file " << f);
+        CHECK(text_of(whole / f) == text_of(stopped / f));
+      }
+    }
+  }
+}
+
+TEST_CASE(
+    "baselines: a checkpoint of another algorithm, another pagmo, with costs missing, or without "
+    "the baseline state is refused naming the file") {
+  Scratch scratch("resume-refusals");
+  const app::TuneConfig de = resume_config("de"), pso = resume_config("pso");
+  const fs::path de_dir = scratch.path() / "de", pso_dir = scratch.path() / "pso";
+  REQUIRE(run_stopped(de, de_dir, 2, 2) == 130);
+  REQUIRE(run_stopped(pso, pso_dir, 2, 2) == 130);
+  const fs::path checkpoint = pso_dir / "case1" / "checkpoint.vck";
+  const std::string pso_checkpoint = text_of(checkpoint);
+  const std::string hash = app::config_hash(pso);
+  const auto restore = [&] {
+    std::ofstream(checkpoint, std::ios::binary | std::ios::trunc) << pso_checkpoint;
+  };
+  const auto refused = [&](const std::vector<std::string>& words) {
+    const std::string before = text_of(checkpoint);
+    const std::string what = refusal(pso, pso_dir);
+    INFO("refusal: " << what);
+    CHECK(what.find("checkpoint " + checkpoint.string()) != std::string::npos);
+    for (const std::string& w : words) CHECK(what.find(w) != std::string::npos);
+    CHECK(text_of(checkpoint) == before);  // a refused resume leaves the checkpoint as it was
+    restore();
+  };
+
+  // de's checkpoint in pso's case: another configuration (ga.algorithm is in the hash).
+  fs::copy_file(de_dir / "case1" / "checkpoint.vck", checkpoint,
+                fs::copy_options::overwrite_existing);
+  refused({"expected a checkpoint of this configuration", app::config_hash(de)});
+
+  // The same with pso's hash put on it: the plugin names both algorithms.
+  write_state_line(checkpoint, state_line(de_dir / "case1" / "checkpoint.vck"), hash);
+  refused({"the state of a de run, not of pso"});
+
+  const nlohmann::json state = state_line(checkpoint);
+  nlohmann::json baseline = nlohmann::json::parse(state["baseline"].get<std::string>());
+  const auto with_baseline = [&](const nlohmann::json& b) {
+    nlohmann::json edited = state;
+    edited["baseline"] = b.dump();
+    return edited;
+  };
+
+  nlohmann::json other_pagmo = baseline;
+  other_pagmo["pagmo_version"] = "1.0.0";
+  write_state_line(checkpoint, with_baseline(other_pagmo), hash);
+  refused({"a run of pagmo 1.0.0"});
+
+  nlohmann::json fewer_costs = baseline;
+  const std::string costs = baseline["costs"].get<std::string>();
+  fewer_costs["costs"] = costs.substr(0, costs.size() - 16);
+  write_state_line(checkpoint, with_baseline(fewer_costs), hash);
+  refused({"asked for more than the"});
+
+  nlohmann::json no_baseline = state;
+  no_baseline.erase("baseline");
+  write_state_line(checkpoint, no_baseline, hash);
+  refused({"the state of a pso run", "a VSS-GA checkpoint"});
+
+  // Untouched, it resumes.
+  CHECK(run(pso, pso_dir, 2) == 0);
 }

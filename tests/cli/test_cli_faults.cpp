@@ -218,6 +218,40 @@ TEST_CASE(
                                       << " starts; an uninterrupted run takes " << run_s << " s)");
 }
 
+#ifdef VSSGA_HAVE_PAGMO
+TEST_CASE(
+    "faults: kill -9 of pagmo baselines (sea, gaco) at random moments, then resume: never a "
+    "half-written file, same results") {
+  // sea checkpoints once a population's worth of evaluations has run (10 of its one-offspring
+  // generations), so most kills land between two checkpoints; gaco evaluates in parallel.
+  for (const char* algorithm : {"sea", "gaco"}) {
+    INFO("algorithm " << std::string(algorithm));
+    test::TempTree dir(fmt::format("kill-{}", algorithm));
+    const std::string config_text = fmt::format(
+        "[run]\ncases = [1]\nseed = 5\n\n[ga]\npopulation = 10\ngenerations = 8\nalgorithm = "
+        "\"{}\"\n\n[trajectory]\ntotal_time_s = 0.5\nramp_time_s = 0.125\n",
+        algorithm);
+    const fs::path config = dir.write("c.toml", config_text);
+    const auto start = std::chrono::steady_clock::now();
+    const fs::path whole = reference_run(dir, "whole", config_text);
+    const double run_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto args_of = [&](const fs::path& killed) {
+      if (fs::exists(killed / "config.toml")) return resume_args(killed);
+      std::vector<std::string> args = tune_args(config, killed);
+      args.push_back("--force");
+      return args;
+    };
+    const KillTally t =
+        kill_episodes(dir, 20260114, 6, run_s, args_of,
+                      [&](const fs::path& killed) { check_same_results(whole, killed); });
+    MESSAGE(std::string(algorithm)
+            << ": kill -9 faults injected: " << t.kills << " in " << t.episodes << " runs ("
+            << t.starts << " starts; an uninterrupted run takes " << run_s << " s)");
+  }
+}
+#endif
+
 namespace {
 
 /// 4 tune runs of 6 generations (tiny_sweep.hpp): long enough to be killed in the middle.

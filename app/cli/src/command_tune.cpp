@@ -78,7 +78,7 @@ int run_tune(const TuneArguments& args) {
   if (args.no_vss) config.vss = false;
   if (args.algorithm) config.algorithm = *args.algorithm;
   config.validate();
-  if (is_baseline(config)) (void)require_baseline_runner();  // before the output directory
+  if (is_baseline(config)) (void)require_baseline_starter();  // before the output directory
   if (args.print_config) {
     std::cout << to_toml(config);
     return 0;

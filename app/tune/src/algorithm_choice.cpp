@@ -31,7 +31,7 @@ constexpr Baseline kBaselines[] = {{"sga", 8},  {"de", 8},      {"sade", 8},  {"
 constexpr const char* kGaOnlyKeys[] = {"elites", "tournament_size", "crossover_probability",
                                        "swap_probability", "mutation_probability"};
 
-std::atomic<BaselineRunner> g_runner{nullptr};
+std::atomic<BaselineStarter> g_starter{nullptr};
 
 }  // namespace
 
@@ -86,20 +86,25 @@ void check_algorithm_settings(const TuneConfig& config) {
   }
 }
 
-void set_baseline_runner(BaselineRunner runner) noexcept {
-  g_runner.store(runner);
+std::size_t evaluation_budget(const TuneConfig& config) {
+  return static_cast<std::size_t>(config.population) *
+         static_cast<std::size_t>(config.generations + 1);
 }
 
-BaselineRunner baseline_runner() noexcept {
-  return g_runner.load();
+void set_baseline_starter(BaselineStarter starter) noexcept {
+  g_starter.store(starter);
 }
 
-BaselineRunner require_baseline_runner() {
+BaselineStarter baseline_starter() noexcept {
+  return g_starter.load();
+}
+
+BaselineStarter require_baseline_starter() {
   // Loaded once, on first use: a VSS-GA run never maps pagmo (about 35 MiB resident).
   static std::once_flag once;
   static std::string failure;
   std::call_once(once, [] {
-    if (g_runner.load() != nullptr) return;  // linked in (the tests)
+    if (g_starter.load() != nullptr) return;  // linked in (the tests)
     std::error_code ec;
     const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
     const std::string plugin = (exe.parent_path() / kBaselinesPlugin).string();
@@ -115,9 +120,9 @@ BaselineRunner require_baseline_runner() {
       failure = fmt::format("{} has no vssga_register_baselines", plugin);
       return;
     }
-    entry();  // the handle stays open for the life of the process
+    entry();  // the handle stays open for the life of the process (the cases' vtables live there)
   });
-  if (const BaselineRunner runner = g_runner.load()) return runner;
+  if (const BaselineStarter starter = g_starter.load()) return starter;
   throw core::InputError("ga.algorithm",
                          fmt::format("vss-ga (this build has no pagmo baselines: {})",
                                      failure.empty() ? "VSSGA_PAGMO is OFF" : failure),

@@ -50,13 +50,29 @@ void check_finished_case(const std::filesystem::path& best_path, const std::stri
   }
 }
 
+/// A checkpoint of the VSS-GA holds no baseline state, one of a baseline does (the plugin then
+/// checks that it is its algorithm's). The configuration hash tells them apart already; this
+/// names the mix-up when a file was put together by hand.
+void check_checkpoint_kind(const CheckpointContents& contents, const TuneConfig& config,
+                           const std::string& file) {
+  if (is_baseline(config) && contents.baseline_state.empty()) {
+    throw core::InputError(
+        file, fmt::format("the state of a {} run (a \"baseline\" field)", config.algorithm),
+        "a VSS-GA checkpoint (no \"baseline\" field)");
+  }
+  if (!is_baseline(config) && !contents.baseline_state.empty()) {
+    throw core::InputError(file, "a VSS-GA checkpoint",
+                           "the state of a pagmo baseline (a \"baseline\" field)");
+  }
+}
+
 }  // namespace
 
 int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
                const TuneRunOptions& options) {
   const std::string hash = config_hash(config);
   // Before anything is written: a build or installation without the baselines refuses.
-  const BaselineRunner baseline = is_baseline(config) ? require_baseline_runner() : nullptr;
+  const BaselineStarter baseline = is_baseline(config) ? require_baseline_starter() : nullptr;
   std::filesystem::create_directories(run_dir);
   // One process per run directory; under the lock, any temporary file is a leftover of a
   // killed run (never read: only complete files are renamed into place) and is removed.
@@ -70,7 +86,9 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
     if (std::filesystem::exists(case_dir / layout::kBest)) {
       check_finished_case(case_dir / layout::kBest, hash);
     } else if (std::filesystem::exists(case_dir / layout::kCheckpoint)) {
-      (void)read_checkpoint(case_dir / layout::kCheckpoint, {hash, case_number});
+      const auto path = case_dir / layout::kCheckpoint;
+      check_checkpoint_kind(read_checkpoint_contents(path, {hash, case_number}), config,
+                            fmt::format("checkpoint {}", path.string()));
     }
   }
   core::write_file_atomically(run_dir / layout::kConfig, to_toml(config));
@@ -130,67 +148,93 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
       display.update(sample);
     };
     const auto checkpoint = case_dir / layout::kCheckpoint;
-    ga::GaState state;
-    std::vector<std::pair<std::string, std::string>> baseline_info;
-    if (is_baseline(config)) {
-      // A pagmo run keeps no checkpoint: its algorithm's state is not saved, so a stopped
-      // case restarts from generation 0 on --resume (same seed, so the same files).
-      if (std::filesystem::exists(case_dir / layout::kHistory)) {
-        display.message(fmt::format(
-            "case {}: a {} run restarts from generation 0 (pagmo runs are not checkpointed)",
-            case_number, config.algorithm));
+    const CheckpointOwner owner{hash, case_number};
+    const ga::GeneticAlgorithm algorithm(ga_config, problem, evaluator);
+    // The VSS-GA's state is `ga_state`; a baseline keeps its own in `baseline_case`.
+    ga::GaState ga_state;
+    std::unique_ptr<BaselineCase> baseline_case;
+    const auto current_state = [&]() -> const ga::GaState& {
+      return baseline_case ? baseline_case->state() : ga_state;
+    };
+    // What the checkpoint on disk holds: the state before generation `saved_generation`.
+    int saved_generation = 0;
+    std::size_t saved_evaluations = 0;
+    const auto save = [&] {
+      const ga::GaState& s = current_state();
+      write_checkpoint(checkpoint, s, owner,
+                       baseline_case ? baseline_case->saved_state() : std::string());
+      saved_generation = s.next_generation;
+      saved_evaluations = s.evaluations;
+    };
+    if (std::filesystem::exists(checkpoint)) {
+      CheckpointContents saved = read_checkpoint_contents(checkpoint, owner);
+      const std::string file = fmt::format("checkpoint {}", checkpoint.string());
+      check_checkpoint_kind(saved, config, file);
+      if (baseline) {
+        try {
+          baseline_case = baseline(config, problem, evaluator, &saved, report);
+        } catch (const std::invalid_argument& e) {
+          throw core::InputError(
+              file, fmt::format("a state of this {} run that can be continued", config.algorithm),
+              e.what());
+        }
+      } else {
+        ga_state = std::move(saved.state);
+        try {
+          algorithm.check_compatible(ga_state);
+        } catch (const std::invalid_argument& e) {
+          throw core::InputError(file, "a GA state of this configuration", e.what());
+        }
       }
-      BaselineRun run = baseline(config, problem, evaluator, report, options.stop);
-      state = std::move(run.state);
-      baseline_info = std::move(run.info);
-      if (run.stopped) {
+      saved_generation = current_state().next_generation;
+      saved_evaluations = current_state().evaluations;
+      display.message(
+          fmt::format("case {}: resuming after generation {}", case_number, saved_generation - 1));
+    } else {
+      if (baseline) {
+        baseline_case = baseline(config, problem, evaluator, nullptr, report);
+      } else {
+        ga_state = algorithm.initialize();
+      }
+      save();
+    }
+    // The VSS-GA checkpoints after every generation. A baseline does so once a population's
+    // worth of evaluations has run since its last checkpoint (after every generation but
+    // sea's: one offspring each, about 20 000 generations in a default run, and since a
+    // checkpoint holds the whole history, one per generation would write some 100 GB), when it
+    // has finished, and when it stops.
+    const auto checkpoint_due = [&] {
+      return !baseline_case || baseline_case->finished() ||
+             current_state().evaluations - saved_evaluations >= ga_config.population;
+    };
+    while (true) {
+      const bool hook = options.stop_after_generation &&
+                        current_state().next_generation - 1 >= *options.stop_after_generation;
+      if (options.stop.stop_requested() || hook) {
+        if (current_state().next_generation != saved_generation) save();
         display.close_line();
-        write_history_files(case_dir, state, ga_config.space);
+        write_history_files(case_dir, current_state(), ga_config.space);
+        if (problem.failures() > 0) {
+          spdlog::warn("case {}: {} evaluations failed in this session and were given the penalty",
+                       case_number, problem.failures());
+        }
         if (!options.quiet)
           spdlog::warn(
-              "stopped after generation {} of case {}; vssga tune --resume {} restarts this "
-              "case ({} runs are not checkpointed)",
-              state.next_generation - 1, case_number, run_dir.string(), config.algorithm);
+              "stopped after generation {} of case {}; resume with: vssga tune --resume {}",
+              current_state().next_generation - 1, case_number, run_dir.string());
         return 130;
       }
-    } else {
-      const ga::GeneticAlgorithm algorithm(ga_config, problem, evaluator);
-      if (std::filesystem::exists(checkpoint)) {
-        state = read_checkpoint(checkpoint, {hash, case_number});
-        try {
-          algorithm.check_compatible(state);
-        } catch (const std::invalid_argument& e) {
-          throw core::InputError(fmt::format("checkpoint {}", checkpoint.string()),
-                                 "a GA state of this configuration", e.what());
-        }
-        display.message(fmt::format("case {}: resuming after generation {}", case_number,
-                                    state.next_generation - 1));
+      if (baseline_case ? baseline_case->finished() : algorithm.finished(ga_state)) break;
+      if (baseline_case) {
+        baseline_case->step(report);
       } else {
-        state = algorithm.initialize();
-        write_checkpoint(checkpoint, state, {hash, case_number});
+        algorithm.step(ga_state, report);
       }
-      while (true) {
-        const bool hook = options.stop_after_generation &&
-                          state.next_generation - 1 >= *options.stop_after_generation;
-        if (options.stop.stop_requested() || hook) {
-          display.close_line();
-          write_history_files(case_dir, state, ga_config.space);
-          if (problem.failures() > 0) {
-            spdlog::warn(
-                "case {}: {} evaluations failed in this session and were given the penalty",
-                case_number, problem.failures());
-          }
-          if (!options.quiet)
-            spdlog::warn(
-                "stopped after generation {} of case {}; resume with: vssga tune --resume {}",
-                state.next_generation - 1, case_number, run_dir.string());
-          return 130;
-        }
-        if (algorithm.finished(state)) break;
-        algorithm.step(state, report);
-        write_checkpoint(checkpoint, state, {hash, case_number});
-      }
+      if (checkpoint_due()) save();
     }
+    const ga::GaState& state = current_state();
+    const std::vector<std::pair<std::string, std::string>> baseline_info =
+        baseline_case ? baseline_case->info() : std::vector<std::pair<std::string, std::string>>{};
     display.close_line();
     write_history_files(case_dir, state, ga_config.space);
     // gnuplot is killed on a stop request (and past its time limit), so a signal during the
