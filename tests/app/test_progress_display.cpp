@@ -1,8 +1,14 @@
 // The status line of vssga tune: rewritten in place on a terminal, silent when quiet.
 #include <doctest/doctest.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <memory>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "vssga/app/tune/progress_display.hpp"
 
@@ -29,6 +35,36 @@ ProgressSample sample(int generation) {
   s.case_eta_s = 75;
   s.job_eta_s = 200;
   return s;
+}
+
+/// A baseline's sample: evaluations so far of a budget of `budget`, 6 generations.
+ProgressSample baseline_sample(int case_number, std::size_t evaluations, std::size_t budget) {
+  ProgressSample s = sample(0);
+  s.case_number = case_number;
+  s.generations = 6;
+  s.evaluations = evaluations;
+  s.evaluation_budget = budget;
+  return s;
+}
+
+/// The log lines (Lines mode goes through spdlog) that `feed` makes a Lines display print.
+template <typename Feed>
+std::vector<std::string> logged_lines(Feed feed) {
+  std::ostringstream out;
+  const auto previous = spdlog::default_logger();
+  auto logger = std::make_shared<spdlog::logger>(
+      "progress-test", std::make_shared<spdlog::sinks::ostream_sink_mt>(out));
+  logger->set_pattern("%v");
+  spdlog::set_default_logger(logger);
+  {
+    ProgressDisplay display(stderr, ProgressDisplay::Mode::Lines);
+    feed(display);
+  }
+  spdlog::set_default_logger(previous);
+  std::vector<std::string> lines;
+  std::istringstream in(out.str());
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
 }
 
 }  // namespace
@@ -77,4 +113,64 @@ TEST_CASE("progress display: an open live line is ended before the display goes;
   CHECK(contents(quiet_file).empty());
   std::fclose(file);
   std::fclose(quiet_file);
+}
+
+TEST_CASE(
+    "progress display: a baseline's line counts evaluations against the budget, its ETAs come "
+    "from evaluations") {
+  ProgressSample s = baseline_sample(2, 1234, 20100);
+  s.evaluations_per_s = 123.4;
+  s.case_eta_s = 75;
+  s.job_eta_s = 200;
+  CHECK(ProgressDisplay::status_text(s) ==
+        "case 2 | eval  1234/20100 | best Ev 0.250000 |   123.4 eval/s | ETA 1m15s (job 3m20s)");
+
+  // 100 evaluations in 50 s this session; 300 of 1000 done; two cases after this one.
+  ProgressSample e = baseline_sample(2, 300, 1000);
+  vssga::app::estimate_from_evaluations(e, 100, 50.0, 2);
+  CHECK(e.evaluations_per_s == 2.0);
+  CHECK(e.case_eta_s == 350.0);                         // 700 left at 0.5 s each
+  CHECK(e.job_eta_s == 350.0 + 1000.0);                 // and 2000 more
+  vssga::app::estimate_from_evaluations(e, 0, 0.0, 2);  // nothing timed yet
+  CHECK(e.evaluations_per_s == 0.0);
+  CHECK(e.case_eta_s == 0.0);
+}
+
+TEST_CASE(
+    "progress display: without a terminal a baseline prints one line per generation's worth of "
+    "evaluations and the one that reaches the budget; the VSS-GA one per generation") {
+  // sea: population 10, 6 generations (budget 70): generation 0 then 60 one-offspring ones.
+  const std::vector<std::string> sea = logged_lines([](ProgressDisplay& display) {
+    for (std::size_t evaluations = 10; evaluations <= 70; ++evaluations)
+      display.update(baseline_sample(1, evaluations, 70));
+    display.update(baseline_sample(3, 10, 70));  // the next case starts its own count
+  });
+  REQUIRE(sea.size() == 8);
+  for (std::size_t i = 0; i < 7; ++i) {
+    INFO("line " << i << ": " << sea[i]);
+    CHECK(sea[i].find(fmt::format("case 1 | eval {}/70 |", 10 * (i + 1))) == 0);
+  }
+  CHECK(sea[7].find("case 3 | eval 10/70 |") == 0);
+
+  // A generation of the population's size is always a line; so is a resumed case's first.
+  const std::vector<std::string> pso = logged_lines([](ProgressDisplay& display) {
+    for (std::size_t evaluations = 40; evaluations <= 70; evaluations += 10)
+      display.update(baseline_sample(1, evaluations, 70));
+  });
+  CHECK(pso.size() == 4);
+  // Uneven steps: a line once 10 evaluations have run since the last, and the budget's line.
+  const std::vector<std::string> uneven = logged_lines([](ProgressDisplay& display) {
+    for (const std::size_t evaluations : {10, 15, 21, 25, 31, 35, 39, 45, 49, 55, 59, 65, 69, 70})
+      display.update(baseline_sample(1, evaluations, 70));
+  });
+  std::vector<std::string> expected;
+  for (const std::size_t evaluations : {10, 21, 31, 45, 55, 65, 70})
+    expected.push_back(ProgressDisplay::status_text(baseline_sample(1, evaluations, 70)));
+  CHECK(uneven == expected);
+
+  const std::vector<std::string> ga = logged_lines([](ProgressDisplay& display) {
+    for (int g = 0; g <= 6; ++g) display.update(sample(g));
+  });
+  REQUIRE(ga.size() == 7);
+  CHECK(ga[3] == ProgressDisplay::status_text(sample(3)));
 }

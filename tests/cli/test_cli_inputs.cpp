@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -709,5 +710,30 @@ TEST_CASE(
   CHECK(refused.status == 2);
   CHECK(refused.err.find("vss.") != std::string::npos);
   CHECK_FALSE(fs::exists(dir.path() / "vss"));
+}
+
+TEST_CASE(
+    "inputs: a baseline's progress lines (stderr not a terminal) count evaluations against the "
+    "budget, one per population's worth: 7 for sea's 61 generations") {
+  test::TempTree dir("baseline-progress");
+  const fs::path config =
+      dir.write("c.toml",
+                "[run]\ncases = [1]\n[ga]\npopulation = 10\ngenerations = 6\nalgorithm = "
+                "\"sea\"\n[trajectory]\ntotal_time_s = 0.5\nramp_time_s = 0.125\n");
+  const test::RunResult r = test::run_vssga(
+      {"tune", "--config", config.string(), "--out", (dir.path() / "run").string()});
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  std::vector<std::string> progress;
+  std::istringstream err(r.err);
+  for (std::string line; std::getline(err, line);) {
+    CHECK(line.find(" | gen ") == std::string::npos);
+    if (line.find("case 1 | eval ") != std::string::npos) progress.push_back(line);
+  }
+  REQUIRE(progress.size() == 7);
+  for (std::size_t i = 0; i < progress.size(); ++i) {
+    INFO(progress[i]);
+    CHECK(progress[i].find(fmt::format("case 1 | eval {}/70 | best Ev ", 10 * (i + 1))) !=
+          std::string::npos);
+  }
 }
 #endif

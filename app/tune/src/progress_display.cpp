@@ -4,6 +4,8 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
+
 #include "vssga/app/io/duration.hpp"
 
 namespace vssga::app {
@@ -18,11 +20,32 @@ ProgressDisplay::~ProgressDisplay() {
   close_line();
 }
 
+void estimate_from_evaluations(ProgressSample& sample, std::size_t session_evaluations,
+                               double session_s, std::size_t cases_after) {
+  sample.evaluations_per_s =
+      session_s > 0 ? static_cast<double>(session_evaluations) / session_s : 0;
+  const double per_evaluation =
+      session_evaluations > 0 ? session_s / static_cast<double>(session_evaluations) : 0;
+  const std::size_t left =
+      sample.evaluation_budget - std::min(sample.evaluation_budget, sample.evaluations);
+  sample.case_eta_s = static_cast<double>(left) * per_evaluation;
+  sample.job_eta_s = sample.case_eta_s +
+                     static_cast<double>(cases_after * sample.evaluation_budget) * per_evaluation;
+}
+
 std::string ProgressDisplay::status_text(const ProgressSample& s) {
+  // A baseline: evaluations against the budget, padded to the budget's width so the line
+  // does not jitter; no VSS state (always normal).
   std::string text =
-      fmt::format("case {} | gen {:>4}/{} | best Ev {:.6f} | {:<8} | {:7.1f} eval/s | ETA {}",
-                  s.case_number, s.generation, s.generations, s.best_ev, ga::to_string(s.vss_state),
-                  s.evaluations_per_s, format_duration(s.case_eta_s));
+      s.evaluation_budget > 0
+          ? fmt::format("case {} | eval {:>{}}/{} | best Ev {:.6f} | {:7.1f} eval/s | ETA {}",
+                        s.case_number, s.evaluations,
+                        fmt::formatted_size("{}", s.evaluation_budget), s.evaluation_budget,
+                        s.best_ev, s.evaluations_per_s, format_duration(s.case_eta_s))
+          : fmt::format("case {} | gen {:>4}/{} | best Ev {:.6f} | {:<8} | {:7.1f} eval/s | ETA {}",
+                        s.case_number, s.generation, s.generations, s.best_ev,
+                        ga::to_string(s.vss_state), s.evaluations_per_s,
+                        format_duration(s.case_eta_s));
   if (s.job_eta_s > s.case_eta_s) text += fmt::format(" (job {})", format_duration(s.job_eta_s));
   if (s.gains_outside > 0) {
     text += fmt::format(" | {} gain{} outside the original space", s.gains_outside,
@@ -36,6 +59,11 @@ void ProgressDisplay::update(const ProgressSample& sample) {
     case Mode::Silent:
       return;
     case Mode::Lines:
+      if (sample.evaluation_budget > 0) {
+        if (!line_due(sample)) return;
+        line_case_ = sample.case_number;
+        line_evaluations_ = sample.evaluations;
+      }
       spdlog::info("{}", status_text(sample));
       return;
     case Mode::Live:
@@ -45,6 +73,14 @@ void ProgressDisplay::update(const ProgressSample& sample) {
       line_open_ = true;
       return;
   }
+}
+
+bool ProgressDisplay::line_due(const ProgressSample& s) const {
+  const std::size_t per_generation =
+      std::max<std::size_t>(1, s.evaluation_budget / static_cast<std::size_t>(s.generations + 1));
+  return s.case_number != line_case_ || s.evaluations < line_evaluations_ ||
+         s.evaluations - line_evaluations_ >= per_generation ||
+         s.evaluations >= s.evaluation_budget;
 }
 
 void ProgressDisplay::finish_case(const std::string& final_line) {

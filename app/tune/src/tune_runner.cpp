@@ -128,6 +128,8 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
     const ga::GaConfig ga_config = make_ga_config(config);
     double elapsed_s = 0;
     int generations_timed = 0;
+    // A baseline's progress counts evaluations: so far in the case, and in this session.
+    std::size_t evaluations_done = 0, session_evaluations = 0;
     const auto report = [&](const ga::GenerationRecord& r) {
       elapsed_s += r.wall_time_s;
       ++generations_timed;
@@ -138,6 +140,15 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
       sample.best_ev = r.best_cost;
       sample.vss_state = r.vss_state;
       sample.gains_outside = static_cast<int>(ga_config.space.count_outside(r.best_x));
+      if (baseline) {
+        evaluations_done += r.evaluations;
+        session_evaluations += r.evaluations;
+        sample.evaluations = evaluations_done;
+        sample.evaluation_budget = evaluation_budget(config);
+        estimate_from_evaluations(sample, session_evaluations, elapsed_s, cases_after);
+        display.update(sample);
+        return;
+      }
       sample.evaluations_per_s =
           r.wall_time_s > 0 ? static_cast<double>(r.evaluations) / r.wall_time_s : 0;
       // Estimates from this session's generations (a resumed case has no earlier timings).
@@ -188,6 +199,7 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
       }
       saved_generation = current_state().next_generation;
       saved_evaluations = current_state().evaluations;
+      evaluations_done = saved_evaluations;
       display.message(
           fmt::format("case {}: resuming after generation {}", case_number, saved_generation - 1));
     } else {

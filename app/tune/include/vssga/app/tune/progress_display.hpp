@@ -3,8 +3,12 @@
 /// rewritten in place after every generation (case, generation/total, best Ev, VSS state,
 /// evaluations/s, ETA of the case and of the whole job) and stays as the case's final line.
 /// Anywhere else (CI, a pipe, a log file): one log line per generation, as plain text.
+/// A pagmo baseline counts evaluations instead of generations (docs/BASELINES.md): its
+/// generations may cost one evaluation each (sea), so "generation g/G" would say nothing of
+/// the work done or left.
 /// No Debian package does this for C++; a line of fmt and two escape sequences suffice.
 
+#include <cstddef>
 #include <cstdio>
 #include <string>
 
@@ -22,7 +26,17 @@ struct ProgressSample {
   int gains_outside = 0;
   double evaluations_per_s = 0;
   double case_eta_s = 0, job_eta_s = 0;
+  /// A baseline's line counts these instead of generations: evaluations so far of the case's
+  /// budget (evaluation_budget). Both 0 for the VSS-GA, whose line counts generations.
+  std::size_t evaluations = 0, evaluation_budget = 0;
 };
+
+/// A baseline's rate and ETAs, from this session's evaluations (a resumed case has no earlier
+/// timings): `session_evaluations` run in `session_s` seconds; the case's and the job's ETA
+/// from the evaluations left of sample.evaluation_budget, and of a whole budget for each of
+/// the `cases_after` cases still to come. Sets evaluations_per_s, case_eta_s and job_eta_s.
+void estimate_from_evaluations(ProgressSample& sample, std::size_t session_evaluations,
+                               double session_s, std::size_t cases_after);
 
 class ProgressDisplay {
  public:
@@ -38,7 +52,10 @@ class ProgressDisplay {
 
   [[nodiscard]] Mode mode() const { return mode_; }
 
-  /// After every generation.
+  /// After every generation. In Lines mode a baseline's generation prints only once a
+  /// generation's worth of evaluations (evaluation_budget / (generations + 1), the population)
+  /// has run since the case's last line, or when it reaches the budget: about as many lines
+  /// as the VSS-GA prints, where sea would print one per offspring.
   void update(const ProgressSample& sample);
   /// The case's final line (live: replaces the status line and ends it).
   void finish_case(const std::string& final_line);
@@ -52,9 +69,15 @@ class ProgressDisplay {
   [[nodiscard]] static std::string status_text(const ProgressSample& sample);
 
  private:
+  /// Lines mode, for a baseline: whether this sample gets a line (see update).
+  [[nodiscard]] bool line_due(const ProgressSample& sample) const;
+
   std::FILE* stream_;
   Mode mode_;
   bool line_open_ = false;
+  /// The case and evaluations of the last baseline line printed in Lines mode.
+  int line_case_ = 0;
+  std::size_t line_evaluations_ = 0;
 };
 
 }  // namespace vssga::app
