@@ -1,0 +1,67 @@
+#pragma once
+/// What `vssga report` reads from a sweep directory: results.csv as a checked table, and every
+/// finished run with its history and transitions, each field checked and named by file, line
+/// and column before any report is written.
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace vssga::app {
+
+/// A CSV file as a header and rows of fields, every row checked for the header's width.
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::string path;
+
+  /// The index of column `name`. Throws core::InputError(path, "a column \"name\"", "none").
+  [[nodiscard]] std::size_t column(const std::string& name) const;
+};
+
+/// Reads a CSV file that vssga wrote (a bounded read of a regular file, refused naming "DIR").
+/// Throws core::InputError for an empty file and, naming "<path>:<line>", a row whose width
+/// differs from the header's.
+[[nodiscard]] CsvTable read_csv_table(const std::filesystem::path& path);
+
+/// One finished run as the reports need it: its row of results.csv and its history.
+struct ReportedRun {
+  std::string id;
+  int case_number = 0;
+  std::string seed;
+  bool vss = false;
+  double best_ev = 0;
+  bool diverged = false;
+  double generations_to_1pct = 0;
+  double last_improvement = 0;
+  /// The best gains (results.csv kv1..kv6, kp1..kp6).
+  std::vector<double> kv, kp;
+  /// Best-so-far Ev per generation (history.csv best_ev), generation 0 first.
+  std::vector<double> best_ev_history;
+  /// Changes of search space to NARROWED (transitions.csv).
+  int narrowings = 0;
+};
+
+/// A sweep directory as read: results.csv, its runs (runs[i] is results.rows[i]) and where the
+/// columns the reports need are.
+struct SweepResults {
+  CsvTable results;
+  std::vector<ReportedRun> runs;
+  /// Column indices in results.csv; the axis columns lie between id and hash.
+  std::size_t id_column = 0, hash_column = 0, seed_column = 0, vss_column = 0, case_column = 0;
+  /// The [sweep] name of DIR/sweep.toml (empty without one).
+  std::string sweep_name;
+};
+
+/// Reads DIR/results.csv, checks every field of it (booleans, finite numbers, cases 1..4, each
+/// run once, run ids that name a folder under runs/), then each run's history.csv and
+/// transitions.csv. Throws core::InputError naming the file, line and column of the first bad
+/// field, or "DIR" when DIR holds no results.csv; a results.csv without rows is refused.
+[[nodiscard]] SweepResults read_sweep_results(const std::filesystem::path& dir);
+
+/// The value of `field` of every run, in their order.
+[[nodiscard]] std::vector<double> values_of(const std::vector<const ReportedRun*>& runs,
+                                            double ReportedRun::*field);
+
+}  // namespace vssga::app

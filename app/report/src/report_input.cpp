@@ -1,0 +1,175 @@
+#include "vssga/app/report/report_input.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "vssga/app/io/csv_text.hpp"
+#include "vssga/app/io/numbers.hpp"
+#include "vssga/app/io/run_layout.hpp"
+#include "vssga/app/io/text_file.hpp"
+#include "vssga/app/io/toml_schema.hpp"
+#include "vssga/core/error.hpp"
+
+namespace vssga::app {
+namespace {
+
+namespace fs = std::filesystem;
+using core::InputError;
+
+/// The [sweep] name of a sweep file (empty without one), read with the TOML parser: a
+/// malformed file, or a name that is not a string, is refused naming the file.
+std::string sweep_name_of(const fs::path& path) {
+  if (!fs::exists(path)) return "";
+  const toml::table file =
+      parse_toml(read_text_file(path.string(), "DIR", kMaxInputFileBytes), path.string());
+  const toml::node* sweep = file.get("sweep");
+  if (sweep == nullptr) return "";
+  const toml::table* table = sweep->as_table();
+  if (table == nullptr)
+    throw InputError(path.string() + ": sweep", "a table", toml_type_name(*sweep));
+  const toml::node* name = table->get("name");
+  if (name == nullptr) return "";
+  const auto text = name->value<std::string>();
+  if (!text) throw InputError(path.string() + ": sweep.name", "a string", toml_type_name(*name));
+  std::string title = *text;
+  for (char& c : title) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';  // one heading line
+  }
+  return title;
+}
+
+/// A run's history and transitions, into `r`.
+void read_run_files(const fs::path& dir, ReportedRun& r) {
+  const fs::path case_dir = layout::case_dir(dir / layout::kRuns / r.id, r.case_number);
+  const CsvTable history = read_csv_table(case_dir / layout::kHistory);
+  const std::size_t c_best = history.column("best_ev");
+  for (std::size_t h = 0; h < history.rows.size(); ++h) {
+    r.best_ev_history.push_back(parse_number(
+        history.rows[h][c_best], fmt::format("{}:{} column best_ev", history.path, h + 2)));
+  }
+  const fs::path transitions_path = case_dir / layout::kTransitions;
+  if (fs::exists(transitions_path)) {
+    const CsvTable transitions = read_csv_table(transitions_path);
+    const std::size_t c_to = transitions.column("to");
+    for (const auto& t : transitions.rows) r.narrowings += t[c_to] == "narrowed";
+  }
+}
+
+}  // namespace
+
+std::size_t CsvTable::column(const std::string& name) const {
+  const auto it = std::find(header.begin(), header.end(), name);
+  if (it == header.end()) throw InputError(path, fmt::format("a column \"{}\"", name), "none");
+  return static_cast<std::size_t>(it - header.begin());
+}
+
+CsvTable read_csv_table(const fs::path& path) {
+  CsvTable table;
+  table.path = path.string();
+  const std::vector<std::string> lines =
+      lines_of(read_text_file(path.string(), "DIR", kMaxRunFileBytes));
+  if (lines.empty()) throw InputError(table.path, "a CSV header", "an empty file");
+  table.header = split_fields(lines.front());
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    table.rows.push_back(split_fields(lines[i]));
+    if (table.rows.back().size() != table.header.size()) {
+      throw InputError(fmt::format("{}:{}", table.path, i + 1),
+                       fmt::format("{} fields", table.header.size()),
+                       std::to_string(table.rows.back().size()));
+    }
+  }
+  return table;
+}
+
+SweepResults read_sweep_results(const fs::path& dir) {
+  const fs::path results_path = dir / layout::kResults;
+  if (!fs::exists(results_path)) {
+    throw InputError("DIR", "a sweep directory with results.csv (vssga sweep --out DIR)",
+                     fmt::format("\"{}\"", dir.string()));
+  }
+  SweepResults out;
+  out.results = read_csv_table(results_path);
+  const CsvTable& results = out.results;
+  out.id_column = results.column("run_id");
+  out.case_column = results.column("case");
+  out.seed_column = results.column("seed");
+  out.vss_column = results.column("vss");
+  out.hash_column = results.column("config_hash");
+  const std::size_t c_ev = results.column("best_ev"), c_div = results.column("best_diverged"),
+                    c_g1 = results.column("generations_to_1pct"),
+                    c_last = results.column("last_improvement_generation");
+  out.sweep_name = sweep_name_of(dir / layout::kSweepFile);
+
+  // Every field is checked, named by line and column: a boolean is exactly true or false (or
+  // 0/1 for best_diverged), a number finite, and a run appears once.
+  out.runs.reserve(results.rows.size());
+  std::map<std::string, std::size_t> line_of_id, line_of_index;
+  const std::size_t c_index = results.column("run_index");
+  for (std::size_t i = 0; i < results.rows.size(); ++i) {
+    const auto& row = results.rows[i];
+    const std::size_t line = i + 2;
+    const auto where = [&](std::size_t column) {
+      return fmt::format("{}:{} column {}", results.path, line, results.header[column]);
+    };
+    const auto number = [&](std::size_t column) {
+      return parse_number(row[column], where(column));
+    };
+    const auto integer = [&](std::size_t column, double lo, double hi) {
+      const double v = number(column);
+      if (v != std::floor(v) || v < lo || v > hi) {
+        throw InputError(where(column), fmt::format("an integer in {}..{}", lo, hi), row[column]);
+      }
+      return v;
+    };
+    const auto boolean = [&](std::size_t column, const char* yes, const char* no) {
+      if (row[column] == yes) return true;
+      if (row[column] == no) return false;
+      throw InputError(where(column), fmt::format("{} or {}", yes, no),
+                       fmt::format("\"{}\"", row[column]));
+    };
+    const auto once = [&](std::map<std::string, std::size_t>& seen, std::size_t column) {
+      if (const auto [it, inserted] = seen.emplace(row[column], line); !inserted) {
+        throw InputError(where(column), "one row per run",
+                         fmt::format("\"{}\" again (line {} too)", row[column], it->second));
+      }
+    };
+    (void)integer(c_index, 0, 1e9);
+    once(line_of_index, c_index);
+    once(line_of_id, out.id_column);
+    ReportedRun r;
+    r.id = row[out.id_column];
+    if (r.id.empty() || r.id.find_first_of("/\\") != std::string::npos || r.id == "." ||
+        r.id == "..") {
+      throw InputError(where(out.id_column), "a run directory name under runs/",
+                       fmt::format("\"{}\"", r.id));
+    }
+    r.case_number = static_cast<int>(integer(out.case_column, 1, 4));
+    r.seed = row[out.seed_column];
+    r.vss = boolean(out.vss_column, "true", "false");
+    r.best_ev = number(c_ev);
+    r.diverged = boolean(c_div, "1", "0");
+    r.generations_to_1pct = number(c_g1);
+    r.last_improvement = number(c_last);
+    for (int k = 1; k <= 6; ++k) {
+      r.kv.push_back(number(results.column(fmt::format("kv{}", k))));
+      r.kp.push_back(number(results.column(fmt::format("kp{}", k))));
+    }
+    out.runs.push_back(std::move(r));
+  }
+  // Then each run's files: the whole results.csv is checked before any of them is read.
+  for (ReportedRun& r : out.runs) read_run_files(dir, r);
+  if (out.runs.empty()) throw InputError(results.path, "at least one finished run", "no rows");
+  return out;
+}
+
+std::vector<double> values_of(const std::vector<const ReportedRun*>& runs,
+                              double ReportedRun::*field) {
+  std::vector<double> out;
+  for (const ReportedRun* r : runs) out.push_back(r->*field);
+  return out;
+}
+
+}  // namespace vssga::app
