@@ -58,8 +58,10 @@ else()
 endif()
 
 vssga_add_app_room(report
-  SOURCES sweep_report.cpp report_input.cpp report_text.cpp convergence_data.cpp two_arm_report.cpp
-          arms_report.cpp mann_whitney.cpp quantiles.cpp
+  SOURCES sweep_report.cpp report_input.cpp report_text.cpp convergence_measures.cpp
+          convergence_data.cpp two_arm_report.cpp arm_groups.cpp arm_comparisons.cpp
+          arms_convergence.cpp arms_tables.cpp arms_report.cpp
+          mann_whitney.cpp quantiles.cpp
   PUBLIC vssga::app_plot vssga::app_io)
 
 # Equal-budget baselines (ga.algorithm = "sga", "de", ..., docs/BASELINES.md): pagmo2, ESA's

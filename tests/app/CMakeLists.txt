@@ -8,6 +8,7 @@ vssga_add_test_suite(test_app
     test_cli_values.cpp
     test_sweep_spec.cpp
     test_sweep_run.cpp
+    test_sweep_report.cpp
     test_mann_whitney.cpp
     test_progress_display.cpp
   LIBS vssga::app spdlog::spdlog

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -45,6 +46,22 @@ std::string file_text(const std::filesystem::path& path) {
   std::ostringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();
+}
+
+WithoutPlots::WithoutPlots(const std::filesystem::path& dir)
+    : old_path_(std::getenv("PATH") ? std::getenv("PATH") : "") {
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path fake = dir / "gnuplot";
+  std::ofstream(fake) << "#!/bin/sh\n/bin/cat > /dev/null\nexit 1\n";
+  std::filesystem::permissions(fake, std::filesystem::perms::owner_all);
+  ::setenv("PATH", (dir.string() + ":" + old_path_).c_str(), 1);
+  old_level_ = spdlog::get_level();
+  spdlog::set_level(spdlog::level::err);
+}
+
+WithoutPlots::~WithoutPlots() {
+  ::setenv("PATH", old_path_.c_str(), 1);
+  spdlog::set_level(old_level_);
 }
 
 }  // namespace vssga::test

@@ -1,6 +1,8 @@
 #pragma once
 /// Helpers of the app tests: scratch directories, small tuning runs, file comparison.
 
+#include <spdlog/spdlog.h>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -29,5 +31,20 @@ class ScratchDir {
 [[nodiscard]] std::vector<std::string> files_under(const std::filesystem::path& dir);
 
 [[nodiscard]] std::string file_text(const std::filesystem::path& path);
+
+/// Plots are not what most tests check and gnuplot costs ~1 s per run: while alive, a
+/// stand-in `gnuplot` in `dir` that renders nothing comes first on PATH, and warnings are
+/// silenced.
+class WithoutPlots {
+ public:
+  explicit WithoutPlots(const std::filesystem::path& dir);
+  ~WithoutPlots();
+  WithoutPlots(const WithoutPlots&) = delete;
+  WithoutPlots& operator=(const WithoutPlots&) = delete;
+
+ private:
+  std::string old_path_;
+  spdlog::level::level_enum old_level_;
+};
 
 }  // namespace vssga::test

@@ -29,32 +29,6 @@ namespace fs = std::filesystem;
 /// 4 tune runs of 3 generations (tiny_sweep.hpp).
 const std::string kTinySweep = test::tiny_sweep_toml(3);
 
-/// Plots are not what these tests check and gnuplot costs ~1 s per run: while alive, a
-/// stand-in `gnuplot` that renders nothing comes first on PATH, and warnings are silenced.
-class WithoutPlots {
- public:
-  explicit WithoutPlots(const fs::path& dir)
-      : old_path_(std::getenv("PATH") ? std::getenv("PATH") : "") {
-    fs::create_directories(dir);
-    const fs::path fake = dir / "gnuplot";
-    std::ofstream(fake) << "#!/bin/sh\n/bin/cat > /dev/null\nexit 1\n";
-    fs::permissions(fake, fs::perms::owner_all);
-    ::setenv("PATH", (dir.string() + ":" + old_path_).c_str(), 1);
-    old_level_ = spdlog::get_level();
-    spdlog::set_level(spdlog::level::err);
-  }
-  ~WithoutPlots() {
-    ::setenv("PATH", old_path_.c_str(), 1);
-    spdlog::set_level(old_level_);
-  }
-  WithoutPlots(const WithoutPlots&) = delete;
-  WithoutPlots& operator=(const WithoutPlots&) = delete;
-
- private:
-  std::string old_path_;
-  spdlog::level::level_enum old_level_;
-};
-
 app::SweepOutcome sweep(const app::SweepPlan& plan, const fs::path& dir, std::size_t jobs,
                         std::size_t threads, app::Shard shard = {},
                         std::optional<std::pair<std::size_t, int>> stop = {}, bool force = false) {
@@ -79,7 +53,7 @@ std::size_t rows_of(const fs::path& csv) {
 TEST_CASE(
     "sweep shards: 0/3, 1/3 and 2/3 merged give the unsharded sweep's results byte for byte") {
   test::ScratchDir scratch("sweep-shards");
-  const WithoutPlots no_plots(scratch.path() / "bin");
+  const test::WithoutPlots no_plots(scratch.path() / "bin");
   const app::SweepPlan plan = app::parse_sweep(kTinySweep, "tiny.toml");
   REQUIRE(plan.runs.size() == 4);
 
@@ -128,7 +102,7 @@ TEST_CASE(
 TEST_CASE(
     "sweep resume: a stopped sweep skips its finished runs and continues the interrupted one") {
   test::ScratchDir scratch("sweep-resume");
-  const WithoutPlots no_plots(scratch.path() / "bin");
+  const test::WithoutPlots no_plots(scratch.path() / "bin");
   const app::SweepPlan plan = app::parse_sweep(kTinySweep, "tiny.toml");
   const fs::path whole = scratch.path() / "whole";
   REQUIRE(sweep(plan, whole, 1, 1).status == 0);
@@ -164,7 +138,7 @@ TEST_CASE(
     "sweep directory: a foreign directory, a changed configuration and a second writer are "
     "refused") {
   test::ScratchDir scratch("sweep-dir");
-  const WithoutPlots no_plots(scratch.path() / "bin");
+  const test::WithoutPlots no_plots(scratch.path() / "bin");
   const app::SweepPlan plan = app::parse_sweep(kTinySweep, "tiny.toml");
 
   const fs::path foreign = scratch.path() / "foreign";
@@ -238,7 +212,7 @@ TEST_CASE(
     "sweep: a damaged checkpoint fails its run, by name, and the other runs still finish "
     "(exit 2)") {
   test::ScratchDir scratch("sweep-bad-checkpoint");
-  const WithoutPlots no_plots(scratch.path() / "bin");
+  const test::WithoutPlots no_plots(scratch.path() / "bin");
   const app::SweepPlan plan = app::parse_sweep(kTinySweep, "tiny.toml");
   const fs::path dir = scratch.path() / "sweep";
   // Runs 0 and 1 finished, run 2 stopped with a checkpoint, run 3 not started.
@@ -267,7 +241,7 @@ TEST_CASE(
 
 TEST_CASE("sweep: another plan, or a runs/ that is a file, is refused before anything is written") {
   test::ScratchDir scratch("sweep-validate-first");
-  const WithoutPlots no_plots(scratch.path() / "bin");
+  const test::WithoutPlots no_plots(scratch.path() / "bin");
   const app::SweepPlan plan = app::parse_sweep(kTinySweep, "tiny.toml");
   const fs::path dir = scratch.path() / "sweep";
   REQUIRE(sweep(plan, dir, 2, 1).status == 0);
@@ -318,7 +292,7 @@ TEST_CASE(
     "sweep merge: symbolic links, FIFOs and dangling links in a run directory are refused by "
     "name, never followed; a failed merge leaves no temporary directory") {
   test::ScratchDir scratch("sweep-merge-links");
-  const WithoutPlots no_plots(scratch.path() / "bin");
+  const test::WithoutPlots no_plots(scratch.path() / "bin");
   const app::SweepPlan plan = app::parse_sweep(kTinySweep, "tiny.toml");
   const fs::path shard = scratch.path() / "shard";
   REQUIRE(sweep(plan, shard, 2, 1).status == 0);
@@ -369,7 +343,7 @@ TEST_CASE(
     "report: a results.csv with a bad boolean, a NaN or a repeated run is refused by row and "
     "column") {
   test::ScratchDir scratch("sweep-report-rows");
-  const WithoutPlots no_plots(scratch.path() / "bin");
+  const test::WithoutPlots no_plots(scratch.path() / "bin");
   const app::SweepPlan plan = app::parse_sweep(kTinySweep, "tiny.toml");
   const fs::path dir = scratch.path() / "sweep";
   REQUIRE(sweep(plan, dir, 2, 1).status == 0);
@@ -432,7 +406,7 @@ TEST_CASE(
 
 TEST_CASE("report --arms: every arm against the reference, Holm-corrected, one plot per case") {
   test::ScratchDir scratch("sweep-report-arms");
-  const WithoutPlots no_plots(scratch.path() / "bin");
+  const test::WithoutPlots no_plots(scratch.path() / "bin");
   const std::string toml = R"([sweep]
 name = "arms"
 [base.ga]

@@ -97,6 +97,23 @@ void append_sweep_and_report_inputs(std::vector<BadInput>& c) {
   report("a report of a repeated run", row("true", "0.1", "0") + row("true", "0.1", "0"),
          "{dir}/results.csv:3 column run_index: expected one row per run, found \"0\" again (line "
          "2 too)");
+  // The runs' own files: a history without the evaluations of each generation, and an arm
+  // axis that the sweep lacks (named with the valid ones).
+  const std::string history = "runs/0000-case1/case1/history.csv";
+  c.push_back({"a report of a run whose history has no evaluations column",
+               {"report", "{dir}"},
+               {{"results.csv", header + row("true", "0.1", "0")},
+                {history, "generation,best_ev\n0,0.1\n"}},
+               2,
+               "{dir}/" + history +
+                   ":1 column evaluations: expected a column \"evaluations\" in the header, found "
+                   "a header of 2 columns without it"});
+  c.push_back({"a report --arms algorithm of a sweep without that axis",
+               {"report", "{dir}", "--arms", "algorithm"},
+               {{"results.csv", header + row("true", "0.1", "0")},
+                {history, "generation,best_ev,evaluations\n0,0.1,16\n"}},
+               2,
+               "--arms: expected an axis of the sweep: vss, found \"algorithm\""});
 }
 
 std::vector<BadInput> catalogue() {

@@ -174,11 +174,13 @@ void register_report_command(CLI::App& app) {
   cmd->add_option("DIR", args->dir, "sweep directory (with results.csv and runs/)")->required();
   cmd->add_flag("--quiet", args->quiet, "do not print the report");
   cmd->add_option("--arms", args->arms,
-                  "compare every value of this axis (e.g. vss_space; the runs with VSS off are "
-                  "one more arm): medians, IQR, Mann-Whitney U against --reference with Holm "
-                  "correction, one convergence plot per case");
+                  "compare every value of this axis (e.g. vss_space, algorithm; the runs with VSS "
+                  "off are one more arm): medians, IQR, Mann-Whitney U against --reference with "
+                  "Holm correction, convergence against generation and evaluations, per "
+                  "case");
   cmd->add_option("--reference", args->reference,
-                  "the arm the others are tested against (default: VSS off, else the first)");
+                  "the arm the others are tested against (default: the VSS-GA for --arms "
+                  "algorithm, else VSS off, else the first)");
   cmd->callback([args] {
     if (!args->reference.empty() && args->arms.empty()) {
       throw core::InputError("--reference", "--arms AXIS with it", "--reference alone");

@@ -11,6 +11,7 @@
 #include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/io/text_file.hpp"
 #include "vssga/app/io/toml_schema.hpp"
+#include "vssga/app/report/convergence_measures.hpp"
 #include "vssga/core/error.hpp"
 
 namespace vssga::app {
@@ -45,11 +46,31 @@ std::string sweep_name_of(const fs::path& path) {
 void read_run_files(const fs::path& dir, ReportedRun& r) {
   const fs::path case_dir = layout::case_dir(dir / layout::kRuns / r.id, r.case_number);
   const CsvTable history = read_csv_table(case_dir / layout::kHistory);
-  const std::size_t c_best = history.column("best_ev");
+  if (history.rows.empty())
+    throw InputError(history.path, "a header and at least one generation", "no rows");
+  // A header column that is missing is named by line 1, as a bad field by its own line.
+  const auto column = [&history](const char* name) {
+    if (const std::optional<std::size_t> c = history.find_column(name)) return *c;
+    throw InputError(fmt::format("{}:1 column {}", history.path, name),
+                     fmt::format("a column \"{}\" in the header", name),
+                     fmt::format("a header of {} columns without it", history.header.size()));
+  };
+  const std::size_t c_best = column("best_ev"), c_evaluations = column("evaluations");
+  std::vector<double> evaluations;
   for (std::size_t h = 0; h < history.rows.size(); ++h) {
-    r.best_ev_history.push_back(parse_number(
-        history.rows[h][c_best], fmt::format("{}:{} column best_ev", history.path, h + 2)));
+    const auto& row = history.rows[h];
+    r.best_ev_history.push_back(
+        parse_number(row[c_best], fmt::format("{}:{} column best_ev", history.path, h + 2)));
+    const std::string where = fmt::format("{}:{} column evaluations", history.path, h + 2);
+    const double e = parse_number(row[c_evaluations], where);
+    // Below 1e15 a running sum of doubles stays exact.
+    if (e < 0 || e != std::floor(e) || e > 1e15)
+      throw InputError(where, "an integer in 0..1e15 (the evaluations of that generation)",
+                       row[c_evaluations]);
+    evaluations.push_back(e);
   }
+  r.evaluations_so_far = cumulative_evaluations(evaluations);
+  r.evaluations_to_1pct = evaluations_to_1pct(r.best_ev_history, evaluations);
   const fs::path transitions_path = case_dir / layout::kTransitions;
   if (fs::exists(transitions_path)) {
     const CsvTable transitions = read_csv_table(transitions_path);
@@ -60,10 +81,15 @@ void read_run_files(const fs::path& dir, ReportedRun& r) {
 
 }  // namespace
 
-std::size_t CsvTable::column(const std::string& name) const {
+std::optional<std::size_t> CsvTable::find_column(const std::string& name) const {
   const auto it = std::find(header.begin(), header.end(), name);
-  if (it == header.end()) throw InputError(path, fmt::format("a column \"{}\"", name), "none");
+  if (it == header.end()) return std::nullopt;
   return static_cast<std::size_t>(it - header.begin());
+}
+
+std::size_t CsvTable::column(const std::string& name) const {
+  if (const std::optional<std::size_t> c = find_column(name)) return *c;
+  throw InputError(path, fmt::format("a column \"{}\"", name), "none");
 }
 
 CsvTable read_csv_table(const fs::path& path) {
@@ -108,6 +134,7 @@ SweepResults read_sweep_results(const fs::path& dir) {
   out.runs.reserve(results.rows.size());
   std::map<std::string, std::size_t> line_of_id, line_of_index;
   const std::size_t c_index = results.column("run_index");
+  const std::optional<std::size_t> c_algorithm = results.find_column("algorithm");
   for (std::size_t i = 0; i < results.rows.size(); ++i) {
     const auto& row = results.rows[i];
     const std::size_t line = i + 2;
@@ -149,6 +176,7 @@ SweepResults read_sweep_results(const fs::path& dir) {
     r.case_number = static_cast<int>(integer(out.case_column, 1, 4));
     r.seed = row[out.seed_column];
     r.vss = boolean(out.vss_column, "true", "false");
+    if (c_algorithm) r.algorithm = row[*c_algorithm];
     r.best_ev = number(c_ev);
     r.diverged = boolean(c_div, "1", "0");
     r.generations_to_1pct = number(c_g1);

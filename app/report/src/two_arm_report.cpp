@@ -40,7 +40,7 @@ void convergence_plot(const fs::path& plots, const Group& g, const PlotOptions& 
   for (std::size_t k = 0; k < generations; ++k) {
     data += std::to_string(k);
     for (const auto* arm : {&g.on, &g.off}) {
-      append_median_band(data, *arm, k, lo, hi);
+      append_median_band(data, best_ev_at_generation(*arm, k), lo, hi);
     }
     data += '\n';
   }
@@ -291,6 +291,15 @@ fs::path write_two_arm_report(const fs::path& dir, const SweepResults& sweep,
                    values_of(g.off, &ReportedRun::best_ev), c.ev, false);
     md += test_row("generations to 1%", values_of(g.on, &ReportedRun::generations_to_1pct),
                    values_of(g.off, &ReportedRun::generations_to_1pct), c.speed, true);
+    // Cache hits cost no simulation and a narrowed space may meet more of them, so a VSS-on
+    // generation may cost fewer simulations than a VSS-off one: the 1% point in evaluations.
+    md += test_row(
+        "evaluations to 1%", values_of(g.on, &ReportedRun::evaluations_to_1pct),
+        values_of(g.off, &ReportedRun::evaluations_to_1pct),
+        c.ev ? std::optional(mann_whitney_u(values_of(g.on, &ReportedRun::evaluations_to_1pct),
+                                            values_of(g.off, &ReportedRun::evaluations_to_1pct)))
+             : std::nullopt,
+        true);
     md += test_row(
         "generation of the last improvement", values_of(g.on, &ReportedRun::last_improvement),
         values_of(g.off, &ReportedRun::last_improvement),
@@ -319,6 +328,8 @@ fs::path write_two_arm_report(const fs::path& dir, const SweepResults& sweep,
       "- *generations to 1%*: the first generation whose best-so-far Ev is within 1% of the run's "
       "final best, "
       "i.e. best(g) <= final + 0.01 |final| (generation 0 is the initial population).\n"
+      "- *evaluations to 1%*: the evaluations made by the end of that generation, generation 0 "
+      "included (the running sum of history.csv `evaluations`).\n"
       "- *Mann-Whitney U*: two-sided test of VSS on (x) against VSS off (y) as independent "
       "samples; U_on counts "
       "the pairs with the VSS-on value above the VSS-off value (ties count 1/2). The p column is "

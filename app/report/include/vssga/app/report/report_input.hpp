@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@ struct CsvTable {
   std::vector<std::vector<std::string>> rows;
   std::string path;
 
+  /// The index of column `name`, nullopt when the header lacks it.
+  [[nodiscard]] std::optional<std::size_t> find_column(const std::string& name) const;
   /// The index of column `name`. Throws core::InputError(path, "a column \"name\"", "none").
   [[nodiscard]] std::size_t column(const std::string& name) const;
 };
@@ -31,6 +34,8 @@ struct ReportedRun {
   int case_number = 0;
   std::string seed;
   bool vss = false;
+  /// results.csv `algorithm` when the sweep has that axis, else the VSS-GA's "vss-ga".
+  std::string algorithm = "vss-ga";
   double best_ev = 0;
   bool diverged = false;
   double generations_to_1pct = 0;
@@ -39,8 +44,17 @@ struct ReportedRun {
   std::vector<double> kv, kp;
   /// Best-so-far Ev per generation (history.csv best_ev), generation 0 first.
   std::vector<double> best_ev_history;
+  /// The evaluations made by the end of each generation: the running sum of history.csv
+  /// `evaluations` (those of one generation), generation 0 included.
+  std::vector<double> evaluations_so_far;
+  /// evaluations_so_far at the generation that came within 1% of the final best
+  /// (convergence_measures.hpp), computed from the history.
+  double evaluations_to_1pct = 0;
   /// Changes of search space to NARROWED (transitions.csv).
   int narrowings = 0;
+
+  /// Whether the run's search space could narrow: VSS on and the VSS-GA (a baseline has none).
+  [[nodiscard]] bool can_narrow() const { return vss && algorithm == "vss-ga"; }
 };
 
 /// A sweep directory as read: results.csv, its runs (runs[i] is results.rows[i]) and where the
@@ -55,9 +69,10 @@ struct SweepResults {
 };
 
 /// Reads DIR/results.csv, checks every field of it (booleans, finite numbers, cases 1..4, each
-/// run once, run ids that name a folder under runs/), then each run's history.csv and
-/// transitions.csv. Throws core::InputError naming the file, line and column of the first bad
-/// field, or "DIR" when DIR holds no results.csv; a results.csv without rows is refused.
+/// run once, run ids that name a folder under runs/), then each run's history.csv (at least one
+/// generation; best_ev finite, evaluations an integer >= 0) and transitions.csv. Throws
+/// core::InputError naming the file, line and column of the first bad field, or "DIR" when DIR
+/// holds no results.csv; a results.csv without rows is refused.
 [[nodiscard]] SweepResults read_sweep_results(const std::filesystem::path& dir);
 
 /// The value of `field` of every run, in their order.

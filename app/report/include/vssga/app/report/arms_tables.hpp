@@ -1,0 +1,35 @@
+#pragma once
+/// The tables of the many-arm report besides its tests, as Markdown: the generation sizes of a
+/// group's arms and the best Ev per case and arm (Table 2 layout).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vssga/app/report/arm_groups.hpp"
+#include "vssga/app/report/report_input.hpp"
+
+namespace vssga::app {
+
+/// Arms whose median evaluations per generation differ by more than this factor have
+/// generations of different sizes: a generation is then no common unit of effort.
+inline constexpr double kGenerationSizeTolerance = 1.25;
+
+/// Each arm's median over its runs of evaluations_per_generation; nullopt for an arm without
+/// a run of more than generation 0.
+[[nodiscard]] std::vector<std::optional<double>> median_evaluations_per_generation(
+    const ArmGroup& group);
+
+/// Whether the largest of `sizes` exceeds the smallest by more than kGenerationSizeTolerance
+/// (or the smallest is 0 and the largest not); false with fewer than two sizes.
+[[nodiscard]] bool generation_sizes_differ(const std::vector<std::optional<double>>& sizes);
+
+/// A paragraph: each arm's evaluations per generation and, when two or more arms have one,
+/// whether generations or only evaluations compare the arms of the group.
+[[nodiscard]] std::string generation_size_note(const ArmGroup& group);
+
+/// The Table 2 layout: one row per arm, one column per case, the best final Ev of the arm's
+/// runs of that case.
+[[nodiscard]] std::string best_ev_per_case_table(const SweepResults& sweep, const SweepArms& arms);
+
+}  // namespace vssga::app

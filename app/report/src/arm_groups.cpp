@@ -1,0 +1,93 @@
+#include "vssga/app/report/arm_groups.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <map>
+
+#include "vssga/app/report/report_text.hpp"
+#include "vssga/core/error.hpp"
+
+namespace vssga::app {
+
+namespace {
+
+bool has(const std::vector<std::string>& labels, const std::string& label) {
+  return std::find(labels.begin(), labels.end(), label) != labels.end();
+}
+
+}  // namespace
+
+std::string default_reference(const std::string& axis, const std::vector<std::string>& labels) {
+  // Issue 12: the baselines are compared with the VSS-GA, the method under study.
+  if (axis == "algorithm" && has(labels, "algorithm vss-ga")) return "algorithm vss-ga";
+  if (has(labels, "VSS off")) return "VSS off";
+  return labels.front();
+}
+
+SweepArms split_into_arms(const SweepResults& sweep, const ReportArms& options) {
+  using core::InputError;
+  const CsvTable& results = sweep.results;
+  // The arm axis: an axis column (between run_id and config_hash), not seed or case.
+  std::vector<std::string> axis_names;
+  for (std::size_t c = sweep.id_column + 1; c < sweep.hash_column; ++c) {
+    if (c != sweep.seed_column && c != sweep.case_column) axis_names.push_back(results.header[c]);
+  }
+  if (!has(axis_names, options.axis)) {
+    throw InputError("--arms",
+                     axis_names.empty()
+                         ? std::string("an axis of the sweep (this one has none but seed and case)")
+                         : fmt::format("an axis of the sweep: {}", fmt::join(axis_names, ", ")),
+                     fmt::format("\"{}\"", options.axis));
+  }
+  const std::size_t c_axis = results.column(options.axis);
+  std::vector<std::size_t> group_columns;
+  for (std::size_t c = sweep.id_column + 1; c < sweep.hash_column; ++c) {
+    if (c != sweep.seed_column && c != sweep.vss_column && c != c_axis) group_columns.push_back(c);
+  }
+  SweepArms out;
+  // Rows and runs correspond one to one, in the same order (read_sweep_results built them so).
+  for (std::size_t i = 0; i < sweep.runs.size(); ++i) {
+    std::string arm = !sweep.runs[i].vss ? std::string("VSS off")
+                      : options.axis == "vss"
+                          ? std::string("VSS on")
+                          : fmt::format("{} {}", options.axis, results.rows[i][c_axis]);
+    if (!has(out.labels, arm)) out.labels.push_back(arm);
+    out.arm_of_run.push_back(std::move(arm));
+  }
+  out.default_reference = options.reference.empty();
+  const std::string reference =
+      out.default_reference ? default_reference(options.axis, out.labels) : options.reference;
+  std::size_t reference_index = out.labels.size();
+  for (std::size_t a = 0; a < out.labels.size(); ++a) {
+    // The bare value also names an arm: --reference recentred for "vss_space recentred".
+    if (out.labels[a] == reference || out.labels[a] == options.axis + " " + reference)
+      reference_index = a;
+  }
+  if (reference_index == out.labels.size()) {
+    throw InputError("--reference",
+                     fmt::format("an arm of the sweep: {}", fmt::join(out.labels, ", ")),
+                     fmt::format("\"{}\"", reference));
+  }
+  // The reference arm first, then the others in run order.
+  const auto at = out.labels.begin() + static_cast<std::ptrdiff_t>(reference_index);
+  std::rotate(out.labels.begin(), at, at + 1);
+
+  std::map<std::string, std::size_t> group_of;
+  for (std::size_t i = 0; i < sweep.runs.size(); ++i) {
+    const std::string label = group_label(results, i, group_columns);
+    const auto [it, inserted] = group_of.emplace(label, out.groups.size());
+    if (inserted) {
+      ArmGroup g{label, slug_of(label), {}};
+      for (const std::string& a : out.labels) g.arms.push_back(Arm{a, {}});
+      out.groups.push_back(std::move(g));
+    }
+    for (Arm& a : out.groups[it->second].arms) {
+      if (a.label == out.arm_of_run[i]) a.runs.push_back(&sweep.runs[i]);
+    }
+  }
+  return out;
+}
+
+}  // namespace vssga::app

@@ -1,0 +1,400 @@
+// The sweep report's measures and tables on hand-made data: evaluations to 1% of the final
+// best, the best-so-far after e evaluations and the evaluation grid, and `--arms algorithm`
+// on a sweep directory written by the test (results.csv, histories, configurations), whose
+// every number is known.
+#include <doctest/doctest.h>
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "app_test_support.hpp"
+#include "vssga/app/report/arm_comparisons.hpp"
+#include "vssga/app/report/arm_groups.hpp"
+#include "vssga/app/report/convergence_data.hpp"
+#include "vssga/app/report/convergence_measures.hpp"
+#include "vssga/app/report/sweep_report.hpp"
+#include "vssga/core/error.hpp"
+
+namespace {
+
+using namespace vssga;
+namespace fs = std::filesystem;
+
+/// One run of a hand-made sweep directory.
+struct FakeRun {
+  std::string id;
+  int case_number = 1;
+  int seed = 1;
+  bool vss = true;
+  std::string algorithm = "vss-ga";
+  std::vector<double> best_ev;   // best-so-far per generation
+  std::vector<int> evaluations;  // of each generation
+  std::array<double, 6> kv{}, kp{};
+  int generations_to_1pct = 0;       // as results.csv states it (not recomputed by the report)
+  std::string config = "[gains]\n";  // runs/<id>/config.toml
+};
+
+void write(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+}
+
+/// results.csv (with an `algorithm` axis column when `algorithm_axis`), and per run its
+/// history.csv (generation, best_ev, evaluations, cache_hits) and config.toml.
+void write_sweep(const fs::path& dir, const std::vector<FakeRun>& runs, bool algorithm_axis) {
+  std::string csv = "run_index,run_id,case,seed,vss";
+  if (algorithm_axis) csv += ",algorithm";
+  csv += ",config_hash,best_ev,best_diverged";
+  for (const char* kind : {"kv", "kp"}) {
+    for (int i = 1; i <= 6; ++i) csv += fmt::format(",{}{}", kind, i);
+  }
+  csv +=
+      ",last_improvement_generation,generations_to_1pct,generations,evaluations,cache_hits,"
+      "diverged_evaluations,wall_time_s\n";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const FakeRun& r = runs[i];
+    int total = 0;
+    for (const int e : r.evaluations) total += e;
+    csv += fmt::format("{},{},{},{},{}", i, r.id, r.case_number, r.seed, r.vss ? "true" : "false");
+    if (algorithm_axis) csv += "," + r.algorithm;
+    csv += fmt::format(",{:016x},{},0", i, r.best_ev.back());
+    for (const double g : r.kv) csv += fmt::format(",{}", g);
+    for (const double g : r.kp) csv += fmt::format(",{}", g);
+    csv += fmt::format(",{},{},{},{},0,0,0.1\n", r.best_ev.size() - 1, r.generations_to_1pct,
+                       r.best_ev.size() - 1, total);
+    std::string history = "generation,best_ev,evaluations,cache_hits\n";
+    for (std::size_t g = 0; g < r.best_ev.size(); ++g)
+      history += fmt::format("{},{},{},0\n", g, r.best_ev[g], r.evaluations[g]);
+    write(dir / "runs" / r.id / fmt::format("case{}", r.case_number) / "history.csv", history);
+    write(dir / "runs" / r.id / "config.toml", r.config);
+  }
+  write(dir / "results.csv", csv);
+}
+
+/// A ReportedRun with a history only.
+app::ReportedRun run_with_history(std::vector<double> best_ev, std::vector<double> evaluations) {
+  app::ReportedRun r;
+  r.best_ev_history = std::move(best_ev);
+  r.evaluations_so_far = app::cumulative_evaluations(evaluations);
+  return r;
+}
+
+/// The whitespace-separated fields of the data row of `data` whose first field is `first`.
+std::vector<double> data_row(const std::string& data, const std::string& first) {
+  std::istringstream in(data);
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string head;
+    fields >> head;
+    if (head != first) continue;
+    std::vector<double> out;
+    for (std::string f; fields >> f;) out.push_back(f == "NaN" ? std::nan("") : std::stod(f));
+    return out;
+  }
+  FAIL("no data row starting with " << first);
+  return {};
+}
+
+doctest::Contains has(const std::string& text) {
+  return doctest::Contains(text.c_str());
+}
+
+}  // namespace
+
+TEST_CASE("report: evaluations to 1% are the running sum of a history's evaluations, gen 0 in") {
+  // Final 1.0: within 1% means <= 1.01. Generation 2 (1.005) is the first.
+  CHECK(app::generation_within_1pct(std::vector<double>{10, 5, 1.005, 1.0}) == 2);
+  CHECK(app::evaluations_to_1pct(std::vector<double>{10, 5, 1.005, 1.0},
+                                 std::vector<double>{10, 7, 6, 9}) == 23);
+  // Generation 0 already within 1%: the initial population's evaluations alone.
+  CHECK(app::generation_within_1pct(std::vector<double>{1.004, 1.002, 1.0}) == 0);
+  CHECK(app::evaluations_to_1pct(std::vector<double>{1.004, 1.002, 1.0},
+                                 std::vector<double>{8, 4, 4}) == 8);
+  // Just outside 1% at generation 1: the last generation.
+  CHECK(app::evaluations_to_1pct(std::vector<double>{3, 1.0102, 1.0},
+                                 std::vector<double>{8, 4, 5}) == 17);
+  CHECK(app::cumulative_evaluations(std::vector<double>{8, 4, 5}) ==
+        std::vector<double>{8, 12, 17});
+  CHECK_THROWS_AS((void)app::evaluations_to_1pct(std::vector<double>{}, std::vector<double>{}),
+                  std::invalid_argument);
+  CHECK_THROWS_AS((void)app::evaluations_to_1pct(std::vector<double>{2, 1}, std::vector<double>{8}),
+                  std::invalid_argument);
+  // A generation's size after generation 0: (17 - 8) / 2.
+  CHECK(app::evaluations_per_generation(std::vector<double>{8, 12, 17}) == 4.5);
+  CHECK_FALSE(app::evaluations_per_generation(std::vector<double>{8}).has_value());
+}
+
+TEST_CASE("report: best-so-far after e evaluations, and the common evaluation grid") {
+  const std::vector<double> best = {5, 4, 3}, so_far = {10, 14, 18};
+  CHECK_FALSE(app::best_ev_after_evaluations(best, so_far, 9).has_value());
+  CHECK(app::best_ev_after_evaluations(best, so_far, 10) == 5);
+  CHECK(app::best_ev_after_evaluations(best, so_far, 13) == 5);
+  CHECK(app::best_ev_after_evaluations(best, so_far, 14) == 4);
+  CHECK(app::best_ev_after_evaluations(best, so_far, 17.5) == 4);
+  // After its last generation a run keeps its final best.
+  CHECK(app::best_ev_after_evaluations(best, so_far, 1000) == 3);
+
+  const app::ReportedRun a = run_with_history({5, 4, 3}, {10, 4, 4});  // 10, 14, 18
+  const app::ReportedRun b = run_with_history({6, 2}, {12, 1});        // 12, 13
+  const std::vector<double> grid = app::evaluation_grid({&a, &b});
+  // Every integer from the smallest generation 0 (10) to the largest total (18).
+  REQUIRE(grid.size() == 9);
+  for (std::size_t k = 0; k < grid.size(); ++k) CHECK(grid[k] == 10 + static_cast<double>(k));
+  // At 11 only a had finished generation 0; at 13, b's generation 1 too.
+  CHECK(app::best_ev_at_evaluations({&a, &b}, 11) == std::vector<double>{5});
+  CHECK(app::best_ev_at_evaluations({&a, &b}, 13) == std::vector<double>{5, 2});
+  CHECK(app::best_ev_at_evaluations({&a, &b}, 18) == std::vector<double>{3, 2});
+
+  // A long run: kEvaluationGridPoints points, both ends kept, strictly increasing integers.
+  const app::ReportedRun longer = run_with_history({3, 2, 1}, {4, 500, 500});  // 4 .. 1004
+  const std::vector<double> wide = app::evaluation_grid({&longer});
+  REQUIRE(wide.size() == app::kEvaluationGridPoints);
+  CHECK(wide.front() == 4);
+  CHECK(wide.back() == 1004);
+  for (std::size_t k = 1; k < wide.size(); ++k) {
+    CHECK(wide[k] > wide[k - 1]);
+    CHECK(wide[k] == std::floor(wide[k]));
+  }
+  CHECK(app::evaluation_grid({}).empty());
+}
+
+TEST_CASE("report --arms: the default reference is the VSS-GA for the algorithm axis") {
+  using app::default_reference;
+  CHECK(default_reference("algorithm", {"algorithm sea", "VSS off", "algorithm vss-ga"}) ==
+        "algorithm vss-ga");
+  // Without the VSS-GA among the algorithms, as for any other axis.
+  CHECK(default_reference("algorithm", {"algorithm sea", "VSS off"}) == "VSS off");
+  CHECK(default_reference("algorithm", {"algorithm de", "algorithm sea"}) == "algorithm de");
+  CHECK(default_reference("vss_space", {"vss_space confined", "VSS off"}) == "VSS off");
+  CHECK(default_reference("vss_space", {"vss_space confined", "vss_space recentred"}) ==
+        "vss_space confined");
+}
+
+TEST_CASE("report --arms: Holm over the arms tested against the reference, per measure") {
+  app::ReportedRun r1, r2, s1, s2, t1;
+  r1.best_ev = 1, r2.best_ev = 2, s1.best_ev = 3, s2.best_ev = 4, t1.best_ev = 0.5;
+  r1.evaluations_to_1pct = 10, r2.evaluations_to_1pct = 20;
+  s1.evaluations_to_1pct = 5, s2.evaluations_to_1pct = 6, t1.evaluations_to_1pct = 30;
+  app::ArmGroup g{
+      "case 1", "case_1", {{"ref", {&r1, &r2}}, {"s", {&s1, &s2}}, {"t", {&t1}}, {"empty", {}}}};
+  const app::ArmComparisons c = app::compare_with_reference(g);
+  REQUIRE(c.tests.size() == 4);
+  for (std::size_t m = 0; m < app::kArmMeasures.size(); ++m) {
+    CHECK_FALSE(c.tests[0][m].has_value());  // the reference
+    CHECK_FALSE(c.tests[3][m].has_value());  // no runs
+    REQUIRE(c.tests[1][m].has_value());
+    REQUIRE(c.tests[2][m].has_value());
+    const std::vector<double> p = {c.tests[1][m]->test.p, c.tests[2][m]->test.p};
+    const std::vector<double> holm = app::holm_adjusted(p);
+    CHECK(c.tests[1][m]->p_holm == holm[0]);
+    CHECK(c.tests[2][m]->p_holm == holm[1]);
+  }
+  // Measure 2 is evaluations to 1%: s (5, 6) lies wholly below the reference (10, 20).
+  CHECK(std::string(app::kArmMeasures[2].name) == "evaluations to 1%");
+  CHECK(c.tests[1][2]->test.rank_biserial == 1.0);
+  CHECK(c.tests[2][2]->test.rank_biserial == -1.0);  // t (30) above both
+}
+
+TEST_CASE("report --arms algorithm: VSS-GA reference, evaluations to 1%, both convergence axes") {
+  test::ScratchDir scratch("sweep-report-algorithm");
+  const test::WithoutPlots no_plots(scratch.path() / "bin");
+  const fs::path dir = scratch.path() / "sweep";
+  const std::array<double, 6> kv200 = {200, 200, 200, 200, 200, 200};
+  const std::array<double, 6> kp5000 = {5000, 5000, 5000, 5000, 5000, 5000};
+  std::vector<FakeRun> runs;
+  // sea first, so that the VSS-GA is not the first arm in run order. One evaluation per
+  // generation after the initial population of 4.
+  runs.push_back({"0000-case1-sea-seed1",
+                  1,
+                  1,
+                  true,
+                  "sea",
+                  {0.5, 0.4, 0.3, 0.2, 0.2},
+                  {4, 1, 1, 1, 1},
+                  kv200,
+                  kp5000,
+                  3});
+  runs.push_back({"0001-case1-sea-seed2",
+                  1,
+                  2,
+                  true,
+                  "sea",
+                  {0.6, 0.6, 0.25, 0.25, 0.25},
+                  {4, 1, 1, 1, 1},
+                  kv200,
+                  kp5000,
+                  2});
+  // The VSS-GA: 4 then about 4 per generation; seed 2 is within 1% at generation 0.
+  runs.push_back({"0002-case1-vss-ga-seed1",
+                  1,
+                  1,
+                  true,
+                  "vss-ga",
+                  {0.5, 0.3, 0.1},
+                  {4, 4, 4},
+                  {199, 200, 250, 100, 300, 201},
+                  {10000, 10000, 10000, 10000, 10000, 10000},
+                  2});
+  runs.push_back({"0003-case1-vss-ga-seed2",
+                  1,
+                  2,
+                  true,
+                  "vss-ga",
+                  {0.1001, 0.1, 0.1},
+                  {4, 3, 4},
+                  {220, 220, 220, 220, 220, 220},
+                  {35000, 35000, 35000, 35000, 35000, 70000},
+                  0,
+                  "[gains]\nkp_max = 70000.0\n"});
+  // VSS off: its own arm whatever its algorithm; no [gains] section (defaults).
+  runs.push_back({"0004-case1-vss-ga-off-seed1",
+                  1,
+                  1,
+                  false,
+                  "vss-ga",
+                  {0.5, 0.45, 0.4},
+                  {4, 4, 4},
+                  {100, 100, 100, 100, 100, 100},
+                  {1000, 1000, 1000, 1000, 1000, 1000},
+                  2,
+                  "[run]\nseed = 1\n"});
+  runs.push_back({"0005-case2-sea-seed1", 2, 1, true, "sea", {0.3, 0.3}, {4, 1}, kv200, kp5000});
+  runs.push_back(
+      {"0006-case2-vss-ga-seed1", 2, 1, true, "vss-ga", {0.05, 0.05}, {4, 4}, kv200, kp5000});
+  write_sweep(dir, runs, true);
+
+  const std::string md =
+      test::file_text(app::write_sweep_report(dir, app::ReportArms{"algorithm", ""}));
+  INFO(md);
+  CHECK(md.find("3 arms by `algorithm`") != std::string::npos);
+  CHECK(md.find("Reference arm: **algorithm vss-ga** (the VSS-GA, the default with --arms "
+                "algorithm)") != std::string::npos);
+  // Summary rows: reference first; the VSS-GA's evaluations to 1% are 12 and 4.
+  CHECK(md.find("| case 1 | algorithm vss-ga (reference) | 2 | 0.1000000 [0.1000000, 0.1000000] "
+                "| - | - | - | 1.0 [0.5, 1.5] | - | - | - | 8.0 [6.0, 10.0] | - | - | - |\n") !=
+        std::string::npos);
+  CHECK(md.find("| case 1 | algorithm sea | 2 | ") != std::string::npos);
+  CHECK(md.find("| case 1 | VSS off | 1 | ") != std::string::npos);
+  // Per run: evaluations to 1% from the history (sea seed 1: generation 3, 4 + 3 x 1).
+  CHECK(md.find("| 0000-case1-sea-seed1 | 1 | algorithm sea | 0.2000000 | 3 | 7 | - |") !=
+        std::string::npos);
+  CHECK(md.find("| 0001-case1-sea-seed2 | 2 | algorithm sea | 0.2500000 | 2 | 6 | - |") !=
+        std::string::npos);
+  CHECK(md.find("| 0002-case1-vss-ga-seed1 | 1 | algorithm vss-ga | 0.1000000 | 2 | 12 | 0 |") !=
+        std::string::npos);
+  CHECK(md.find("| 0003-case1-vss-ga-seed2 | 2 | algorithm vss-ga | 0.1000000 | 0 | 4 | 0 |") !=
+        std::string::npos);
+  // Generation sizes 1 (sea) against about 4: generations are no common unit.
+  CHECK(md.find("algorithm sea 1.0") != std::string::npos);
+  CHECK(md.find("VSS off 4.0") != std::string::npos);
+  CHECK(md.find("**The arms' generations differ in size**") != std::string::npos);
+  CHECK(md.find("plots/case_1_arms_convergence_evaluations.png") != std::string::npos);
+  // Table 2 layout: a row per arm, a column per case, the best of each.
+  CHECK(md.find("| arm | case 1 | case 2 |\n|---|---|---|\n| algorithm vss-ga | 0.1000000 | "
+                "0.05000000 |\n| algorithm sea | 0.2000000 | 0.3000000 |\n| VSS off | 0.4000000 "
+                "| - |\n") != std::string::npos);
+
+  // The evaluation-axis data: evaluations 4..12, then median q1 q3 of the VSS-GA, sea, VSS off.
+  const std::string data =
+      test::file_text(dir / "plots" / "case_1_arms_convergence_evaluations.dat");
+  CHECK(data.find("[algorithm vss-ga] [algorithm sea] [VSS off]") != std::string::npos);
+  int rows = 0;
+  {
+    std::istringstream in(data);
+    for (std::string line; std::getline(in, line);) rows += !line.empty() && line[0] != '#';
+  }
+  CHECK(rows == 9);
+  const std::vector<double> at4 = data_row(data, "4");
+  REQUIRE(at4.size() == 9);
+  CHECK(at4[0] == doctest::Approx(0.30005));  // VSS-GA 0.5 and 0.1001
+  CHECK(at4[3] == doctest::Approx(0.55));     // sea 0.5 and 0.6
+  CHECK(at4[6] == doctest::Approx(0.5));      // VSS off
+  const std::vector<double> at7 = data_row(data, "7");
+  REQUIRE(at7.size() == 9);
+  CHECK(at7[0] == doctest::Approx(0.3));    // seed 1 still at generation 0 (0.5), seed 2 at 1
+  CHECK(at7[1] == doctest::Approx(0.2));    // q1 of 0.1 and 0.5
+  CHECK(at7[2] == doctest::Approx(0.4));    // q3
+  CHECK(at7[3] == doctest::Approx(0.225));  // sea at generation 3: 0.2 and 0.25
+  const std::vector<double> at12 = data_row(data, "12");
+  REQUIRE(at12.size() == 9);
+  CHECK(at12[0] == doctest::Approx(0.1));
+  CHECK(at12[3] == doctest::Approx(0.225));  // sea ended at 8 and keeps its final best
+  CHECK(at12[6] == doctest::Approx(0.4));
+  // The generation-axis data is still written: 5 generations (sea's).
+  const std::string by_generation = test::file_text(dir / "plots" / "case_1_arms_convergence.dat");
+  CHECK(by_generation.find("# generation, then per arm") == 0);
+
+  // --reference still chooses; another axis keeps VSS off as the default.
+  const std::string by_sea =
+      test::file_text(app::write_sweep_report(dir, app::ReportArms{"algorithm", "sea"}));
+  CHECK(by_sea.find("Reference arm: **algorithm sea** (--reference)") != std::string::npos);
+  CHECK(by_sea.find("| case 1 | algorithm sea (reference) | 2 | ") != std::string::npos);
+}
+
+TEST_CASE(
+    "report: same-size generations are said to compare alike, and --arms algorithm needs the "
+    "axis") {
+  test::ScratchDir scratch("sweep-report-sizes");
+  const test::WithoutPlots no_plots(scratch.path() / "bin");
+  const fs::path dir = scratch.path() / "sweep";
+  const std::array<double, 6> kv = {200, 200, 200, 200, 200, 200};
+  const std::array<double, 6> kp = {5000, 5000, 5000, 5000, 5000, 5000};
+  write_sweep(dir,
+              {{"0000-case1-on", 1, 1, true, "vss-ga", {0.3, 0.2}, {10, 10}, kv, kp},
+               {"0001-case1-off", 1, 1, false, "vss-ga", {0.3, 0.25}, {10, 9}, kv, kp},
+               {"0002-case3-on", 3, 1, true, "vss-ga", {0.4, 0.3}, {10, 10}, kv, kp}},
+              false);
+  const std::string md = test::file_text(app::write_sweep_report(dir, app::ReportArms{"vss", ""}));
+  CHECK(md.find("Reference arm: **VSS off** (the default)") != std::string::npos);
+  CHECK(md.find("VSS off 9.0, VSS on 10.0. The arms' generations are of about one size") !=
+        std::string::npos);
+  // The two-arm report gains the evaluations to 1% of each arm (20 on, 19 off).
+  const std::string two_arm = test::file_text(app::write_sweep_report(dir));
+  CHECK(two_arm.find("| evaluations to 1% | 20.0 [20.0, 20.0] | 19.0 [19.0, 19.0] |") !=
+        std::string::npos);
+  // Bad input: an axis the sweep lacks names the valid ones.
+  CHECK_THROWS_WITH_AS(app::write_sweep_report(dir, app::ReportArms{"algorithm", ""}),
+                       "--arms: expected an axis of the sweep: vss, found \"algorithm\"",
+                       core::InputError);
+}
+
+TEST_CASE("report: a history without evaluations, or with a bad count, is refused by line/column") {
+  test::ScratchDir scratch("sweep-report-history");
+  const test::WithoutPlots no_plots(scratch.path() / "bin");
+  const fs::path dir = scratch.path() / "sweep";
+  const std::array<double, 6> kv = {200, 200, 200, 200, 200, 200};
+  const std::array<double, 6> kp = {5000, 5000, 5000, 5000, 5000, 5000};
+  write_sweep(dir, {{"0000-case1", 1, 1, true, "vss-ga", {0.3, 0.2}, {10, 10}, kv, kp}}, false);
+  const fs::path history = dir / "runs" / "0000-case1" / "case1" / "history.csv";
+  write(history, "generation,best_ev,cache_hits\n0,0.3,0\n1,0.2,0\n");
+  const std::string missing = history.string() +
+                              ":1 column evaluations: expected a column \"evaluations\" in the "
+                              "header, found a header of 3 columns without it";
+  CHECK_THROWS_WITH_AS(app::write_sweep_report(dir), missing.c_str(), core::InputError);
+  CHECK_THROWS_WITH_AS(app::write_sweep_report(dir, app::ReportArms{"vss", ""}), missing.c_str(),
+                       core::InputError);
+  write(history, "generation,best_ev,evaluations\n0,0.3,10\n1,0.2,2.5\n");
+  CHECK_THROWS_WITH_AS(
+      app::write_sweep_report(dir),
+      (history.string() + ":3 column evaluations: expected an integer in 0..1e15 (the evaluations "
+                          "of that generation), found 2.5")
+          .c_str(),
+      core::InputError);
+  write(history, "generation,best_ev,evaluations\n0,0.3,-1\n");
+  CHECK_THROWS_WITH_AS(app::write_sweep_report(dir), has(":2 column evaluations: expected"),
+                       core::InputError);
+  write(history, "generation,best_ev,evaluations\n");
+  CHECK_THROWS_WITH_AS(app::write_sweep_report(dir),
+                       (history.string() + ": expected a header and at least one generation, "
+                                           "found no rows")
+                           .c_str(),
+                       core::InputError);
+}
