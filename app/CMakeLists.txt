@@ -60,7 +60,7 @@ endif()
 vssga_add_app_room(report
   SOURCES sweep_report.cpp report_input.cpp report_text.cpp convergence_measures.cpp
           convergence_data.cpp two_arm_report.cpp arm_groups.cpp arm_comparisons.cpp
-          arms_convergence.cpp arms_tables.cpp arms_report.cpp
+          arms_convergence.cpp best_gains.cpp case_orderings.cpp arms_tables.cpp arms_report.cpp
           mann_whitney.cpp quantiles.cpp
   PUBLIC vssga::app_plot vssga::app_io)
 

@@ -1,7 +1,8 @@
 // The sweep report's measures and tables on hand-made data: evaluations to 1% of the final
-// best, the best-so-far after e evaluations and the evaluation grid, and `--arms algorithm`
-// on a sweep directory written by the test (results.csv, histories, configurations), whose
-// every number is known.
+// best, the best-so-far after e evaluations and the evaluation grid, the best gains
+// (under-damped, outside the original space), the publication's orderings of the cases, and
+// `--arms algorithm` on a sweep directory written by the test (results.csv, histories,
+// configurations), whose every number is known.
 #include <doctest/doctest.h>
 #include <fmt/format.h>
 
@@ -17,9 +18,12 @@
 #include "app_test_support.hpp"
 #include "vssga/app/report/arm_comparisons.hpp"
 #include "vssga/app/report/arm_groups.hpp"
+#include "vssga/app/report/best_gains.hpp"
+#include "vssga/app/report/case_orderings.hpp"
 #include "vssga/app/report/convergence_data.hpp"
 #include "vssga/app/report/convergence_measures.hpp"
 #include "vssga/app/report/sweep_report.hpp"
+#include "vssga/app/tune/tune_config.hpp"
 #include "vssga/core/error.hpp"
 
 namespace {
@@ -166,6 +170,88 @@ TEST_CASE("report: best-so-far after e evaluations, and the common evaluation gr
   CHECK(app::evaluation_grid({}).empty());
 }
 
+TEST_CASE("report: under-damped axes and gains outside the original space, on hand-made gains") {
+  app::RunGains a;  // default bounds: Kv 50..220, Kp 1000..35000
+  a.kv = {199, 200, 250, 100, 300, 201};
+  a.kp = {10000, 10000, 10000, 10000, 10000, 10000};  // 2 sqrt(Kp) = 200
+  CHECK(app::underdamped_axes(a) == 2);               // 199 and 100; 200 is critical, not under
+  CHECK(app::outside_original_space(a));              // Kv 250 and 300 > 220
+
+  app::RunGains b;
+  b.kv = {220, 220, 220, 220, 220, 220};
+  b.kp = {35000, 35000, 35000, 35000, 35000, 70000};
+  b.bounds.kp_max = 70000;                      // its own space is wider
+  CHECK(app::underdamped_axes(b) == 6);         // 2 sqrt(35000) = 374
+  CHECK_FALSE(app::outside_original_space(b));  // on the bounds is inside
+
+  app::RunGains c;
+  c.kv = {200, 200, 200, 200, 200, 200};
+  c.kp = {5000, 5000, 5000, 5000, 5000, 999};  // Kp_6 below kp_min
+  CHECK(app::underdamped_axes(c) == 0);
+  CHECK(app::outside_original_space(c));
+
+  const app::BestGainsSummary s = app::summarise_best_gains({a, b, c});
+  CHECK(s.runs == 3);
+  CHECK(s.underdamped_axes == 8);
+  CHECK(s.runs_underdamped == 2);
+  CHECK(s.runs_outside == 2);
+  CHECK(s.max_kv_ratio == doctest::Approx(300.0 / 220.0));
+  CHECK(s.max_kp_ratio == doctest::Approx(1.0));  // b: 70000 / its own 70000
+  // max_i Kp_i / kp_max per run: 10000/35000, 1, 5000/35000; the median is the first.
+  CHECK(s.median_max_kp_ratio == doctest::Approx(10000.0 / 35000.0));
+  const app::BestGainsSummary none = app::summarise_best_gains({});
+  CHECK(none.runs == 0);
+  CHECK(none.median_max_kp_ratio == 0);
+}
+
+TEST_CASE("report: a run's original search space from its config.toml, defaults as tune's") {
+  const app::TuneConfig tune_defaults;
+  const app::GainBounds defaults;
+  CHECK(defaults.kv_min == tune_defaults.kv_min);
+  CHECK(defaults.kv_max == tune_defaults.kv_max);
+  CHECK(defaults.kp_min == tune_defaults.kp_min);
+  CHECK(defaults.kp_max == tune_defaults.kp_max);
+  // The file vssga tune writes holds every key; each missing key keeps its default.
+  const app::GainBounds written =
+      app::parse_gain_bounds(app::to_toml(tune_defaults), "runs/x/config.toml");
+  CHECK(written.kp_max == tune_defaults.kp_max);
+  const app::GainBounds partial =
+      app::parse_gain_bounds("[gains]\nkp_max = 70000\nkv_min = 10.5\n", "c.toml");
+  CHECK(partial.kp_max == 70000);
+  CHECK(partial.kv_min == 10.5);
+  CHECK(partial.kv_max == defaults.kv_max);
+  CHECK(partial.kp_min == defaults.kp_min);
+  CHECK(app::parse_gain_bounds("[run]\nseed = 3\n", "c.toml").kv_max == defaults.kv_max);
+  CHECK_THROWS_WITH_AS((void)app::parse_gain_bounds("[gains]\nkv_max = \"big\"\n", "c.toml"),
+                       "c.toml: gains.kv_max: expected a finite gain > 0, found a string",
+                       core::InputError);
+  CHECK_THROWS_WITH_AS((void)app::parse_gain_bounds("[gains]\nkp_min = -1.0\n", "c.toml"),
+                       "c.toml: gains.kp_min: expected a finite gain > 0, found -1",
+                       core::InputError);
+  CHECK_THROWS_WITH_AS((void)app::parse_gain_bounds("[gains]\nkp_max = 500.0\n", "c.toml"),
+                       "c.toml: gains.kp_max: expected a gain > kp_min = 1000, found 500",
+                       core::InputError);
+  CHECK_THROWS_WITH_AS((void)app::parse_gain_bounds("gains = 3\n", "c.toml"),
+                       "c.toml: gains: expected a table, found an integer", core::InputError);
+}
+
+TEST_CASE("report: the publication's orderings of the cases, on medians") {
+  const std::vector<app::CaseOrdering> all =
+      app::publication_orderings({{1, 0.1}, {2, 0.2}, {3, 0.05}, {4, 0.3}});
+  REQUIRE(all.size() == 4);
+  CHECK((all[0].lower_case == 1 && all[0].higher_case == 2 && all[0].holds));
+  CHECK((all[1].lower_case == 3 && all[1].higher_case == 4 && all[1].holds));
+  CHECK((all[2].lower_case == 1 && all[2].higher_case == 3 && !all[2].holds));  // 0.1 > 0.05
+  CHECK(all[2].lower_median == 0.1);
+  CHECK(all[2].higher_median == 0.05);
+  CHECK((all[3].lower_case == 2 && all[3].higher_case == 4 && all[3].holds));
+  // Only the orderings whose two cases are there; a tie does not hold.
+  const std::vector<app::CaseOrdering> two = app::publication_orderings({{1, 0.2}, {3, 0.2}});
+  REQUIRE(two.size() == 1);
+  CHECK((two[0].lower_case == 1 && two[0].higher_case == 3 && !two[0].holds));
+  CHECK(app::publication_orderings({{2, 0.2}, {3, 0.1}}).empty());
+}
+
 TEST_CASE("report --arms: the default reference is the VSS-GA for the algorithm axis") {
   using app::default_reference;
   CHECK(default_reference("algorithm", {"algorithm sea", "VSS off", "algorithm vss-ga"}) ==
@@ -203,7 +289,7 @@ TEST_CASE("report --arms: Holm over the arms tested against the reference, per m
   CHECK(c.tests[2][2]->test.rank_biserial == -1.0);  // t (30) above both
 }
 
-TEST_CASE("report --arms algorithm: VSS-GA reference, evaluations to 1%, both convergence axes") {
+TEST_CASE("report --arms algorithm: VSS-GA reference, evaluations, best gains, case orderings") {
   test::ScratchDir scratch("sweep-report-algorithm");
   const test::WithoutPlots no_plots(scratch.path() / "bin");
   const fs::path dir = scratch.path() / "sweep";
@@ -284,23 +370,34 @@ TEST_CASE("report --arms algorithm: VSS-GA reference, evaluations to 1%, both co
   CHECK(md.find("| case 1 | algorithm sea | 2 | ") != std::string::npos);
   CHECK(md.find("| case 1 | VSS off | 1 | ") != std::string::npos);
   // Per run: evaluations to 1% from the history (sea seed 1: generation 3, 4 + 3 x 1).
-  CHECK(md.find("| 0000-case1-sea-seed1 | 1 | algorithm sea | 0.2000000 | 3 | 7 | - |") !=
+  CHECK(md.find("| 0000-case1-sea-seed1 | 1 | algorithm sea | 0.2000000 | 3 | 7 | 0 | no | - |") !=
         std::string::npos);
-  CHECK(md.find("| 0001-case1-sea-seed2 | 2 | algorithm sea | 0.2500000 | 2 | 6 | - |") !=
+  CHECK(md.find("| 0001-case1-sea-seed2 | 2 | algorithm sea | 0.2500000 | 2 | 6 | 0 | no | - |") !=
         std::string::npos);
-  CHECK(md.find("| 0002-case1-vss-ga-seed1 | 1 | algorithm vss-ga | 0.1000000 | 2 | 12 | 0 |") !=
-        std::string::npos);
-  CHECK(md.find("| 0003-case1-vss-ga-seed2 | 2 | algorithm vss-ga | 0.1000000 | 0 | 4 | 0 |") !=
-        std::string::npos);
+  CHECK(md.find("| 0002-case1-vss-ga-seed1 | 1 | algorithm vss-ga | 0.1000000 | 2 | 12 | 2 | yes "
+                "| 0 |") != std::string::npos);
+  CHECK(md.find("| 0003-case1-vss-ga-seed2 | 2 | algorithm vss-ga | 0.1000000 | 0 | 4 | 6 | no "
+                "| 0 |") != std::string::npos);
   // Generation sizes 1 (sea) against about 4: generations are no common unit.
   CHECK(md.find("algorithm sea 1.0") != std::string::npos);
   CHECK(md.find("VSS off 4.0") != std::string::npos);
   CHECK(md.find("**The arms' generations differ in size**") != std::string::npos);
   CHECK(md.find("plots/case_1_arms_convergence_evaluations.png") != std::string::npos);
+  // Best gains per arm.
+  CHECK(md.find("| algorithm vss-ga | 2 | 8 of 12 (66.7%) | 2 of 2 | 1 of 2 | 1.364 | 1.000 | "
+                "0.643 |\n") != std::string::npos);
+  CHECK(md.find("| algorithm sea | 2 | 0 of 12 (0.0%) | 0 of 2 | 0 of 2 | 0.909 | 0.143 | "
+                "0.143 |\n") != std::string::npos);
+  CHECK(md.find("| VSS off | 1 | 0 of 6 (0.0%) | 0 of 1 | 0 of 1 | 0.455 | 0.029 | 0.029 |\n") !=
+        std::string::npos);
   // Table 2 layout: a row per arm, a column per case, the best of each.
   CHECK(md.find("| arm | case 1 | case 2 |\n|---|---|---|\n| algorithm vss-ga | 0.1000000 | "
                 "0.05000000 |\n| algorithm sea | 0.2000000 | 0.3000000 |\n| VSS off | 0.4000000 "
                 "| - |\n") != std::string::npos);
+  // Orderings on medians: only case 1 < case 2 can be stated with cases 1 and 2.
+  CHECK(md.find("| arm | case 1 < case 2 |\n|---|---|\n| algorithm vss-ga | no (0.1000000 >= "
+                "0.05000000) |\n| algorithm sea | yes (0.2250000 < 0.3000000) |\n| VSS off | - "
+                "|\n") != std::string::npos);
 
   // The evaluation-axis data: evaluations 4..12, then median q1 q3 of the VSS-GA, sea, VSS off.
   const std::string data =
@@ -356,6 +453,8 @@ TEST_CASE(
   CHECK(md.find("Reference arm: **VSS off** (the default)") != std::string::npos);
   CHECK(md.find("VSS off 9.0, VSS on 10.0. The arms' generations are of about one size") !=
         std::string::npos);
+  CHECK(md.find("| VSS on | yes (0.2000000 < 0.3000000) |") != std::string::npos);  // 1 < 3
+  CHECK(md.find("| VSS off | - |") != std::string::npos);
   // The two-arm report gains the evaluations to 1% of each arm (20 on, 19 off).
   const std::string two_arm = test::file_text(app::write_sweep_report(dir));
   CHECK(two_arm.find("| evaluations to 1% | 20.0 [20.0, 20.0] | 19.0 [19.0, 19.0] |") !=
@@ -364,6 +463,13 @@ TEST_CASE(
   CHECK_THROWS_WITH_AS(app::write_sweep_report(dir, app::ReportArms{"algorithm", ""}),
                        "--arms: expected an axis of the sweep: vss, found \"algorithm\"",
                        core::InputError);
+  // Cases 2 and 3 only: no ordering of the publication can be stated.
+  write_sweep(dir,
+              {{"0000-case2", 2, 1, true, "vss-ga", {0.3, 0.2}, {10, 10}, kv, kp},
+               {"0001-case3", 3, 1, false, "vss-ga", {0.3, 0.25}, {10, 9}, kv, kp}},
+              false);
+  CHECK(test::file_text(app::write_sweep_report(dir, app::ReportArms{"vss", ""}))
+            .find("The sweep has no two cases that the publication orders") != std::string::npos);
 }
 
 TEST_CASE("report: a history without evaluations, or with a bad count, is refused by line/column") {
@@ -397,4 +503,14 @@ TEST_CASE("report: a history without evaluations, or with a bad count, is refuse
                                            "found no rows")
                            .c_str(),
                        core::InputError);
+  // The many-arm report reads each run's config.toml; a bad bound names file and key, and
+  // no report is written.
+  write(history, "generation,best_ev,evaluations\n0,0.3,10\n1,0.2,10\n");
+  write(dir / "runs" / "0000-case1" / "config.toml", "[gains]\nkv_max = \"x\"\n");
+  CHECK_THROWS_WITH_AS(app::write_sweep_report(dir, app::ReportArms{"vss", ""}),
+                       ((dir / "runs" / "0000-case1" / "config.toml").string() +
+                        ": gains.kv_max: expected a finite gain > 0, found a string")
+                           .c_str(),
+                       core::InputError);
+  CHECK_FALSE(fs::exists(dir / "report.md"));
 }

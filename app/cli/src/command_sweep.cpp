@@ -176,8 +176,8 @@ void register_report_command(CLI::App& app) {
   cmd->add_option("--arms", args->arms,
                   "compare every value of this axis (e.g. vss_space, algorithm; the runs with VSS "
                   "off are one more arm): medians, IQR, Mann-Whitney U against --reference with "
-                  "Holm correction, convergence against generation and evaluations, per "
-                  "case");
+                  "Holm correction, convergence against generation and evaluations, best gains, "
+                  "per case");
   cmd->add_option("--reference", args->reference,
                   "the arm the others are tested against (default: the VSS-GA for --arms "
                   "algorithm, else VSS off, else the first)");

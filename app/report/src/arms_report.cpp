@@ -6,10 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/report/arm_comparisons.hpp"
 #include "vssga/app/report/arm_groups.hpp"
 #include "vssga/app/report/arms_convergence.hpp"
 #include "vssga/app/report/arms_tables.hpp"
+#include "vssga/app/report/best_gains.hpp"
 #include "vssga/app/report/report_text.hpp"
 #include "vssga/core/atomic_file.hpp"
 
@@ -48,11 +50,26 @@ const char* how_chosen(const SweepArms& arms, const std::string& axis) {
   return " (the default)";
 }
 
+/// The best gains and original search space of every run, in run order.
+std::vector<RunGains> gains_of_runs(const fs::path& dir, const SweepResults& sweep) {
+  std::vector<RunGains> out;
+  for (const ReportedRun& r : sweep.runs) {
+    RunGains g;
+    std::copy(r.kv.begin(), r.kv.end(), g.kv.begin());
+    std::copy(r.kp.begin(), r.kp.end(), g.kp.begin());
+    g.bounds = read_gain_bounds(dir / layout::kRuns / r.id);
+    out.push_back(g);
+  }
+  return out;
+}
+
 }  // namespace
 
 fs::path write_arms_report(const fs::path& dir, const SweepResults& sweep,
                            const ReportArms& options, const PlotOptions& plot_options) {
   const SweepArms arms = split_into_arms(sweep, options);
+  // Every run's config.toml is read before anything is written.
+  const std::vector<RunGains> gains = gains_of_runs(dir, sweep);
   const std::string& reference = arms.labels.front();
 
   const fs::path plots = dir / "plots";
@@ -109,21 +126,32 @@ fs::path write_arms_report(const fs::path& dir, const SweepResults& sweep,
       }
       md += '\n';
     }
+    sections += "\nBest gains (issue 11; under-damped: Kv_i < 2 sqrt(Kp_i)):\n\n";
+    sections += best_gains_table(g, sweep, gains);
     sections +=
         "\n| run | seed | arm | final best Ev | generations to 1% | evaluations to 1% | "
-        "narrowings |\n|---|---|---|---|---|---|---|\n";
+        "under-damped axes | outside the original space | narrowings |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
     for (const Arm& arm : g.arms) {
       for (const ReportedRun* r : arm.runs) {
-        sections += fmt::format("| {} | {} | {} | {}{} | {:.0f} | {:.0f} | {} |\n", r->id, r->seed,
-                                arm.label, format_ev(r->best_ev), r->diverged ? " (diverged)" : "",
-                                r->generations_to_1pct, r->evaluations_to_1pct,
-                                r->can_narrow() ? std::to_string(r->narrowings) : "-");
+        const RunGains& run_gains = gains[static_cast<std::size_t>(r - sweep.runs.data())];
+        sections +=
+            fmt::format("| {} | {} | {} | {}{} | {:.0f} | {:.0f} | {} | {} | {} |\n", r->id,
+                        r->seed, arm.label, format_ev(r->best_ev), r->diverged ? " (diverged)" : "",
+                        r->generations_to_1pct, r->evaluations_to_1pct, underdamped_axes(run_gains),
+                        outside_original_space(run_gains) ? "yes" : "no",
+                        r->can_narrow() ? std::to_string(r->narrowings) : "-");
       }
     }
   }
 
   md += "\n## Best Ev per case and arm over all runs (Table 2 layout)\n\n";
   md += best_ev_per_case_table(sweep, arms);
+  md +=
+      "\n## The publication's orderings of the cases, on the median final best Ev\n\n"
+      "Per arm, the median final best Ev of its runs of each case (all groups of the case "
+      "together): does the ordering hold?\n\n";
+  md += case_ordering_table(sweep, arms);
   md += sections;
   md +=
       "\n## Definitions\n\n"
@@ -143,7 +171,10 @@ fs::path write_arms_report(const fs::path& dir, const SweepResults& sweep,
       "- *Holm*: step-down correction of the p-values of the arms against the reference, within "
       "one group and one measure (family-wise error rate).\n"
       "- *r*: P(arm < reference) - P(arm > reference) over all pairs of runs, positive when the "
-      "arm tends to be better.\n";
+      "arm tends to be better.\n"
+      "- *best gains*: an axis is under-damped when Kv_i < 2 sqrt(Kp_i); a gain is outside the "
+      "original space when it leaves the run's [gains] kv_min..kv_max or kp_min..kp_max "
+      "(config.toml); the ratios divide by the run's own kv_max and kp_max.\n";
   const fs::path report = dir / "report.md";
   core::write_file_atomically(report, md);
   return report;

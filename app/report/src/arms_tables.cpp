@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <map>
 
+#include "vssga/app/report/case_orderings.hpp"
 #include "vssga/app/report/convergence_measures.hpp"
 #include "vssga/app/report/quantiles.hpp"
 #include "vssga/app/report/report_text.hpp"
@@ -89,6 +90,31 @@ std::string generation_size_note(const ArmGroup& group) {
   return note;
 }
 
+std::string best_gains_table(const ArmGroup& group, const SweepResults& sweep,
+                             const std::vector<RunGains>& gains) {
+  std::string md = table_head(
+      {"arm", "runs", "under-damped axes (of 6 x runs)", "runs with an under-damped axis",
+       "runs with a gain outside the original space", "largest Kv_i / kv_max",
+       "largest Kp_i / kp_max", "median over runs of max_i Kp_i / kp_max"});
+  for (const Arm& arm : group.arms) {
+    std::vector<RunGains> of_arm;
+    for (const ReportedRun* r : arm.runs)
+      of_arm.push_back(gains[static_cast<std::size_t>(r - sweep.runs.data())]);
+    const BestGainsSummary s = summarise_best_gains(of_arm);
+    if (s.runs == 0) {
+      md += fmt::format("| {} | 0 | - | - | - | - | - | - |\n", arm.label);
+      continue;
+    }
+    md += fmt::format(
+        "| {} | {} | {} of {} ({:.1f}%) | {} of {} | {} of {} | {:.3f} | {:.3f} | {:.3f} |\n",
+        arm.label, s.runs, s.underdamped_axes, 6 * s.runs,
+        100.0 * static_cast<double>(s.underdamped_axes) / static_cast<double>(6 * s.runs),
+        s.runs_underdamped, s.runs, s.runs_outside, s.runs, s.max_kv_ratio, s.max_kp_ratio,
+        s.median_max_kp_ratio);
+  }
+  return md;
+}
+
 std::string best_ev_per_case_table(const SweepResults& sweep, const SweepArms& arms) {
   const std::vector<int> cases = cases_of(sweep);
   std::vector<std::string> columns = {"arm"};
@@ -105,6 +131,48 @@ std::string best_ev_per_case_table(const SweepResults& sweep, const SweepArms& a
       md += best ? fmt::format(" {}{} |", format_ev(best->best_ev),
                                best->diverged ? " (diverged)" : "")
                  : std::string(" - |");
+    }
+    md += '\n';
+  }
+  return md;
+}
+
+std::string case_ordering_table(const SweepResults& sweep, const SweepArms& arms) {
+  // The orderings the sweep's cases allow at all: a column each.
+  std::map<int, double> present;
+  for (const int c : cases_of(sweep)) present[c] = 0;
+  const std::vector<CaseOrdering> columns = publication_orderings(present);
+  if (columns.empty()) {
+    return "The sweep has no two cases that the publication orders (case 1 < case 2, case 3 < "
+           "case 4, case 1 < case 3, case 2 < case 4).\n";
+  }
+  std::vector<std::string> head = {"arm"};
+  for (const CaseOrdering& o : columns)
+    head.push_back(fmt::format("case {} < case {}", o.lower_case, o.higher_case));
+  std::string md = table_head(head);
+  for (const std::string& arm : arms.labels) {
+    std::map<int, std::vector<double>> ev_by_case;
+    for (std::size_t i = 0; i < sweep.runs.size(); ++i) {
+      if (arms.arm_of_run[i] == arm)
+        ev_by_case[sweep.runs[i].case_number].push_back(sweep.runs[i].best_ev);
+    }
+    std::map<int, double> median_by_case;
+    for (const auto& [case_number, ev] : ev_by_case)
+      median_by_case[case_number] = quantile(ev, 0.5);
+    const std::vector<CaseOrdering> held = publication_orderings(median_by_case);
+    md += fmt::format("| {} |", arm);
+    for (const CaseOrdering& column : columns) {
+      const auto it = std::find_if(held.begin(), held.end(), [&column](const CaseOrdering& o) {
+        return o.lower_case == column.lower_case && o.higher_case == column.higher_case;
+      });
+      if (it == held.end()) {
+        md += " - |";
+        continue;
+      }
+      md += it->holds ? fmt::format(" yes ({} < {}) |", format_ev(it->lower_median),
+                                    format_ev(it->higher_median))
+                      : fmt::format(" no ({} >= {}) |", format_ev(it->lower_median),
+                                    format_ev(it->higher_median));
     }
     md += '\n';
   }

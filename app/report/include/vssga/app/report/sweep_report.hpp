@@ -41,10 +41,13 @@ struct ReportArms {
 /// two-sided Mann-Whitney U of every arm against the reference arm with Holm-corrected p (per
 /// group and measure), the arms' evaluations per generation and whether generations compare
 /// them, two convergence plots per group with each arm's median and IQR band (against
-/// generation, and against evaluations on a common grid); then the best Ev per case and arm
-/// (the publication's Table 2 layout, one row per arm). Throws core::InputError naming
-/// "--arms" or "--reference" for an axis or arm that the sweep does not have, and as
-/// write_sweep_report for bad files.
+/// generation, and against evaluations on a common grid), and the best gains of each arm
+/// (under-damped axes, runs outside their original search space from runs/<id>/config.toml,
+/// how far); then the best Ev per case and arm (the publication's Table 2 layout, one row per
+/// arm) and whether the publication's orderings of the cases hold on each arm's medians.
+/// Throws core::InputError naming "--arms" or "--reference" for an axis or arm that the sweep
+/// does not have, the file and key of a bad config.toml, and as write_sweep_report for bad
+/// files.
 std::filesystem::path write_sweep_report(const std::filesystem::path& dir, const ReportArms& arms,
                                          const PlotOptions& plot_options = {});
 
