@@ -15,8 +15,8 @@ struct CaseOrdering {
   bool holds = false;
 };
 
-/// The publication's orderings in this order: case 1 < case 2, case 3 < case 4, case 1 < case
-/// 3, case 2 < case 4; the pairs needed to state them.
+/// The orderings of the publication's Table 2 as {lower, higher} cases, in the order the report
+/// prints them: case 1 < case 2, case 3 < case 4, case 1 < case 3, case 2 < case 4.
 inline constexpr int kPublicationOrderings[4][2] = {{1, 2}, {3, 4}, {1, 3}, {2, 4}};
 
 /// Each of kPublicationOrderings whose two cases have a median in `median_by_case` (case ->
