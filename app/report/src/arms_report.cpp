@@ -126,7 +126,9 @@ fs::path write_arms_report(const fs::path& dir, const SweepResults& sweep,
       }
       md += '\n';
     }
-    sections += "\nBest gains (issue 11; under-damped: Kv_i < 2 sqrt(Kp_i)):\n\n";
+    sections +=
+        "\nBest gains (under-damped: Kv_i < 2 sqrt(Kp_i); outside: beyond the run's [gains] "
+        "bounds in its config.toml):\n\n";
     sections += best_gains_table(g, sweep, gains);
     sections +=
         "\n| run | seed | arm | final best Ev | generations to 1% | evaluations to 1% | "
