@@ -1,0 +1,185 @@
+#include "vssga/app/report/arms_report.hpp"
+
+#include <fmt/format.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vssga/app/io/run_layout.hpp"
+#include "vssga/app/report/arm_comparisons.hpp"
+#include "vssga/app/report/arm_groups.hpp"
+#include "vssga/app/report/arms_convergence.hpp"
+#include "vssga/app/report/arms_tables.hpp"
+#include "vssga/app/report/best_gains.hpp"
+#include "vssga/app/report/report_text.hpp"
+#include "vssga/core/atomic_file.hpp"
+
+namespace vssga::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// " p | p_Holm | r" cells of one test in the summary ("-" for an arm not tested).
+std::string summary_cells(const std::optional<ArmTest>& t) {
+  if (!t) return "- | - | -";
+  return fmt::format("{} | {} | {:+.2f}", format_p(t->test.p), format_p(t->p_holm),
+                     t->test.rank_biserial);
+}
+
+/// One row of a group's test table: an arm on one measure.
+std::string test_row(const std::string& label, const Arm& arm, const ArmMeasure& measure,
+                     const std::optional<ArmTest>& t) {
+  const std::string sample = median_iqr(values_of(arm.runs, measure.field), measure.count);
+  if (!t) {
+    return fmt::format("| {} | {} | {} | {} | - | - | - | - | - |\n", label, arm.runs.size(),
+                       measure.name, sample);
+  }
+  const MannWhitneyResult& u = t->test;
+  return fmt::format("| {} | {} | {} | {} | {}, {} | {} | {} | {} | {:+.3f} / {:.3f} |\n", label,
+                     arm.runs.size(), measure.name, sample, u.u_x, u.u_y, format_p(u.p),
+                     u.p_exact ? "exact" : "normal", format_p(t->p_holm), u.rank_biserial,
+                     u.prob_x_less);
+}
+
+/// " (--reference)", " (the VSS-GA, ...)" or " (the default)": how the reference was chosen.
+const char* how_chosen(const SweepArms& arms, const std::string& axis) {
+  if (!arms.default_reference) return " (--reference)";
+  if (axis == "algorithm" && arms.labels.front() == "algorithm vss-ga")
+    return " (the VSS-GA, the default with --arms algorithm)";
+  return " (the default)";
+}
+
+/// The best gains and original search space of every run, in run order.
+std::vector<RunGains> gains_of_runs(const fs::path& dir, const SweepResults& sweep) {
+  std::vector<RunGains> out;
+  for (const ReportedRun& r : sweep.runs) {
+    RunGains g;
+    std::copy(r.kv.begin(), r.kv.end(), g.kv.begin());
+    std::copy(r.kp.begin(), r.kp.end(), g.kp.begin());
+    g.bounds = read_gain_bounds(dir / layout::kRuns / r.id);
+    out.push_back(g);
+  }
+  return out;
+}
+
+}  // namespace
+
+fs::path write_arms_report(const fs::path& dir, const SweepResults& sweep,
+                           const ReportArms& options, const PlotOptions& plot_options) {
+  const SweepArms arms = split_into_arms(sweep, options);
+  // Every run's config.toml is read before anything is written.
+  const std::vector<RunGains> gains = gains_of_runs(dir, sweep);
+  const std::string& reference = arms.labels.front();
+
+  const fs::path plots = dir / "plots";
+  fs::create_directories(plots);
+  std::string md =
+      fmt::format("# {}\n\n", sweep.sweep_name.empty() ? "vssga sweep report" : sweep.sweep_name);
+  md += fmt::format(
+      "{} finished runs, {} arms by `{}` (the runs with vss = false are the arm \"VSS off\"), "
+      "{} group(s): the runs with the same values of every axis but seed, vss and {}. "
+      "Reference arm: **{}**{}. Written by `vssga report --arms {}` {}.\n\n",
+      sweep.runs.size(), arms.labels.size(), options.axis, arms.groups.size(), options.axis,
+      reference, how_chosen(arms, options.axis), options.axis, VSSGA_VERSION_STRING);
+  md +=
+      "Lower is better for every measure. p: two-sided Mann-Whitney U test of the arm against "
+      "the reference (exact permutation p for small samples); p_Holm: Holm-corrected over the "
+      "comparisons of one group and measure; r: rank-biserial correlation, positive when the arm "
+      "tends to be lower (better) than the reference.\n\n"
+      "Convergence is measured in generations and in evaluations (simulations). Optimisers' "
+      "generations differ in size (pagmo's sea evaluates one point per generation, the VSS-GA "
+      "its population less the elites and the cache hits), so each group states its arms' "
+      "evaluations per generation and says which measure compares them; when the sizes differ, "
+      "only the evaluations do.\n\n";
+
+  // Summary: per group and arm, the medians and the corrected tests of every measure.
+  md += "## Summary\n\n| group | arm | runs |";
+  for (const ArmMeasure& m : kArmMeasures)
+    md += fmt::format(" {}: median [q1, q3] | p | p_Holm | r |", m.name);
+  md += "\n|---|---|---|";
+  for (std::size_t m = 0; m < kArmMeasures.size(); ++m) md += "---|---|---|---|";
+  md += '\n';
+  std::string sections;
+  for (const ArmGroup& g : arms.groups) {
+    write_generation_convergence_plot(plots, g, plot_options);
+    write_evaluation_convergence_plot(plots, g, plot_options);
+    const ArmComparisons comparisons = compare_with_reference(g);
+    sections += fmt::format(
+        "\n## {}\n\n{}"
+        "![best Ev against evaluations, every arm](plots/{}_arms_convergence_evaluations.png)\n\n"
+        "![best Ev against generation, every arm](plots/{}_arms_convergence.png)\n\n",
+        g.label, generation_size_note(g), g.slug, g.slug);
+    sections +=
+        "| arm | runs | measure | median [q1, q3] | U (arm, reference) | p | p method | p_Holm | "
+        "r / P(arm < reference) |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (std::size_t a = 0; a < g.arms.size(); ++a) {
+      const Arm& arm = g.arms[a];
+      const std::string label = a == 0 ? arm.label + " (reference)" : arm.label;
+      md += fmt::format("| {} | {} | {} |", g.label, label, arm.runs.size());
+      for (std::size_t m = 0; m < kArmMeasures.size(); ++m) {
+        md += fmt::format(
+            " {} | {} |",
+            median_iqr(values_of(arm.runs, kArmMeasures[m].field), kArmMeasures[m].count),
+            summary_cells(comparisons.tests[a][m]));
+        sections += test_row(label, arm, kArmMeasures[m], comparisons.tests[a][m]);
+      }
+      md += '\n';
+    }
+    sections +=
+        "\nBest gains (under-damped: Kv_i < 2 sqrt(Kp_i); outside: beyond the run's [gains] "
+        "bounds in its config.toml):\n\n";
+    sections += best_gains_table(g, sweep, gains);
+    sections +=
+        "\n| run | seed | arm | final best Ev | generations to 1% | evaluations to 1% | "
+        "under-damped axes | outside the original space | narrowings |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+    for (const Arm& arm : g.arms) {
+      for (const ReportedRun* r : arm.runs) {
+        const RunGains& run_gains = gains[static_cast<std::size_t>(r - sweep.runs.data())];
+        sections +=
+            fmt::format("| {} | {} | {} | {}{} | {:.0f} | {:.0f} | {} | {} | {} |\n", r->id,
+                        r->seed, arm.label, format_ev(r->best_ev), r->diverged ? " (diverged)" : "",
+                        r->generations_to_1pct, r->evaluations_to_1pct, underdamped_axes(run_gains),
+                        outside_original_space(run_gains) ? "yes" : "no",
+                        r->can_narrow() ? std::to_string(r->narrowings) : "-");
+      }
+    }
+  }
+
+  md += "\n## Best Ev per case and arm over all runs (Table 2 layout)\n\n";
+  md += best_ev_per_case_table(sweep, arms);
+  md +=
+      "\n## The publication's orderings of the cases, on the median final best Ev\n\n"
+      "Per arm, the median final best Ev of its runs of each case (all groups of the case "
+      "together): does the ordering hold?\n\n";
+  md += case_ordering_table(sweep, arms);
+  md += sections;
+  md +=
+      "\n## Definitions\n\n"
+      "- *final best Ev*: the best-so-far Ev after the last generation (`best_ev` in "
+      "results.csv); *generations to 1%*: the first generation whose best-so-far Ev is within 1% "
+      "of the run's final best (generation 0 is the initial population); *evaluations to 1%*: "
+      "the evaluations made by the end of that generation, generation 0 included (the running "
+      "sum of history.csv `evaluations`).\n"
+      "- *best Ev against evaluations*: a run's best-so-far Ev after e evaluations is that of its "
+      "last generation finished within e evaluations (a run that used fewer keeps its final "
+      "best); the arms are sampled on one grid per group, from the smallest generation 0 to the "
+      "largest total, and a run counts from its generation 0 on.\n"
+      "- *Mann-Whitney U*: two-sided, the arm (x) against the reference (y) as independent "
+      "samples; exact permutation p when n_x + n_y <= 60, else the normal approximation with tie "
+      "and continuity corrections. U (arm, reference) counts the pairs with the arm's value above "
+      "the reference's, and the reverse (ties count 1/2).\n"
+      "- *Holm*: step-down correction of the p-values of the arms against the reference, within "
+      "one group and one measure (family-wise error rate).\n"
+      "- *r*: P(arm < reference) - P(arm > reference) over all pairs of runs, positive when the "
+      "arm tends to be better.\n"
+      "- *best gains*: an axis is under-damped when Kv_i < 2 sqrt(Kp_i); a gain is outside the "
+      "original space when it leaves the run's [gains] kv_min..kv_max or kp_min..kp_max "
+      "(config.toml); the ratios divide by the run's own kv_max and kp_max.\n";
+  const fs::path report = dir / "report.md";
+  core::write_file_atomically(report, md);
+  return report;
+}
+
+}  // namespace vssga::app
