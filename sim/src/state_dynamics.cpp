@@ -20,13 +20,10 @@ StateDynamics state_dynamics(const RobotModel& model, const JointVector& q, cons
 }
 
 std::vector<std::string_view> non_finite_fields(const StateDynamics& d) {
-  const std::array<bool, kStateDynamicsNames.size()> finite = {
-      d.tau.allFinite(),      d.mass.allFinite(), d.gravity.allFinite(),  d.coriolis.allFinite(),
-      d.friction.allFinite(), d.pose.allFinite(), d.jacobian.allFinite(), d.jdot_qd.allFinite()};
   std::vector<std::string_view> names;
-  for (std::size_t i = 0; i < finite.size(); ++i) {
-    if (!finite[i]) names.push_back(kStateDynamicsNames[i]);
-  }
+  for_each_field(d, [&](std::string_view name, const auto& value) {
+    if (!value.allFinite()) names.push_back(name);
+  });
   return names;
 }
 

@@ -71,14 +71,9 @@ void run_dynamics(const DynamicsArguments& args) {
         fmt::format("a non-finite {} (the values overflow)", fmt::join(overflowed, ", ")));
   }
   nlohmann::json out;
-  out["tau"] = to_json(d.tau);
-  out["M"] = to_json(d.mass);
-  out["gravity"] = to_json(d.gravity);
-  out["coriolis"] = to_json(d.coriolis);
-  out["friction"] = to_json(d.friction);
-  out["pose"] = to_json(d.pose);
-  out["jacobian"] = to_json(d.jacobian);
-  out["jdot_qd"] = to_json(d.jdot_qd);
+  sim::for_each_field(d, [&](std::string_view name, const auto& value) {
+    out[std::string(name)] = to_json(value);
+  });
   std::cout << out.dump(2) << '\n';
 }
 

@@ -302,14 +302,9 @@ py::dict dynamics(const py::object& q_obj, const py::object& qd_obj, const py::o
         fmt::format("a non-finite {} (the values overflow)", fmt::join(overflowed, ", ")));
   }
   py::dict d;
-  d["tau"] = to_numpy(dyn.tau);
-  d["M"] = to_numpy(dyn.mass);
-  d["gravity"] = to_numpy(dyn.gravity);
-  d["coriolis"] = to_numpy(dyn.coriolis);
-  d["friction"] = to_numpy(dyn.friction);
-  d["pose"] = to_numpy(dyn.pose);
-  d["jacobian"] = to_numpy(dyn.jacobian);
-  d["jdot_qd"] = to_numpy(dyn.jdot_qd);
+  sim::for_each_field(dyn, [&](std::string_view name, const auto& value) {
+    d[py::str(std::string(name))] = to_numpy(value);
+  });
   return d;
 }
 

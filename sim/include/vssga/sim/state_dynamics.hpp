@@ -30,6 +30,21 @@ struct StateDynamics {
 inline constexpr std::array<std::string_view, 8> kStateDynamicsNames = {
     "tau", "M", "gravity", "coriolis", "friction", "pose", "jacobian", "jdot_qd"};
 
+/// Calls visit(name, matrix) for every field, in the order and with the names of
+/// kStateDynamicsNames (matrix: the field's Eigen vector or matrix), for front ends that turn
+/// each field into their own type (JSON, NumPy).
+template <class Visitor>
+void for_each_field(const StateDynamics& d, Visitor&& visit) {
+  visit(kStateDynamicsNames[0], d.tau);
+  visit(kStateDynamicsNames[1], d.mass);
+  visit(kStateDynamicsNames[2], d.gravity);
+  visit(kStateDynamicsNames[3], d.coriolis);
+  visit(kStateDynamicsNames[4], d.friction);
+  visit(kStateDynamicsNames[5], d.pose);
+  visit(kStateDynamicsNames[6], d.jacobian);
+  visit(kStateDynamicsNames[7], d.jdot_qd);
+}
+
 [[nodiscard]] StateDynamics state_dynamics(const RobotModel& model, const JointVector& q,
                                            const JointVector& qd, const JointVector& qdd,
                                            const DynamicsOptions& options);
