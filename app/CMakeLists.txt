@@ -79,7 +79,8 @@ if(VSSGA_PAGMO)
   # Compiled once, position-independent, with the usage requirements of tune (headers and
   # flags of tune and below; an object library takes no code from what it links).
   add_library(vssga_baselines_objects OBJECT baselines/src/pagmo_baselines.cpp
-    baselines/src/baselines_plugin.cpp)
+    baselines/src/pagmo_problem.cpp baselines/src/pagmo_algorithms.cpp
+    baselines/src/replay_state.cpp baselines/src/baselines_plugin.cpp)
   set_target_properties(vssga_baselines_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_include_directories(vssga_baselines_objects PUBLIC
     ${CMAKE_CURRENT_SOURCE_DIR}/baselines/include)
