@@ -87,6 +87,15 @@ bool temporary_leftovers(const fs::path& dir) {
 }
 
 /// A finished reference run of `config_text` in dir/name.
+/// The command that continues a killed `tune` run in `killed`: --resume, or, when it was killed
+/// before config.toml existed (the directory holds only the lock), the run again with --force.
+std::vector<std::string> continue_args(const fs::path& config, const fs::path& killed) {
+  if (fs::exists(killed / "config.toml")) return resume_args(killed);
+  std::vector<std::string> args = tune_args(config, killed);
+  args.push_back("--force");
+  return args;
+}
+
 fs::path reference_run(const test::TempTree& dir, const std::string& name,
                        const std::string& config_text) {
   const fs::path config = dir.write(name + ".toml", config_text);
@@ -204,13 +213,7 @@ TEST_CASE(
   const double run_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  const auto args_of = [&](const fs::path& killed) {
-    // Killed before config.toml existed: start again (the directory holds only the lock).
-    if (fs::exists(killed / "config.toml")) return resume_args(killed);
-    std::vector<std::string> args = tune_args(config, killed);
-    args.push_back("--force");
-    return args;
-  };
+  const auto args_of = [&](const fs::path& killed) { return continue_args(config, killed); };
   const KillTally t = kill_episodes(dir, 20240613, 10, run_s, args_of, [&](const fs::path& killed) {
     check_same_results(whole, killed);
   });
@@ -236,12 +239,7 @@ TEST_CASE(
     const fs::path whole = reference_run(dir, "whole", config_text);
     const double run_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const auto args_of = [&](const fs::path& killed) {
-      if (fs::exists(killed / "config.toml")) return resume_args(killed);
-      std::vector<std::string> args = tune_args(config, killed);
-      args.push_back("--force");
-      return args;
-    };
+    const auto args_of = [&](const fs::path& killed) { return continue_args(config, killed); };
     const KillTally t =
         kill_episodes(dir, 20260114, 6, run_s, args_of,
                       [&](const fs::path& killed) { check_same_results(whole, killed); });
