@@ -11,6 +11,7 @@ vssga_add_test_suite(test_app
     test_sweep_report.cpp
     test_mann_whitney.cpp
     test_progress_display.cpp
+    test_failure_log.cpp
   LIBS vssga::app spdlog::spdlog
   TSAN)
 target_compile_definitions(test_app PRIVATE VSSGA_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../golden")

@@ -174,3 +174,22 @@ TEST_CASE(
   REQUIRE(ga.size() == 7);
   CHECK(ga[3] == ProgressDisplay::status_text(sample(3)));
 }
+
+TEST_CASE(
+    "progress display: on a terminal a baseline's live line is rewritten once a generation's "
+    "worth of evaluations has run, not after every pagmo generation") {
+  std::FILE* file = std::tmpfile();
+  REQUIRE(file != nullptr);
+  {
+    // sea: population 10, budget 70, one offspring a generation after generation 0.
+    ProgressDisplay display(file, ProgressDisplay::Mode::Live);
+    for (std::size_t evaluations = 10; evaluations <= 70; ++evaluations)
+      display.update(baseline_sample(1, evaluations, 70));
+    display.finish_case("case 1: done");
+  }
+  std::string expected;
+  for (std::size_t evaluations = 10; evaluations <= 70; evaluations += 10)
+    expected += "\r\x1b[K" + ProgressDisplay::status_text(baseline_sample(1, evaluations, 70));
+  CHECK(contents(file) == expected + "\r\x1b[Kcase 1: done\n");
+  std::fclose(file);
+}

@@ -22,6 +22,7 @@
 #include "vssga/app/report/case_orderings.hpp"
 #include "vssga/app/report/convergence_data.hpp"
 #include "vssga/app/report/convergence_measures.hpp"
+#include "vssga/app/report/report_text.hpp"
 #include "vssga/app/report/sweep_report.hpp"
 #include "vssga/app/tune/tune_config.hpp"
 #include "vssga/core/error.hpp"
@@ -360,7 +361,8 @@ TEST_CASE("report --arms algorithm: VSS-GA reference, evaluations, best gains, c
   const std::string md =
       test::file_text(app::write_sweep_report(dir, app::ReportArms{"algorithm", ""}));
   INFO(md);
-  CHECK(md.find("3 arms by `algorithm`") != std::string::npos);
+  CHECK(md.find("7 runs finished, 3 arms by `algorithm`") != std::string::npos);
+  CHECK(md.find("2 groups: the runs with the same values") != std::string::npos);
   CHECK(md.find("Reference arm: **algorithm vss-ga** (the VSS-GA, the default with --arms "
                 "algorithm)") != std::string::npos);
   // Summary rows: reference first; the VSS-GA's evaluations to 1% are 12 and 4.
@@ -513,4 +515,11 @@ TEST_CASE("report: a history without evaluations, or with a bad count, is refuse
                            .c_str(),
                        core::InputError);
   CHECK_FALSE(fs::exists(dir / "report.md"));
+}
+
+TEST_CASE("report text: a count takes the singular noun for one, the plural otherwise") {
+  CHECK(vssga::app::count_of(0, "arm") == "0 arms");
+  CHECK(vssga::app::count_of(1, "arm") == "1 arm");
+  CHECK(vssga::app::count_of(1, "group") == "1 group");
+  CHECK(vssga::app::count_of(90, "run") == "90 runs");
 }

@@ -64,7 +64,7 @@ TEST_CASE("hostile: every command that prints data fails with exit 2 when stdout
   TempTree dir("hostile-stdout");
   const fs::path err = dir.path() / "err.txt";
   const fs::path sweep = dir.write("s.toml", "[axes]\ncase = [1, 2]\nseed = [1, 2]\n");
-  for (const std::string arguments :
+  for (const std::string& arguments :
        {std::string("tune --print-config"), std::string("dynamics --pose qz"),
         std::string("simulate --case 1 --json"), std::string("--version"),
         std::string("tune --help"), "sweep --config '" + sweep.string() + "' --print-plan"}) {

@@ -13,6 +13,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <spdlog/spdlog.h>
 #include <toml++/toml.h>
 
 #include <cmath>
@@ -488,7 +489,7 @@ std::vector<std::pair<int, ga::GaState>> tune_in_memory(const app::TuneConfig& c
         sim_config);
     const app::GainTuningProblem simulation_problem(simulator, lanes);
     const core::ContainedProblem problem(simulation_problem, sim_config.penalty,
-                                         [](const core::EvaluationFailure&) {});
+                                         app::log_first_failure(case_number));
     core::BatchEvaluator evaluator(problem, threads);
     const ga::GeneticAlgorithm algorithm(app::make_ga_config(config), problem, evaluator);
     ga::GaState state = algorithm.initialize();
@@ -510,6 +511,13 @@ std::vector<std::pair<int, ga::GaState>> tune_in_memory(const app::TuneConfig& c
         return results;
       }
       algorithm.step(state, report);
+    }
+    if (problem.failures() > 0) {
+      display.close_line();
+      spdlog::warn(
+          "case {}: {} evaluations failed (exception or non-finite Ev) and were given the "
+          "penalty {}",
+          case_number, problem.failures(), sim_config.penalty);
     }
     display.finish_case(fmt::format("case {}: best Ev {:.6f} after {} evaluations", case_number,
                                     state.best.result.cost, state.evaluations));

@@ -77,11 +77,12 @@ fs::path write_arms_report(const fs::path& dir, const SweepResults& sweep,
   std::string md =
       fmt::format("# {}\n\n", sweep.sweep_name.empty() ? "vssga sweep report" : sweep.sweep_name);
   md += fmt::format(
-      "{} finished runs, {} arms by `{}` (the runs with vss = false are the arm \"VSS off\"), "
-      "{} group(s): the runs with the same values of every axis but seed, vss and {}. "
+      "{} finished, {} by `{}` (the runs with vss = false are the arm \"VSS off\"), "
+      "{}: the runs with the same values of every axis but seed, vss and {}. "
       "Reference arm: **{}**{}. Written by `vssga report --arms {}` {}.\n\n",
-      sweep.runs.size(), arms.labels.size(), options.axis, arms.groups.size(), options.axis,
-      reference, how_chosen(arms, options.axis), options.axis, VSSGA_VERSION_STRING);
+      count_of(sweep.runs.size(), "run"), count_of(arms.labels.size(), "arm"), options.axis,
+      count_of(arms.groups.size(), "group"), options.axis, reference,
+      how_chosen(arms, options.axis), options.axis, VSSGA_VERSION_STRING);
   md +=
       "Lower is better for every measure. p: two-sided Mann-Whitney U test of the arm against "
       "the reference (exact permutation p for small samples); p_Holm: Holm-corrected over the "

@@ -184,9 +184,10 @@ fs::path write_two_arm_report(const fs::path& dir, const SweepResults& sweep,
 
   std::string md = fmt::format("# {}\n\n", sweep_name.empty() ? "vssga sweep report" : sweep_name);
   md += fmt::format(
-      "{} finished runs from `{}` ({} group(s): the runs with the same values of every axis but "
-      "seed and vss). Written by `vssga report` {}.\n\n",
-      runs.size(), fs::path(results.path).filename().string(), groups.size(), VSSGA_VERSION_STRING);
+      "{} finished from `{}` ({}: the runs with the same values of every axis but seed and "
+      "vss). Written by `vssga report` {}.\n\n",
+      count_of(runs.size(), "run"), fs::path(results.path).filename().string(),
+      count_of(groups.size(), "group"), VSSGA_VERSION_STRING);
 
   // Headline: per group, the medians and the two tests.
   md +=

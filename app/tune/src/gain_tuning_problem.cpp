@@ -1,5 +1,9 @@
 #include "vssga/app/tune/gain_tuning_problem.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <spdlog/spdlog.h>
+
 #include <array>
 #include <cassert>
 #include <utility>
@@ -21,6 +25,17 @@ sim::Gains gains_from_point(std::span<const double> x) {
     gains.kp[i] = x[static_cast<std::size_t>(i) + 6];
   }
   return gains;
+}
+
+core::ContainedProblem::FailureHandler log_first_failure(int case_number) {
+  return [case_number](const core::EvaluationFailure& f) {
+    const auto kv_end = f.x.begin() + static_cast<std::ptrdiff_t>(kGainCount / 2);
+    spdlog::error(
+        "case {}: an evaluation failed and was given the penalty (further failures are counted, "
+        "not logged): Kv = [{}], Kp = [{}]: {}",
+        case_number, fmt::join(f.x.begin(), kv_end, ", "), fmt::join(kv_end, f.x.end(), ", "),
+        f.cause);
+  };
 }
 
 GainTuningProblem::GainTuningProblem(std::shared_ptr<const sim::Simulator> simulator, int lanes)

@@ -55,15 +55,16 @@ std::string ProgressDisplay::status_text(const ProgressSample& s) {
 }
 
 void ProgressDisplay::update(const ProgressSample& sample) {
+  if (mode_ == Mode::Silent) return;
+  if (sample.evaluation_budget > 0) {
+    if (!line_due(sample)) return;
+    line_case_ = sample.case_number;
+    line_evaluations_ = sample.evaluations;
+  }
   switch (mode_) {
     case Mode::Silent:
       return;
     case Mode::Lines:
-      if (sample.evaluation_budget > 0) {
-        if (!line_due(sample)) return;
-        line_case_ = sample.case_number;
-        line_evaluations_ = sample.evaluations;
-      }
       spdlog::info("{}", status_text(sample));
       return;
     case Mode::Live:

@@ -1,7 +1,6 @@
 #include "vssga/app/tune/tune_runner.hpp"
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -116,14 +115,8 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
     const GainTuningProblem simulation_problem(simulator, options.lanes);
     // An evaluation that throws or returns a non-finite Ev gets the penalty (and counts as
     // diverged) instead of ending the run; the first one is logged with its gains.
-    const core::ContainedProblem problem(
-        simulation_problem, sim_config.penalty, [case_number](const core::EvaluationFailure& f) {
-          spdlog::error(
-              "case {}: an evaluation failed and was given the penalty (further "
-              "failures are counted, not logged): Kv = [{}], Kp = [{}]: {}",
-              case_number, fmt::join(f.x.begin(), f.x.begin() + 6, ", "),
-              fmt::join(f.x.begin() + 6, f.x.end(), ", "), f.cause);
-        });
+    const core::ContainedProblem problem(simulation_problem, sim_config.penalty,
+                                         log_first_failure(case_number));
     core::BatchEvaluator evaluator(problem, threads);
     const ga::GaConfig ga_config = make_ga_config(config);
     double elapsed_s = 0;

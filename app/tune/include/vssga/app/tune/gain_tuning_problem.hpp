@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "vssga/core/contained_problem.hpp"
 #include "vssga/core/evaluation_problem.hpp"
 #include "vssga/sim/simulator.hpp"
 
@@ -14,6 +15,12 @@ inline constexpr std::size_t kGainCount = 12;
 
 /// Gains from the GA's point x = (Kv1..Kv6, Kp1..Kp6).
 [[nodiscard]] sim::Gains gains_from_point(std::span<const double> x);
+
+/// The handler a case's core::ContainedProblem calls with its first failed evaluation (an
+/// exception or a non-finite Ev, given the penalty): logs it as an error with the case, the
+/// gains (Kv, Kp) and the cause, and says that further failures are only counted. Shared by
+/// `vssga tune` and Python's `tune(out=None)`, so both say the same.
+[[nodiscard]] core::ContainedProblem::FailureHandler log_first_failure(int case_number);
 
 class GainTuningProblem final : public core::EvaluationProblem {
  public:

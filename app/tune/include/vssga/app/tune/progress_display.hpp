@@ -52,10 +52,10 @@ class ProgressDisplay {
 
   [[nodiscard]] Mode mode() const { return mode_; }
 
-  /// After every generation. In Lines mode a baseline's generation prints only once a
-  /// generation's worth of evaluations (evaluation_budget / (generations + 1), the population)
-  /// has run since the case's last line, or when it reaches the budget: about as many lines
-  /// as the VSS-GA prints, where sea would print one per offspring.
+  /// After every generation. A baseline's generation is shown (a log line, or the live line
+  /// rewritten) only once a generation's worth of evaluations (evaluation_budget /
+  /// (generations + 1), the population) has run since the case's last one, or when it reaches
+  /// the budget: about as often as the VSS-GA's, where sea would show one per offspring.
   void update(const ProgressSample& sample);
   /// The case's final line (live: replaces the status line and ends it).
   void finish_case(const std::string& final_line);
@@ -69,13 +69,13 @@ class ProgressDisplay {
   [[nodiscard]] static std::string status_text(const ProgressSample& sample);
 
  private:
-  /// Lines mode, for a baseline: whether this sample gets a line (see update).
+  /// For a baseline: whether this sample is shown (see update).
   [[nodiscard]] bool line_due(const ProgressSample& sample) const;
 
   std::FILE* stream_;
   Mode mode_;
   bool line_open_ = false;
-  /// The case and evaluations of the last baseline line printed in Lines mode.
+  /// The case and evaluations of the last baseline sample shown.
   int line_case_ = 0;
   std::size_t line_evaluations_ = 0;
 };
