@@ -30,6 +30,14 @@ using namespace vssga;
 namespace fs = std::filesystem;
 using std::chrono::milliseconds;
 
+/// The last line of `text` (without its line end; "" for none).
+std::string last_line(const std::string& text) {
+  std::string body = text;
+  while (!body.empty() && body.back() == '\n') body.pop_back();
+  const std::size_t start = body.rfind('\n');
+  return start == std::string::npos ? body : body.substr(start + 1);
+}
+
 /// Files that must be equal between runs: all but timing.csv (wall time), pictures and the lock.
 bool deterministic(const std::string& relative) {
   return relative.find("timing.csv") == std::string::npos &&
@@ -512,8 +520,11 @@ TEST_CASE(
     const test::RunResult r = test::run_vssga(tune_args(config, out));
     INFO(r.err);
     CHECK(r.status == 2);
-    CHECK(r.err.rfind("vssga: error: cannot write '" + out.string(), 0) == 0);
-    CHECK(r.err.find("No space left on device") != std::string::npos);
+    // Where the disk fills depends on how often checkpoints are written: in the GA, or after
+    // it, where the plots first warn that their images are incomplete. The run's last word is
+    // the error naming the file it could not write.
+    CHECK(last_line(r.err).rfind("vssga: error: cannot write '" + out.string(), 0) == 0);
+    CHECK(last_line(r.err).find("No space left on device") != std::string::npos);
     CHECK(test::incomplete_files(out).empty());
     REQUIRE(::mount("tmpfs", disk.c_str(), "tmpfs", MS_REMOUNT, "size=16m") == 0);
     const test::RunResult resumed = test::run_vssga(resume_args(out));

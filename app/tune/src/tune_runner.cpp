@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <memory>
 #include <nlohmann/json.hpp>
 
@@ -163,12 +164,14 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
     // What the checkpoint on disk holds: the state before generation `saved_generation`.
     int saved_generation = 0;
     std::size_t saved_evaluations = 0;
+    std::chrono::steady_clock::time_point saved_at;
     const auto save = [&] {
       const ga::GaState& s = current_state();
       write_checkpoint(checkpoint, s, owner,
                        baseline_case ? baseline_case->saved_state() : std::string());
       saved_generation = s.next_generation;
       saved_evaluations = s.evaluations;
+      saved_at = std::chrono::steady_clock::now();
     };
     if (std::filesystem::exists(checkpoint)) {
       CheckpointContents saved = read_checkpoint_contents(checkpoint, owner);
@@ -192,6 +195,7 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
       }
       saved_generation = current_state().next_generation;
       saved_evaluations = current_state().evaluations;
+      saved_at = std::chrono::steady_clock::now();
       evaluations_done = saved_evaluations;
       display.message(
           fmt::format("case {}: resuming after generation {}", case_number, saved_generation - 1));
@@ -203,13 +207,16 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
       }
       save();
     }
-    // The VSS-GA checkpoints after every generation. A baseline does so once a population's
-    // worth of evaluations has run since its last checkpoint (after every generation but
-    // sea's: one offspring each, about 20 000 generations in a default run, and since a
-    // checkpoint holds the whole history, one per generation would write some 100 GB), when it
-    // has finished, and when it stops.
+    // A checkpoint after the generation that finishes the case (so that a stop in the plots
+    // resumes there), and otherwise once kCheckpointInterval has passed since the last one:
+    // a checkpoint holds the whole state, so one per generation would cost about 5 % of a
+    // default run. A baseline waits besides for a population's worth of evaluations since its
+    // last checkpoint: sea makes one offspring a generation, about 20 000 in a default run.
+    // A stop writes one too (below).
     const auto checkpoint_due = [&] {
-      return !baseline_case || baseline_case->finished() ||
+      if (baseline_case ? baseline_case->finished() : algorithm.finished(ga_state)) return true;
+      if (std::chrono::steady_clock::now() - saved_at < kCheckpointInterval) return false;
+      return !baseline_case ||
              current_state().evaluations - saved_evaluations >= ga_config.population;
     };
     while (true) {

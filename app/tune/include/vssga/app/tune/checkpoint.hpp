@@ -1,9 +1,10 @@
 #pragma once
-/// A run's complete state on disk: written atomically after every generation (a pagmo baseline:
-/// see tune_runner.cpp), checksummed, tagged with the program version and the configuration
+/// A run's complete state on disk: written atomically after a generation, at most every
+/// kCheckpointInterval (see tune_runner.cpp), checksummed, tagged with the program version and the configuration
 /// hash, so that a resume continues bit for bit and a foreign, truncated or corrupted file is
 /// refused, never silently used.
 
+#include <chrono>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -11,6 +12,14 @@
 #include "vssga/ga/ga_state.hpp"
 
 namespace vssga::app {
+
+/// The shortest wall time between two checkpoints of a running case. A checkpoint holds the
+/// whole state (cache and history included), so writing one after every generation of a
+/// default run costs about 5 % of it (bench/README.md); every 2 s it costs well under 1 %, and a
+/// `kill -9` loses at most 2 s and a generation. A case still writes one when it starts, when it
+/// finishes and when it stops; the results are the same bits whichever checkpoint a resume
+/// starts from.
+inline constexpr std::chrono::milliseconds kCheckpointInterval{2000};
 
 /// What a checkpoint belongs to: one case of one configuration. Reading refuses a checkpoint
 /// of anything else (another configuration, or a file copied from another case).
