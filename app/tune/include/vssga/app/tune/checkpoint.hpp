@@ -1,8 +1,8 @@
 #pragma once
 /// A run's complete state on disk: written atomically after a generation, at most every
-/// kCheckpointInterval (see tune_runner.cpp), checksummed, tagged with the program version and the configuration
-/// hash, so that a resume continues bit for bit and a foreign, truncated or corrupted file is
-/// refused, never silently used.
+/// kCheckpointInterval (see tune_runner.cpp), checksummed, tagged with the program version and the
+/// configuration hash, so that a resume continues bit for bit and a foreign, truncated or corrupted
+/// file is refused, never silently used.
 
 #include <chrono>
 #include <filesystem>
