@@ -270,10 +270,16 @@ JointVector forward_dynamics(const RobotModel& model, const JointVector& q, cons
                              DynamicsWorkspace& ws) {
   compute_joint_trig(model, q, ws.trig);
   forward_kinematics(model, ws.trig, ws.frames);
+  return forward_dynamics_from_frames(model, ws.frames, qd, tau, options, ws);
+}
+
+JointVector forward_dynamics_from_frames(const RobotModel& model, const KinematicFrames& frames,
+                                         const JointVector& qd, const JointVector& tau,
+                                         const DynamicsOptions& options, DynamicsWorkspace& ws) {
   LinksInBase links;
-  links_in_base(model, ws.frames, links);
-  mass_matrix_from_links(model, ws.frames, links, options.motor_inertia, ws.mass);
-  JointVector rhs = tau - bias_in_base(model, ws.frames, links, qd, options.gravity);
+  links_in_base(model, frames, links);
+  mass_matrix_from_links(model, frames, links, options.motor_inertia, ws.mass);
+  JointVector rhs = tau - bias_in_base(model, frames, links, qd, options.gravity);
   if (options.friction != FrictionMode::None) rhs -= friction_torque(model, qd, options.friction);
   ws.mass_factor.compute(ws.mass);
   return ws.mass_factor.solve(rhs);

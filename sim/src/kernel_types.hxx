@@ -49,6 +49,9 @@ struct RunInputs {
   bool enforce_joint_limits;
   double divergence_bound_m;
   double min_reciprocal_condition;
+  /// The plant's a, d, alpha and offsets are the controller's, bit for bit (same_kinematics):
+  /// the controller's frames of a state serve the plant's first forward dynamics.
+  bool shared_kinematics;
   std::size_t servo_steps;
   std::size_t steps_per_sample;
 };

@@ -764,16 +764,15 @@ struct DynamicsScratch {
   T mass[6][6];
 };
 
-/// forward_dynamics with gravity and motor inertia on and the plant's friction mode.
+/// forward_dynamics_from_frames with gravity and motor inertia on and the plant's friction mode.
 template <class T>
-inline void forward_dynamics(const KernelModel& model, int friction_mode, const T* q,
-                             const T* qd, const T* tau, DynamicsScratch<T>& ws, T* qdd) {
-  joint_trig(model, q, ws.trig);
-  forward_kinematics(model, ws.trig, ws.frames);
-  links_in_base(model, ws.frames, ws.links);
-  mass_matrix_from_links(model, ws.frames, ws.links, true, ws.mass);
+inline void forward_dynamics_from_frames(const KernelModel& model, int friction_mode,
+                                         const Frames<T>& frames, const T* qd, const T* tau,
+                                         DynamicsScratch<T>& ws, T* qdd) {
+  links_in_base(model, frames, ws.links);
+  mass_matrix_from_links(model, frames, ws.links, true, ws.mass);
   T bias[6];
-  bias_in_base(model, ws.frames, ws.links, qd, true, bias);
+  bias_in_base(model, frames, ws.links, qd, true, bias);
   for (int i = 0; i < 6; ++i) qdd[i] = tau[i] - bias[i];
   if (friction_mode != 2) {
     T friction[6];
@@ -782,6 +781,15 @@ inline void forward_dynamics(const KernelModel& model, int friction_mode, const 
   }
   llt_in_place(ws.mass);
   llt_solve(ws.mass, qdd);
+}
+
+/// forward_dynamics with gravity and motor inertia on and the plant's friction mode.
+template <class T>
+inline void forward_dynamics(const KernelModel& model, int friction_mode, const T* q,
+                             const T* qd, const T* tau, DynamicsScratch<T>& ws, T* qdd) {
+  joint_trig(model, q, ws.trig);
+  forward_kinematics(model, ws.trig, ws.frames);
+  forward_dynamics_from_frames(model, friction_mode, ws.frames, qd, tau, ws, qdd);
 }
 
 // ---------------------------------------------------------------- controller
@@ -859,22 +867,31 @@ inline MaskOf<T> control(const RunInputs& in, const T* q, const T* qd, const Des
 
 // ---------------------------------------------------------------- the closed loop
 
+/// Simulator::integrate; `frames_at_q` as there (the controller's frames of q, or nullptr).
 template <class T>
-inline void integrate(const RunInputs& in, T* q, T* qd, const T* tau, DynamicsScratch<T>& ws) {
+inline void integrate(const RunInputs& in, T* q, T* qd, const T* tau, const Frames<T>* frames_at_q,
+                      DynamicsScratch<T>& ws) {
   const KernelModel& plant = *in.plant;
   const double h = in.servo_period_s / in.substeps;
   const int friction = in.plant_friction;
   for (int sub = 0; sub < in.substeps; ++sub) {
+    const auto at_start = [&](T* qdd) {
+      if (sub == 0 && frames_at_q != nullptr) {
+        forward_dynamics_from_frames(plant, friction, *frames_at_q, qd, tau, ws, qdd);
+      } else {
+        forward_dynamics(plant, friction, q, qd, tau, ws, qdd);
+      }
+    };
     if (in.integrator == 1) {
       T qdd[6];
-      forward_dynamics(plant, friction, q, qd, tau, ws, qdd);
+      at_start(qdd);
       for (int i = 0; i < 6; ++i) qd[i] = qd[i] + T(h) * qdd[i];
       for (int i = 0; i < 6; ++i) q[i] = q[i] + T(h) * qd[i];
       continue;
     }
     const T half(h / 2), full(h), sixth(h / 6), two(2.0);
     T a1[6], a2[6], a3[6], a4[6], v2[6], v3[6], v4[6], x[6];
-    forward_dynamics(plant, friction, q, qd, tau, ws, a1);
+    at_start(a1);
     for (int i = 0; i < 6; ++i) v2[i] = qd[i] + half * a1[i];
     for (int i = 0; i < 6; ++i) x[i] = q[i] + half * qd[i];
     forward_dynamics(plant, friction, x, v2, tau, ws, a2);
@@ -974,7 +991,8 @@ inline void run(const RunInputs& in, const double* gains, RunScratch<T>& ws, Lan
     stop(active & singular, 3, t);
     stop(active & !(position_norm <= T(in.divergence_bound_m)), 2, t);
     if (!any_of(active)) break;
-    integrate(in, q, qd, tau, ws.plant);
+    integrate(in, q, qd, tau, in.shared_kinematics ? &ws.controller.dynamics.frames : nullptr,
+              ws.plant);
     for (int k = 0; k < kLanes; ++k) {
       if (Tr::get(active, k)) out[k].steps = step + 1;
     }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <string_view>
 #include <utility>
@@ -58,6 +59,16 @@ KernelModel flatten(const RobotModel& model) {
   }
   k.has_tool = model.has_tool();
   return k;
+}
+
+bool same_kinematics(const KernelModel& x, const KernelModel& y) noexcept {
+  // Bit patterns, not ==: -0.0 and 0.0 compare equal but may round differently downstream.
+  const auto same = [](const auto& u, const auto& v) {
+    static_assert(sizeof(u) == sizeof(v));
+    return std::memcmp(&u, &v, sizeof(u)) == 0;
+  };
+  return same(x.a, y.a) && same(x.d, y.d) && same(x.offset, y.offset) &&
+         same(x.cos_alpha, y.cos_alpha) && same(x.sin_alpha, y.sin_alpha) && same(x.twist, y.twist);
 }
 
 }  // namespace detail
@@ -162,6 +173,7 @@ Simulator::Simulator(RobotModel plant, RobotModel controller_model, TrajectoryCo
   auto kernels = std::make_shared<Kernels>();
   kernels->plant = detail::flatten(plant_);
   kernels->controller = detail::flatten(controller_.model());
+  shared_kinematics_ = detail::same_kinematics(kernels->plant, kernels->controller);
   detail::RunInputs& in = kernels->inputs;
   in.plant = &kernels->plant;
   in.controller = &kernels->controller;
@@ -190,6 +202,7 @@ Simulator::Simulator(RobotModel plant, RobotModel controller_model, TrajectoryCo
   in.enforce_joint_limits = config.enforce_joint_limits;
   in.divergence_bound_m = config.divergence_bound_m;
   in.min_reciprocal_condition = 1.0 / config.max_condition_number;  // as the controller's
+  in.shared_kinematics = shared_kinematics_;
   in.servo_steps = servo_steps_;
   in.steps_per_sample = steps_per_sample_;
   kernels_ = std::move(kernels);
@@ -258,16 +271,22 @@ double Simulator::joint_limit_excursion(const JointVector& q) const noexcept {
 }
 
 void Simulator::integrate(JointVector& q, JointVector& qd, const JointVector& tau,
-                          DynamicsWorkspace& ws) const {
+                          const KinematicFrames* frames_at_q, DynamicsWorkspace& ws) const {
   const double h = config_.servo_period_s / config_.substeps;
   for (int sub = 0; sub < config_.substeps; ++sub) {
+    // The dynamics at the period's (q, qd): from the frames handed in, for the first substep.
+    const auto at_start = [&] {
+      return sub == 0 && frames_at_q != nullptr
+                 ? forward_dynamics_from_frames(plant_, *frames_at_q, qd, tau, plant_options_, ws)
+                 : forward_dynamics(plant_, q, qd, tau, plant_options_, ws);
+    };
     if (config_.integrator == Integrator::SemiImplicitEuler) {
-      const JointVector qdd = forward_dynamics(plant_, q, qd, tau, plant_options_, ws);
+      const JointVector qdd = at_start();
       qd += h * qdd;
       q += h * qd;
       continue;
     }
-    const JointVector a1 = forward_dynamics(plant_, q, qd, tau, plant_options_, ws);
+    const JointVector a1 = at_start();
     const JointVector v2 = qd + (h / 2) * a1;
     const JointVector a2 = forward_dynamics(plant_, q + (h / 2) * qd, v2, tau, plant_options_, ws);
     const JointVector v3 = qd + (h / 2) * a2;
@@ -316,7 +335,7 @@ SimulationOutcome Simulator::run(const Gains& gains, SimulationWorkspace& ws,
       break;
     }
     tau = control.tau;
-    integrate(q, qd, tau, ws.plant);
+    integrate(q, qd, tau, shared_kinematics_ ? &ws.controller.dynamics.frames : nullptr, ws.plant);
     out.steps = step + 1;
     const double t_next = static_cast<double>(step + 1) * period;
     if (!all_finite(q) || !all_finite(qd)) {

@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <Eigen/Eigenvalues>
+#include <bit>
+#include <cstdint>
 
 #include "test_support.hpp"
 #include "vssga/sim/dynamics.hpp"
@@ -160,4 +162,31 @@ TEST_CASE("properties: a dirty reused workspace gives the same results") {
   (void)sim::forward_dynamics(sim::puma560(), b.q, b.qd, b.qdd, options, reused);
   CHECK(sim::forward_dynamics(sim::puma560(), a.q, a.qd, a.qdd, options, fresh) ==
         sim::forward_dynamics(sim::puma560(), a.q, a.qd, a.qdd, options, reused));
+}
+
+TEST_CASE(
+    "properties: forward dynamics from frames computed beforehand (the controller's, in the "
+    "closed loop) equals forward dynamics from q bit for bit") {
+  test::TestRng rng(19);
+  const sim::RobotModel plant = sim::puma560();
+  // The controller's model: other masses and inertias, the same kinematics.
+  const sim::RobotModel controller = plant.with_model_error(1.1, 0.9, 0.5);
+  for (int i = 0; i < 200; ++i) {
+    CAPTURE(i);
+    const State s = random_state(rng);
+    sim::DynamicsWorkspace from_q, from_frames, controller_ws;
+    sim::compute_joint_trig(controller, s.q, controller_ws.trig);
+    sim::forward_kinematics(controller, controller_ws.trig, controller_ws.frames);
+    for (const sim::FrictionMode friction :
+         {sim::FrictionMode::Full, sim::FrictionMode::Viscous, sim::FrictionMode::None}) {
+      const sim::DynamicsOptions options{true, true, friction};
+      const JointVector reference = sim::forward_dynamics(plant, s.q, s.qd, s.qdd, options, from_q);
+      const JointVector reused = sim::forward_dynamics_from_frames(
+          plant, controller_ws.frames, s.qd, s.qdd, options, from_frames);
+      for (int j = 0; j < 6; ++j) {
+        CHECK(std::bit_cast<std::uint64_t>(reused[j]) ==
+              std::bit_cast<std::uint64_t>(reference[j]));
+      }
+    }
+  }
 }

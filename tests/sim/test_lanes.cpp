@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstdint>
 #include <string>
@@ -55,14 +56,24 @@ std::vector<sim::Gains> random_gains(std::size_t count, std::uint64_t seed) {
   return sets;
 }
 
+/// A controller's model whose kinematics are not the plant's (link 3 offset by 1 mm): the
+/// closed loop then computes the plant's frames itself instead of reusing the controller's.
+sim::RobotModel kinematically_different_model() {
+  const sim::RobotModel puma = sim::puma560();
+  std::array<sim::LinkParameters, sim::kJointCount> links = puma.links();
+  links[2].d_m += 1e-3;
+  return sim::RobotModel(puma.name() + " (d3 + 1 mm)", links, puma.gravity_mps2(), puma.tool());
+}
+
 /// A 1 s run of case 1 (1000 servo steps), to keep 1000 sets per kernel affordable.
-sim::Simulator short_simulator(sim::SimulationConfig config = {}) {
+sim::Simulator short_simulator(
+    sim::SimulationConfig config = {},
+    const sim::RobotModel& controller = sim::puma560().with_model_error(1.1, 0.9, 0.5)) {
   sim::TrajectoryConfig trajectory = sim::case_trajectory(1);
   trajectory.total_time_s = 1.0;
   trajectory.ramp_time_s = 0.25;
   trajectory.end_m.x() = 0.38;
-  return sim::Simulator(sim::puma560(), sim::puma560().with_model_error(1.1, 0.9, 0.5), trajectory,
-                        config);
+  return sim::Simulator(sim::puma560(), controller, trajectory, config);
 }
 
 }  // namespace
@@ -71,8 +82,9 @@ TEST_CASE("lanes: the templated scalar kernel equals the Eigen-based run bit for
   struct Variant {
     const char* name;
     sim::SimulationConfig config;
+    bool other_kinematics = false;  ///< the controller's a, d, alpha differ from the plant's
   };
-  std::vector<Variant> variants(5);
+  std::vector<Variant> variants(6);
   variants[0].name = "defaults (RK4, full friction)";
   variants[1].name = "semi-implicit Euler, 2 substeps, viscous friction";
   variants[1].config.integrator = sim::Integrator::SemiImplicitEuler;
@@ -85,10 +97,14 @@ TEST_CASE("lanes: the templated scalar kernel equals the Eigen-based run bit for
   variants[3].config.enforce_joint_limits = true;
   variants[4].name = "tight condition bound (singular stops)";
   variants[4].config.max_condition_number = 30;
+  variants[5].name = "the controller's kinematics not the plant's (no shared frames)";
+  variants[5].other_kinematics = true;
   const std::vector<sim::Gains> sets = random_gains(24, 7);
   for (const Variant& v : variants) {
     CAPTURE(v.name);
-    const sim::Simulator simulator = short_simulator(v.config);
+    const sim::Simulator simulator =
+        v.other_kinematics ? short_simulator(v.config, kinematically_different_model())
+                           : short_simulator(v.config);
     sim::SimulationWorkspace ws;
     for (std::size_t i = 0; i < sets.size(); ++i) {
       CAPTURE(i);

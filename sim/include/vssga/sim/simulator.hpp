@@ -146,8 +146,10 @@ class Simulator {
   void check_path() const;
   [[nodiscard]] SimulationOutcome run_scalar_kernel(const Gains& gains) const;
   [[nodiscard]] double joint_limit_excursion(const JointVector& q) const noexcept;
+  /// One servo period of the plant from (q, qd) under `tau`. `frames_at_q`: the link frames of
+  /// q when already known (the controller's, see shared_kinematics_), else nullptr.
   void integrate(JointVector& q, JointVector& qd, const JointVector& tau,
-                 DynamicsWorkspace& ws) const;
+                 const KinematicFrames* frames_at_q, DynamicsWorkspace& ws) const;
 
   RobotModel plant_;
   ResolvedAccelerationController controller_;
@@ -157,6 +159,11 @@ class Simulator {
   JointVector initial_q_;
   std::size_t servo_steps_ = 0;
   std::size_t steps_per_sample_ = 0;
+  /// The plant's and the controller's a, d, alpha and joint offsets are the same bits (the
+  /// model errors of issue 7 change masses and inertias only), so the controller's link frames
+  /// of a state are the plant's too: the first forward dynamics of a servo period reuses them
+  /// instead of computing the joint trig and the frames again.
+  bool shared_kinematics_ = false;
   struct Kernels;  // flattened models and desired table of the templated kernels
   std::shared_ptr<const Kernels> kernels_;
 };
