@@ -8,6 +8,10 @@
 #include <cstddef>
 #include <cstdint>
 
+namespace vssga::sim {
+class RobotModel;
+}
+
 namespace vssga::sim::detail {
 
 /// A RobotModel flattened into arrays of doubles for the templated kernels (the model stays
@@ -28,6 +32,9 @@ struct KernelModel {
   double tool_position[3];
   double q_min[6], q_max[6];
 };
+
+/// `model` as the kernels read it (simulator.cpp).
+[[nodiscard]] KernelModel flatten(const RobotModel& model);
 
 /// The desired motion of one servo instant (the orientation is constant along the paths).
 struct DesiredPoint {

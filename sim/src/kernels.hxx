@@ -16,6 +16,9 @@
 
 #include <cmath>
 #include <cstddef>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>  // the mask tests of lane.hxx
+#endif
 
 #include "kernel_types.hxx"
 
@@ -43,6 +46,13 @@ inline double ktrunc(double x) { return std::trunc(x); }
 inline double kfloor(double x) { return std::floor(x); }
 
 #include "lane.hxx"
+// Another lane type for the same kernels (bench/bench_simd_layer.cpp instantiates them on
+// std::experimental::simd and xsimd to measure the choice of SIMD layer): a file that defines,
+// inside this namespace, the type's LaneTraits, select, any_of, all_of, ksqrt, kabs, ktrunc and
+// kfloor. The simulator itself never defines it.
+#ifdef VSSGA_KERNEL_LANE_ADAPTER
+#include VSSGA_KERNEL_LANE_ADAPTER
+#endif
 
 template <class T>
 using MaskOf = typename LaneTraits<T>::Mask;
@@ -150,8 +160,11 @@ inline T packet_sum(const T* p, int n) {
 
 /// sin_cos.hpp's sin_cos for each lane, bit for bit: the same reduction and polynomials; the
 /// quadrant switch becomes selects; lanes outside |x| < 1e5 take std::sin/std::cos.
+/// Always inlined: GCC leaves it a call for the Lane types (not for xsimd's batches, whose
+/// operations are marked always_inline), and the call's spills through memory cost about 5 % of
+/// the AVX2 kernels (bench_simd_layer); inlining changes no operation.
 template <class T>
-inline void sin_cos(const T& x, T& sin_out, T& cos_out) {
+[[gnu::always_inline]] inline void sin_cos(const T& x, T& sin_out, T& cos_out) {
   using Tr = LaneTraits<T>;
   constexpr double kTwoOverPi = 0.6366197723675814;
   constexpr double kHalfPiHi = 1.5707963267341256;

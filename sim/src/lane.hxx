@@ -66,14 +66,33 @@ template <int L>
 inline Lane<L> select(LaneMask<L> m, Lane<L> a, Lane<L> b) {
   return Lane<L>::from(m.m ? a.v : b.v);
 }
+/// The lanes' sign bits in one integer where the mask fills one register of the unit's
+/// instruction set (movmskpd, or vptestmq on AVX-512), -1 where it does not. A loop over the
+/// elements costs an extract and an or per lane, and the masks are tested after every pivot of
+/// the factorisations and every sin_cos: about 6 % of the AVX2 kernel's time (perf).
+template <int L>
+inline int sign_bits(LaneMask<L> m) {
+#if defined(__AVX512F__)
+  if constexpr (L == 8) return static_cast<int>(_mm512_test_epi64_mask((__m512i)m.m, (__m512i)m.m));
+#endif
+#if defined(__AVX__)
+  if constexpr (L == 4) return _mm256_movemask_pd((__m256d)m.m);
+#endif
+#if defined(__SSE2__)
+  if constexpr (L == 2) return _mm_movemask_pd((__m128d)m.m);
+#endif
+  return -1;
+}
 template <int L>
 inline bool any_of(LaneMask<L> m) {
+  if (const int bits = sign_bits(m); bits >= 0) return bits != 0;
   long long r = 0;
   for (int i = 0; i < L; ++i) r |= m.m[i];
   return r != 0;
 }
 template <int L>
 inline bool all_of(LaneMask<L> m) {
+  if (const int bits = sign_bits(m); bits >= 0) return bits == (1 << L) - 1;
   long long r = -1;
   for (int i = 0; i < L; ++i) r &= m.m[i];
   return r != 0;
@@ -93,12 +112,22 @@ inline Lane<L> kabs(Lane<L> a) {
 /// Round toward zero (what a cast to an integer does), exact for |x| < 2^52.
 template <int L>
 inline Lane<L> ktrunc(Lane<L> a) {
+#if defined(__AVX__)
+  if constexpr (L == 4) {
+    return Lane<L>::from((typename Lane<L>::V)_mm256_round_pd((__m256d)a.v, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC));
+  }
+#endif
   Lane<L> r;
   for (int i = 0; i < L; ++i) r.v[i] = __builtin_trunc(a.v[i]);
   return r;
 }
 template <int L>
 inline Lane<L> kfloor(Lane<L> a) {
+#if defined(__AVX__)
+  if constexpr (L == 4) {
+    return Lane<L>::from((typename Lane<L>::V)_mm256_round_pd((__m256d)a.v, _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC));
+  }
+#endif
   Lane<L> r;
   for (int i = 0; i < L; ++i) r.v[i] = __builtin_floor(a.v[i]);
   return r;
