@@ -3,7 +3,7 @@
 // the Cholesky solve; and the controller: FK, Jacobian, J'q', the pivoted LU, its condition
 // certificate, RNE) for 4 lanes of doubles on AVX2, instantiated on three lane types:
 //   lane    the project's Lane<4> on GCC vector extensions (sim/src/lane.hxx), as vssga runs;
-//   stdx    std::experimental::fixed_size_simd<double, 4>, GCC 12's Parallelism TS 2;
+//   stdx    std::experimental::simd<double, simd_abi::deduce_t<double, 4>>, GCC 12's TS 2;
 //   xsimd   xsimd::batch<double, xsimd::avx2>, libxsimd-dev 8.1.
 // The unit is compiled like sim/src/lanes_avx2.cpp (-mavx2, no FMA contraction). Before timing,
 // every layer's results must be the same bits as the lane type's (they are the same IEEE

@@ -1,9 +1,13 @@
-// std::experimental::fixed_size_simd<double, 4> (GCC 12's Parallelism TS 2) as a lane type of
+// std::experimental::simd of 4 doubles (GCC 12's Parallelism TS 2) as a lane type of
 // sim/src/kernels.hxx, for bench_simd_layer.cpp. Included by kernels.hxx inside the kernel
 // namespace (VSSGA_KERNEL_LANE_ADAPTER). No header guard: one inclusion per namespace.
+// deduce_t picks the ABI of one AVX register for 4 doubles (what native_simd is with -mavx2,
+// and still 4 wide where -march=native enables AVX-512); the fixed_size ABI was 5.5 times
+// slower (bench/README.md).
 
-using StdxLane = std::experimental::native_simd<double>;
-using StdxMask = std::experimental::native_simd_mask<double>;
+using StdxLane = std::experimental::simd<double, std::experimental::simd_abi::deduce_t<double, 4>>;
+using StdxMask = StdxLane::mask_type;
+static_assert(StdxLane::size() == 4);
 
 inline StdxLane select(const StdxMask& m, const StdxLane& a, const StdxLane& b) {
   StdxLane r = b;

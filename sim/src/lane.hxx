@@ -66,8 +66,11 @@ template <int L>
 inline Lane<L> select(LaneMask<L> m, Lane<L> a, Lane<L> b) {
   return Lane<L>::from(m.m ? a.v : b.v);
 }
-/// The lanes' sign bits in one integer where the mask fills one register of the unit's
-/// instruction set (movmskpd, or vptestmq on AVX-512), -1 where it does not. A loop over the
+/// The lanes' truth values as the bits of one integer where the mask fills one register of the
+/// unit's instruction set (movmskpd: the sign bits; vptestmq on AVX-512: the non-zero
+/// elements), -1 where it does not. Both read the mask right because every element is 0 or -1
+/// (comparisons, &, |, ~, all_true and set_lane make nothing else). The AVX-512 form has not
+/// run on the project's machine (no AVX-512); test_lanes covers it where it runs. A loop over the
 /// elements costs an extract and an or per lane, and the masks are tested after every pivot of
 /// the factorisations and every sin_cos: about 6 % of the AVX2 kernel's time (perf).
 template <int L>

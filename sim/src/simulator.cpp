@@ -61,19 +61,24 @@ KernelModel flatten(const RobotModel& model) {
   return k;
 }
 
-bool same_kinematics(const KernelModel& x, const KernelModel& y) noexcept {
+}  // namespace detail
+
+namespace {
+
+/// Whether two models' forward kinematics give the same bits: the same a, d, offsets, twists
+/// and tool. (The dynamics read no tool frame today; comparing it too keeps the reuse safe if
+/// one ever does.)
+bool same_kinematics(const detail::KernelModel& x, const detail::KernelModel& y) noexcept {
   // Bit patterns, not ==: -0.0 and 0.0 compare equal but may round differently downstream.
   const auto same = [](const auto& u, const auto& v) {
     static_assert(sizeof(u) == sizeof(v));
     return std::memcmp(&u, &v, sizeof(u)) == 0;
   };
   return same(x.a, y.a) && same(x.d, y.d) && same(x.offset, y.offset) &&
-         same(x.cos_alpha, y.cos_alpha) && same(x.sin_alpha, y.sin_alpha) && same(x.twist, y.twist);
+         same(x.cos_alpha, y.cos_alpha) && same(x.sin_alpha, y.sin_alpha) &&
+         same(x.twist, y.twist) && x.has_tool == y.has_tool &&
+         same(x.tool_rotation, y.tool_rotation) && same(x.tool_position, y.tool_position);
 }
-
-}  // namespace detail
-
-namespace {
 
 using core::InputError;
 
@@ -173,7 +178,7 @@ Simulator::Simulator(RobotModel plant, RobotModel controller_model, TrajectoryCo
   auto kernels = std::make_shared<Kernels>();
   kernels->plant = detail::flatten(plant_);
   kernels->controller = detail::flatten(controller_.model());
-  shared_kinematics_ = detail::same_kinematics(kernels->plant, kernels->controller);
+  shared_kinematics_ = same_kinematics(kernels->plant, kernels->controller);
   detail::RunInputs& in = kernels->inputs;
   in.plant = &kernels->plant;
   in.controller = &kernels->controller;

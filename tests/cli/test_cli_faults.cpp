@@ -67,12 +67,16 @@ int check_same_results(const fs::path& expected, const fs::path& actual,
   return compared;
 }
 
+// A checkpoint after every generation (--checkpoint-interval 0): these runs take well under the
+// default 2 s, so with it a kill would only ever find the first or the last checkpoint.
 std::vector<std::string> tune_args(const fs::path& config, const fs::path& out) {
-  return {"tune", "--config", config.string(), "--out", out.string(), "--quiet", "--threads", "2"};
+  return {"tune",      "--config", config.string(),         "--out", out.string(), "--quiet",
+          "--threads", "2",        "--checkpoint-interval", "0"};
 }
 
 std::vector<std::string> resume_args(const fs::path& dir) {
-  return {"tune", "--resume", dir.string(), "--quiet", "--threads", "2"};
+  return {"tune", "--resume", dir.string(), "--quiet", "--threads", "2", "--checkpoint-interval",
+          "0"};
 }
 
 /// Waits until `path` exists or the process ends; false on timeout.

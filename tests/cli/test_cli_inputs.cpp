@@ -66,6 +66,14 @@ BadInput robot_file(const char* what, const std::string& text, const std::string
 /// report refuses by line and column.
 void append_sweep_and_report_inputs(std::vector<BadInput>& c) {
   const std::string sweep_file = "[base.ga]\npopulation = 8\ngenerations = 2\n[axes]\ncase = [1]\n";
+  for (const char* seconds : {"-1", "90000"}) {
+    c.push_back(
+        {"a tune with a checkpoint interval outside 0..86400 s",
+         {"tune", "--case", "1", "--out", "{dir}/out", "--checkpoint-interval", seconds},
+         {},
+         2,
+         std::string("--checkpoint-interval: expected seconds in 0..86400, found ") + seconds});
+  }
   for (const char* flag : {"--threads", "--jobs"}) {
     c.push_back({"a sweep with too many threads or jobs",
                  {"sweep", "--config", "{dir}/s.toml", "--out", "{dir}/out", flag, "100000"},

@@ -5,6 +5,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -30,6 +31,7 @@ struct TuneArguments {
   std::optional<std::int64_t> generations, population;
   std::size_t threads = 0;
   int lanes = 0;
+  double checkpoint_interval_s = std::chrono::duration<double>(kCheckpointInterval).count();
   bool no_vss = false, print_config = false, quiet = false, force = false;
   std::optional<int> stop_after;
 };
@@ -47,6 +49,13 @@ int run_tune(const TuneArguments& args) {
   (void)sim::lane_kernel_for(args.lanes);  // an unsupported width is refused before any write
   options.quiet = args.quiet;
   options.stop_after_generation = args.stop_after;
+  if (!(args.checkpoint_interval_s >= 0 && args.checkpoint_interval_s <= kMaxCheckpointIntervalS)) {
+    throw core::InputError("--checkpoint-interval",
+                           fmt::format("seconds in 0..{}", kMaxCheckpointIntervalS),
+                           core::format_number(args.checkpoint_interval_s));
+  }
+  options.checkpoint_interval =
+      std::chrono::milliseconds(std::llround(args.checkpoint_interval_s * 1000));
   if (args.quiet) spdlog::set_level(spdlog::level::warn);
 
   if (!args.resume.empty()) {
@@ -146,6 +155,9 @@ void register_tune_command(CLI::App& app) {
                       "continue the run in this directory (its config.toml decides everything)");
   for (CLI::Option* option : settings) resume->excludes(option);
   cmd->add_flag("--quiet", args->quiet, "no progress lines");
+  cmd->add_option("--checkpoint-interval", args->checkpoint_interval_s,
+                  "the shortest time between two checkpoints of a running case, in seconds "
+                  "(default 2; 0: after every generation); also on --resume");
   cmd->add_option("--stop-after-generation", args->stop_after,
                   "testing: stop as on Ctrl-C after this generation")
       ->group("");

@@ -22,7 +22,7 @@ std::string median_iqr(const std::vector<double>& values, bool integer) {
                      f(quantile(values, 0.75)));
 }
 
-std::string count_of(std::size_t n, const std::string& noun) {
+std::string count_of(std::size_t n, std::string_view noun) {
   return fmt::format("{} {}{}", n, noun, n == 1 ? "" : "s");
 }
 

@@ -120,9 +120,9 @@ ga::VssState state_of(const json& j) {
 }
 
 // The evaluation cache is most of a checkpoint (about 20 000 points by the end of a default
-// run) and is rewritten after every generation, so it is not a JSON array of strings (168 ms
-// to build and dump at 20 000 entries: 8 % of a whole run) but one string of fixed-width
-// records, each the hex of the key's words, then of the cost, then '0' or '1' for
+// run) and is rewritten at every checkpoint (at most every 2 s), so it is not a JSON array of
+// strings (168 ms to build and dump at 20 000 entries: 8 % of a whole run) but one string of
+// fixed-width records, each the hex of the key's words, then of the cost, then '0' or '1' for
 // `penalized`, encoded by hand (bench/bench_checkpoint.cpp has the figures).
 constexpr int kMaxCacheDimension = 1 << 16;
 

@@ -208,14 +208,15 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
       save();
     }
     // A checkpoint after the generation that finishes the case (so that a stop in the plots
-    // resumes there), and otherwise once kCheckpointInterval has passed since the last one:
+    // resumes there), and otherwise once options.checkpoint_interval (by default
+    // kCheckpointInterval) has passed since the last one:
     // a checkpoint holds the whole state, so one per generation would cost about 5 % of a
     // default run. A baseline waits besides for a population's worth of evaluations since its
     // last checkpoint: sea makes one offspring a generation, about 20 000 in a default run.
     // A stop writes one too (below).
     const auto checkpoint_due = [&] {
       if (baseline_case ? baseline_case->finished() : algorithm.finished(ga_state)) return true;
-      if (std::chrono::steady_clock::now() - saved_at < kCheckpointInterval) return false;
+      if (std::chrono::steady_clock::now() - saved_at < options.checkpoint_interval) return false;
       return !baseline_case ||
              current_state().evaluations - saved_evaluations >= ga_config.population;
     };

@@ -82,7 +82,8 @@ void mass_matrix_from_frames(const RobotModel& model, const KinematicFrames& fra
 /// forward_dynamics at the configuration whose link frames are `frames` (forward_kinematics
 /// of q with this model's kinematics, or of a model with bit-identical a, d, alpha and offsets:
 /// the closed loop hands in the controller's frames of the same state). The same bits as
-/// forward_dynamics(q); ws.trig and ws.frames are neither used nor changed.
+/// forward_dynamics(q); ws.trig and ws.frames are neither used nor changed, and neither are
+/// the frames' end-effector pose (ee_rotation, ee_position).
 [[nodiscard]] JointVector forward_dynamics_from_frames(
     const RobotModel& model, const KinematicFrames& frames, const JointVector& qd,
     const JointVector& tau, const DynamicsOptions& options, DynamicsWorkspace& ws);

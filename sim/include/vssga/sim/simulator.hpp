@@ -159,10 +159,10 @@ class Simulator {
   JointVector initial_q_;
   std::size_t servo_steps_ = 0;
   std::size_t steps_per_sample_ = 0;
-  /// The plant's and the controller's a, d, alpha and joint offsets are the same bits (the
-  /// model errors of issue 7 change masses and inertias only), so the controller's link frames
-  /// of a state are the plant's too: the first forward dynamics of a servo period reuses them
-  /// instead of computing the joint trig and the frames again.
+  /// True when the plant's and the controller's a, d, alpha, joint offsets and tool are the
+  /// same bits (as with the model errors of issue 7, which change masses and inertias only):
+  /// the controller's link frames of a state are then the plant's too, and the first forward
+  /// dynamics of a servo period reuses them instead of computing the trig and frames again.
   bool shared_kinematics_ = false;
   struct Kernels;  // flattened models and desired table of the templated kernels
   std::shared_ptr<const Kernels> kernels_;

@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vssga/app/report/report_input.hpp"
@@ -20,7 +21,7 @@ namespace vssga::app {
 [[nodiscard]] std::string median_iqr(const std::vector<double>& values, bool integer);
 
 /// "1 arm", "2 arms": a count and its noun (`noun` singular, plural by a trailing "s").
-[[nodiscard]] std::string count_of(std::size_t n, const std::string& noun);
+[[nodiscard]] std::string count_of(std::size_t n, std::string_view noun);
 
 /// A file-name stem from a group label: letters, digits and '.' kept, every other run of
 /// characters one '_' ("case 1, integrator euler" -> "case_1_integrator_euler"); "all" when

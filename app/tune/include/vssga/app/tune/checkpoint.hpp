@@ -13,12 +13,13 @@
 
 namespace vssga::app {
 
-/// The shortest wall time between two checkpoints of a running case. A checkpoint holds the
-/// whole state (cache and history included), so writing one after every generation of a
-/// default run costs about 5 % of it (bench/README.md); every 2 s it costs well under 1 %, and a
-/// `kill -9` loses at most 2 s and a generation. A case still writes one when it starts, when it
-/// finishes and when it stops; the results are the same bits whichever checkpoint a resume
-/// starts from.
+/// The default shortest wall time between two checkpoints of a running case (tune's
+/// `--checkpoint-interval`, TuneRunOptions::checkpoint_interval). A checkpoint holds the whole
+/// state (cache and history included), so writing one after every generation of a default run
+/// costs about 5 % of it (bench/README.md); every 2 s it costs well under 1 %. A `kill -9` loses
+/// at most 2 s and a generation (a baseline: and up to a population's worth of evaluations,
+/// which it waits for besides). A case still writes one when it starts, when it finishes and
+/// when it stops; the results are the same bits whichever checkpoint a resume starts from.
 inline constexpr std::chrono::milliseconds kCheckpointInterval{2000};
 
 /// What a checkpoint belongs to: one case of one configuration. Reading refuses a checkpoint

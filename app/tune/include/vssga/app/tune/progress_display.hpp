@@ -5,7 +5,8 @@
 /// Anywhere else (CI, a pipe, a log file): one log line per generation, as plain text.
 /// A pagmo baseline counts evaluations instead of generations (docs/BASELINES.md): its
 /// generations may cost one evaluation each (sea), so "generation g/G" would say nothing of
-/// the work done or left.
+/// the work done or left; its line (live or logged) is shown once per population's worth of
+/// evaluations.
 /// No Debian package does this for C++; a line of fmt and two escape sequences suffice.
 
 #include <cstddef>

@@ -1,12 +1,14 @@
 #pragma once
 /// Runs the cases of a tuning configuration into an output directory, one generation at a
-/// time with a checkpoint after each, so a killed run resumes to identical files.
+/// time with checkpoints between them, so a killed run resumes to identical files.
 
+#include <chrono>
 #include <filesystem>
 #include <optional>
 
 #include "vssga/app/io/integer_range.hpp"
 #include "vssga/app/io/stop_token.hpp"
+#include "vssga/app/tune/checkpoint.hpp"
 #include "vssga/app/tune/tune_config.hpp"
 
 namespace vssga::app {
@@ -16,6 +18,8 @@ inline constexpr IntegerRange kThreadsRange{0, 1024};
 /// Lane widths a command accepts (0: automatic); sim::lane_kernel_for refuses a width that
 /// is not 1, 2, 4 or 8, or that this CPU cannot run.
 inline constexpr IntegerRange kLanesRange{0, 8};
+/// Seconds `--checkpoint-interval` accepts: up to a day.
+inline constexpr double kMaxCheckpointIntervalS = 86400;
 
 struct TuneRunOptions {
   std::size_t threads = 0;  ///< 0: all cores
@@ -28,6 +32,10 @@ struct TuneRunOptions {
   /// its checkpoint kept, so a resume renders the plots and finishes it.
   StopToken stop;
   bool quiet = false;
+  /// The shortest wall time between two checkpoints of a running case (`--checkpoint-interval`);
+  /// zero writes one after every generation. Not part of the configuration: the results are
+  /// the same bits whichever checkpoint a resume starts from.
+  std::chrono::milliseconds checkpoint_interval = kCheckpointInterval;
   /// Test hook: stop (as on SIGINT) after this generation of the first unfinished case.
   std::optional<int> stop_after_generation;
 };
