@@ -161,8 +161,9 @@ inline T packet_sum(const T* p, int n) {
 /// sin_cos.hpp's sin_cos for each lane, bit for bit: the same reduction and polynomials; the
 /// quadrant switch becomes selects; lanes outside |x| < 1e5 take std::sin/std::cos.
 /// Always inlined: GCC leaves it a call for the Lane types (not for xsimd's batches, whose
-/// operations are marked always_inline), and the call's spills through memory cost about 5 % of
-/// the AVX2 kernels (bench_simd_layer); inlining changes no operation.
+/// operations are marked always_inline), and the call passes its values through memory; with
+/// the mask tests and rounding of lane.hxx it closed the gap to xsimd (bench_simd_layer,
+/// bench/README.md). Inlining changes no operation.
 template <class T>
 [[gnu::always_inline]] inline void sin_cos(const T& x, T& sin_out, T& cos_out) {
   using Tr = LaneTraits<T>;

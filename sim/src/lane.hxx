@@ -72,7 +72,7 @@ inline Lane<L> select(LaneMask<L> m, Lane<L> a, Lane<L> b) {
 /// (comparisons, &, |, ~, all_true and set_lane make nothing else). The AVX-512 form has not
 /// run on the project's machine (no AVX-512); test_lanes covers it where it runs. A loop over the
 /// elements costs an extract and an or per lane, and the masks are tested after every pivot of
-/// the factorisations and every sin_cos: about 6 % of the AVX2 kernel's time (perf).
+/// the factorisations and every sin_cos (bench/README.md, "The SIMD layer measured").
 template <int L>
 inline int sign_bits(LaneMask<L> m) {
 #if defined(__AVX512F__)
