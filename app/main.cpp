@@ -2,7 +2,6 @@
 // main() parses the command line, runs one command, and turns every error into one line on
 // stderr and a non-zero exit status: 2 for bad input, 1 for a failure while running.
 #include <fmt/format.h>
-#include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -15,6 +14,7 @@
 #include "vssga/app/cli/command_sweep.hpp"
 #include "vssga/app/cli/command_tune.hpp"
 #include "vssga/app/io/standard_output.hpp"
+#include "vssga/app/tune/status_line.hpp"
 #include "vssga/core/error.hpp"
 
 namespace {
@@ -80,8 +80,9 @@ int main(int argc, char** argv) {
   // report with the file's name, instead of the default SIGXFSZ killing the process.
   std::signal(SIGXFSZ, SIG_IGN);
   // Data on stdout (JSON, CSV, TOML, reports), every log line and warning on stderr: a
-  // command's output stays parseable whatever it logs.
-  spdlog::set_default_logger(spdlog::stderr_logger_mt("vssga"));
+  // command's output stays parseable whatever it logs. The logger ends tune's live status
+  // line first, so a line logged by any thread starts on its own line.
+  vssga::app::install_line_aware_logger("vssga", stderr);
   CLI::App app{
       "vssga: fine gain tuning of a model-based robot servo controller with a "
       "variable-search-space genetic algorithm"};

@@ -36,6 +36,7 @@
 #include "vssga/app/tune/progress_display.hpp"
 #include "vssga/app/tune/robot_source.hpp"
 #include "vssga/app/tune/simulation_setup.hpp"
+#include "vssga/app/tune/status_line.hpp"
 #include "vssga/app/tune/tune_config.hpp"
 #include "vssga/app/tune/tune_runner.hpp"
 #include "vssga/core/batch_evaluator.hpp"
@@ -513,7 +514,6 @@ std::vector<std::pair<int, ga::GaState>> tune_in_memory(const app::TuneConfig& c
       algorithm.step(state, report);
     }
     if (problem.failures() > 0) {
-      display.close_line();
       spdlog::warn(
           "case {}: {} evaluations failed (exception or non-finite Ev) and were given the "
           "penalty {}",
@@ -632,6 +632,9 @@ PYBIND11_MODULE(_vssga, m) {
   using python::SimulationSettings;
   namespace py = pybind11;
   m.doc() = "vssga's simulator, batch evaluator and tuner (see the package vssga).";
+  // Log lines on stderr, like the tool's, after ending tune()'s live status line (also on
+  // stderr), so that a warning logged by a worker thread starts on its own line.
+  app::install_line_aware_logger("vssga", stderr);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);

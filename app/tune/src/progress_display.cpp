@@ -7,6 +7,7 @@
 #include <algorithm>
 
 #include "vssga/app/io/duration.hpp"
+#include "vssga/app/tune/status_line.hpp"
 
 namespace vssga::app {
 
@@ -68,10 +69,7 @@ void ProgressDisplay::update(const ProgressSample& sample) {
       spdlog::info("{}", status_text(sample));
       return;
     case Mode::Live:
-      // Carriage return and "erase to end of line": the status line is rewritten in place.
-      fmt::print(stream_, "\r\x1b[K{}", status_text(sample));
-      std::fflush(stream_);
-      line_open_ = true;
+      show_status_line(stream_, status_text(sample));
       return;
   }
 }
@@ -92,9 +90,7 @@ void ProgressDisplay::finish_case(const std::string& final_line) {
       spdlog::info("{}", final_line);
       return;
     case Mode::Live:
-      fmt::print(stream_, "\r\x1b[K{}\n", final_line);
-      std::fflush(stream_);
-      line_open_ = false;
+      finish_status_line(stream_, final_line);
       return;
   }
 }
@@ -105,11 +101,7 @@ void ProgressDisplay::message(const std::string& line) {
 }
 
 void ProgressDisplay::close_line() {
-  if (line_open_) {
-    std::fputc('\n', stream_);
-    std::fflush(stream_);
-    line_open_ = false;
-  }
+  if (mode_ == Mode::Live) end_status_line();
 }
 
 }  // namespace vssga::app

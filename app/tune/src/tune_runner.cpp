@@ -248,7 +248,8 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
     const ga::GaState& state = current_state();
     const std::vector<std::pair<std::string, std::string>> baseline_info =
         baseline_case ? baseline_case->info() : std::vector<std::pair<std::string, std::string>>{};
-    display.close_line();
+    // The live line stays open through the plots: finish_case replaces it with the case's
+    // final line, and anything logged meanwhile ends it first (status_line.hpp).
     write_history_files(case_dir, state, ga_config.space);
     // gnuplot is killed on a stop request (and past its time limit), so a signal during the
     // plots is honoured at once.

@@ -3,6 +3,8 @@
 /// rewritten in place after every generation (case, generation/total, best Ev, VSS state,
 /// evaluations/s, ETA of the case and of the whole job) and stays as the case's final line.
 /// Anywhere else (CI, a pipe, a log file): one log line per generation, as plain text.
+/// The live line is drawn through status_line.hpp, so that a message logged meanwhile (from
+/// any thread, through the line-aware logger) starts on its own line.
 /// A pagmo baseline counts evaluations instead of generations (docs/BASELINES.md): its
 /// generations may cost one evaluation each (sea), so "generation g/G" would say nothing of
 /// the work done or left; its line (live or logged) is shown once per population's worth of
@@ -75,7 +77,6 @@ class ProgressDisplay {
 
   std::FILE* stream_;
   Mode mode_;
-  bool line_open_ = false;
   /// The case and evaluations of the last baseline sample shown.
   int line_case_ = 0;
   std::size_t line_evaluations_ = 0;
