@@ -127,7 +127,7 @@ add_library(vssga_app INTERFACE)
 add_library(vssga::app ALIAS vssga_app)
 target_link_libraries(vssga_app INTERFACE vssga::app_cli)
 
-add_executable(vssga main.cpp)
+add_executable(vssga main.cpp unwinding_memory.cpp)
 target_link_libraries(vssga PRIVATE vssga::app_cli spdlog::spdlog fmt::fmt vssga::options)
 if(VSSGA_PAGMO)
   # The plugin's undefined symbols (tune, ga, core) resolve against the executable.

@@ -8,6 +8,7 @@
 #include <csignal>
 #include <exception>
 #include <iostream>
+#include <new>
 
 #include "vssga/app/cli/command_dynamics.hpp"
 #include "vssga/app/cli/command_simulate.hpp"
@@ -65,6 +66,12 @@ int run_command(CLI::App& app, int argc, char** argv) {
     return 2;
   } catch (const vssga::core::InputError& e) {
     std::cerr << "vssga: error: " << e.what() << '\n';
+    return 2;
+  } catch (const std::bad_alloc&) {
+    // The environment, not a bug: named like the sweep's out-of-memory runs (exit 2). The
+    // message's memory comes from unwinding_memory.cpp's reserve if need be.
+    std::cerr << "vssga: error: memory: expected enough memory for vssga (ulimit -v?), found out "
+                 "of memory (std::bad_alloc)\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "vssga: error: " << e.what() << '\n';

@@ -66,11 +66,14 @@ std::vector<std::string> environment_with(const std::vector<std::string>& overri
 Process::Process(const std::vector<std::string>& args, const RunOptions& options)
     : options_(options), out_path_(unique_path("out")), err_path_(unique_path("err")) {
   std::vector<std::string> argv;
-  if (options.file_size_limit_blocks) {
+  if (options.file_size_limit_blocks || options.memory_limit_kib) {
     // posix_spawn cannot set a resource limit: let a shell do it, then exec vssga.
-    argv = {"/bin/sh", "-c",
-            fmt::format("ulimit -f {} && exec \"$0\" \"$@\"", *options.file_size_limit_blocks),
-            vssga_binary()};
+    std::string limits;
+    if (options.file_size_limit_blocks)
+      limits += fmt::format("ulimit -f {} && ", *options.file_size_limit_blocks);
+    if (options.memory_limit_kib)
+      limits += fmt::format("ulimit -v {} && ", *options.memory_limit_kib);
+    argv = {"/bin/sh", "-c", limits + "exec \"$0\" \"$@\"", vssga_binary()};
   } else {
     argv = {vssga_binary()};
   }

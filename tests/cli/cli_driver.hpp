@@ -1,6 +1,6 @@
 #pragma once
 /// Runs the built `vssga` binary as a user would: arguments, exit status, stdout, stderr, with
-/// a deadline (a hang is a failure, not a stuck test), optional file-size limit and
+/// a deadline (a hang is a failure, not a stuck test), optional file-size and memory limits and
 /// environment, and asynchronous start for signal and kill tests.
 
 #include <sys/types.h>
@@ -30,6 +30,8 @@ struct RunOptions {
   std::chrono::milliseconds timeout{120'000};
   /// ulimit -f for the child, in 512-byte blocks (the shell's unit).
   std::optional<long> file_size_limit_blocks;
+  /// ulimit -v for the child (its address space), in KiB.
+  std::optional<long> memory_limit_kib;
   /// "NAME=value" entries added to (or replacing in) the inherited environment.
   std::vector<std::string> environment;
 };

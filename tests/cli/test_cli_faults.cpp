@@ -767,3 +767,42 @@ TEST_CASE("faults: memory stays within the documented bound (up to 1.5 KiB per e
   CHECK(large <= 32 * 1024 + kKibPerEvaluation * 20000);
 #endif
 }
+
+TEST_CASE(
+    "faults: under any memory limit a sweep ends with its results or a named out-of-memory "
+    "error, never abort") {
+#if defined(VSSGA_SANITIZED)
+  MESSAGE("skipped under sanitizers: their shadow memory needs more address space than any limit");
+#else
+  // ulimit -v from 18 to 40 MiB, 1 MiB apart: from "no run can start" to "every run fits". One
+  // job and one thread, so that where memory runs out is the same in every repetition. Before
+  // the reserve of app/unwinding_memory.cpp, 6 of these limits ended in std::terminate (exit
+  // 134) on the project's machine: nlohmann::json's destructor allocates, and it failed there
+  // while a checkpoint's JSON was unwound.
+  test::TempTree dir("memory-limits");
+  const fs::path spec = dir.write("sweep.toml", test::tiny_sweep_toml(3));
+  int failed_cleanly = 0, finished = 0;
+  for (long limit_mib = 18; limit_mib <= 40; ++limit_mib) {
+    test::RunOptions options;
+    options.memory_limit_kib = limit_mib * 1024;
+    const fs::path out = dir.path() / fmt::format("out{}", limit_mib);
+    const test::RunResult r =
+        test::run_vssga({"sweep", "--config", spec.string(), "--out", out.string(), "--quiet",
+                         "--jobs", "1", "--threads", "1"},
+                        options);
+    INFO("ulimit -v " << limit_mib * 1024 << ": " << r.describe() << ": " << r.err);
+    REQUIRE(r.signal == 0);
+    REQUIRE((r.status == 0 || r.status == 2));
+    if (r.status == 2) {
+      // Runs that ran out, or (the lowest limits) the sweep's threads that could not start.
+      CHECK((r.err.find("out of memory (std::bad_alloc") != std::string::npos ||
+             r.err.find("threads: expected memory and processes") != std::string::npos));
+      ++failed_cleanly;
+    } else {
+      ++finished;
+    }
+  }
+  MESSAGE(failed_cleanly << " limits ended in a named memory error, " << finished
+                         << " finished the sweep");
+#endif
+}

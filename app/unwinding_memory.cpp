@@ -1,0 +1,107 @@
+// The vssga executable's global operator new and delete: the default ones, plus a reserve of
+// memory for the unwinding after running out of it.
+//
+// vssga reports std::bad_alloc (a limit such as ulimit -v, or a full machine) as a named error:
+// exit 2, or one failed run in a sweep whose other runs go on. That report needs the unwinding
+// to finish, and nlohmann::json's destructor allocates: a stack, to destroy nested arrays and
+// objects without recursion (nlohmann/json#4653 and #5135, open in 3.11). An allocation failing
+// in a destructor ends the process with std::terminate (abort, exit 134, a core file). So while
+// an exception is in flight or being handled, an allocation that malloc cannot serve is served
+// from a static reserve instead, which only that thread draws on (a new-handler that merely
+// freed memory would let another thread of a sweep take it first). Elsewhere a failure throws
+// std::bad_alloc, as the default operator new does; a destructor that allocates outside any
+// exception can still end the process when memory runs out there. Memory of the
+// reserve is never handed back (delete ignores it): a few failures' unwinding needs a few KiB.
+//
+// Compiled into the executable, not a library, so that it replaces the allocation functions of
+// vssga alone (not of Python's process through the module). Left out under AddressSanitizer and
+// ThreadSanitizer, whose own operator new checks more.
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+
+#include <atomic>
+#include <cstddef>
+#include <cstdlib>
+#include <exception>
+#include <new>
+
+namespace {
+
+constexpr std::size_t kReserveBytes = std::size_t{1} << 20;
+constexpr std::size_t kAlignment = __STDCPP_DEFAULT_NEW_ALIGNMENT__;
+
+alignas(kAlignment) unsigned char reserve[kReserveBytes];
+std::atomic<std::size_t> reserve_used{0};
+
+void* from_reserve(std::size_t size) {
+  const std::size_t rounded = (size + kAlignment - 1) / kAlignment * kAlignment;
+  const std::size_t offset = reserve_used.fetch_add(rounded);
+  if (offset > kReserveBytes || rounded > kReserveBytes - offset) return nullptr;
+  return reserve + offset;
+}
+
+bool in_reserve(const void* p) {
+  const auto* byte = static_cast<const unsigned char*>(p);
+  return byte >= reserve && byte < reserve + kReserveBytes;
+}
+
+void* allocate(std::size_t size) {
+  if (size == 0) size = 1;
+  while (true) {
+    if (void* p = std::malloc(size)) return p;
+    // In flight, or being handled: the cleanup of a failed copy runs inside catch (...)
+    // (std::map's copy, for one), where the exception no longer counts as uncaught.
+    if (std::uncaught_exceptions() > 0 || std::current_exception() != nullptr) {
+      if (void* p = from_reserve(size)) return p;
+    }
+    const std::new_handler handler = std::get_new_handler();
+    if (handler == nullptr) throw std::bad_alloc();
+    handler();
+  }
+}
+
+void release(void* p) noexcept {
+  if (p != nullptr && !in_reserve(p)) std::free(p);
+}
+
+}  // namespace
+
+void* operator new(std::size_t size) {
+  return allocate(size);
+}
+void* operator new[](std::size_t size) {
+  return allocate(size);
+}
+void operator delete(void* p) noexcept {
+  release(p);
+}
+void operator delete[](void* p) noexcept {
+  release(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  release(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  release(p);
+}
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
+  try {
+    return allocate(size);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
+  try {
+    return allocate(size);
+  } catch (...) {
+    return nullptr;
+  }
+}
+void operator delete(void* p, const std::nothrow_t&) noexcept {
+  release(p);
+}
+void operator delete[](void* p, const std::nothrow_t&) noexcept {
+  release(p);
+}
+
+#endif
