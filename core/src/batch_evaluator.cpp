@@ -12,6 +12,8 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <stdexcept>
+#include <string_view>
 #include <utility>
 
 #include "vssga/core/error.hpp"
@@ -303,10 +305,22 @@ void BatchEvaluator::evaluate(std::span<const double> points, std::span<Evaluati
   VSSGA_HAPPENS_BEFORE(&impl.dispatched);
   // The calling thread always joins the arena (one evaluate at a time, a slot reserved for
   // it), so this functor runs here and only the parallel_for's tasks cross threads.
-  impl.arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), body,
-                      tbb::simple_partitioner{});  // grain 1: a chunk can be costly (simulations)
-  });
+  try {
+    impl.arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, chunks, 1), body,
+                        tbb::simple_partitioner{});  // grain 1: a chunk can be costly (simulations)
+    });
+  } catch (const std::runtime_error& e) {
+    // oneTBB starts its worker threads with the first parallel work, and reports a thread that
+    // cannot start (a memory or process limit: ulimit -v, -u) as a runtime_error "pthread_create
+    // has failed: <strerror>". That is the environment, not a bug: name the resource.
+    if (std::string_view(e.what()).find("pthread_create") == std::string_view::npos) throw;
+    throw InputError(
+        "threads",
+        fmt::format("memory and processes to start {} evaluator threads (ulimit -v, -u?)",
+                    impl.threads),
+        e.what());
+  }
   VSSGA_HAPPENS_AFTER(&impl.completed);
 
   if (failure.failed()) {

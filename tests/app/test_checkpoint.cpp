@@ -2,6 +2,8 @@
 #include <doctest/doctest.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
 
 #include "app_test_support.hpp"
 #include "vssga/app/tune/checkpoint.hpp"
@@ -84,4 +86,31 @@ TEST_CASE(
   CHECK_THROWS_WITH_AS((void)app::read_checkpoint_contents(with, {hash, 1}),
                        doctest::Contains("\"baseline\": expected a non-empty string, found 42"),
                        core::InputError);
+}
+
+TEST_CASE(
+    "checkpoint: the state line is written by hand as nlohmann's canonical dump of it: compact, "
+    "members sorted, the cache last; the header likewise") {
+  test::ScratchDir scratch("checkpoint-canonical");
+  const auto path = interrupted_run(scratch);
+  const std::string hash = app::config_hash(test::small_config());
+  const ga::GaState state = app::read_checkpoint(path, {hash, 1});
+  REQUIRE(!state.history.empty());
+  REQUIRE(!state.cache.empty());
+  for (const std::string& baseline : {std::string(), std::string(R"({"a":"q\"uote\\"})")}) {
+    CAPTURE(baseline);
+    const auto copy = scratch.path() / "canonical.vck";
+    app::write_checkpoint(copy, state, {hash, 1}, baseline);
+    const std::string text = test::file_text(copy);
+    const std::size_t newline = text.find('\n');
+    const std::string header = text.substr(0, newline);
+    CHECK(header == nlohmann::json::parse(header).dump());
+    const std::string line = text.substr(newline + 1, text.size() - newline - 2);
+    nlohmann::json document = nlohmann::json::parse(line);
+    const std::string cache = document.at("cache").dump();
+    document.erase("cache");
+    const std::string canonical = document.dump();
+    CHECK(line == canonical.substr(0, canonical.size() - 1) + ",\"cache\":" + cache + "}");
+    CHECK(app::read_checkpoint_contents(copy, {hash, 1}).baseline_state == baseline);
+  }
 }

@@ -769,8 +769,8 @@ TEST_CASE("faults: memory stays within the documented bound (up to 1.5 KiB per e
 }
 
 TEST_CASE(
-    "faults: under any memory limit a sweep ends with its results or a named out-of-memory "
-    "error, never abort") {
+    "faults: under any memory limit a sweep or a tune run ends with its results or a named "
+    "out-of-memory error, never abort") {
 #if defined(VSSGA_SANITIZED)
   MESSAGE("skipped under sanitizers: their shadow memory needs more address space than any limit");
 #else
@@ -804,5 +804,24 @@ TEST_CASE(
   }
   MESSAGE(failed_cleanly << " limits ended in a named memory error, " << finished
                          << " finished the sweep");
+  // A tune run on 2 threads, from 16 to 30 MiB: oneTBB's workers that cannot start are named
+  // (exit 2, "threads: ..."), not a bug's exit 1.
+  const fs::path config = dir.write("c.toml", test::tiny_tune_config(12, 4));
+  for (long limit_mib = 16; limit_mib <= 30; ++limit_mib) {
+    test::RunOptions options;
+    options.memory_limit_kib = limit_mib * 1024;
+    const fs::path out = dir.path() / fmt::format("tune{}", limit_mib);
+    const test::RunResult r = test::run_vssga(
+        {"tune", "--config", config.string(), "--out", out.string(), "--quiet", "--threads", "2"},
+        options);
+    INFO("ulimit -v " << limit_mib * 1024 << ": " << r.describe() << ": " << r.err);
+    REQUIRE(r.signal == 0);
+    REQUIRE((r.status == 0 || r.status == 2));
+    if (r.status == 2) {
+      CHECK((r.err.find("vssga: error: memory: expected enough memory") != std::string::npos ||
+             r.err.find("vssga: error: threads: expected memory and processes") !=
+                 std::string::npos));
+    }
+  }
 #endif
 }

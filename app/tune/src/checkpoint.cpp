@@ -66,11 +66,6 @@ const json& array_at(const json& j, const char* key) {
         fmt::format("\"{}\": expected an array, found {}", key, a.type_name()));
   return a;
 }
-json doubles(std::span<const double> values) {
-  json out = json::array();
-  for (const double v : values) out.push_back(bits_of(v));
-  return out;
-}
 std::vector<double> doubles_of(const json& j) {
   if (!j.is_array())
     throw std::invalid_argument(fmt::format("expected an array, found {}", j.type_name()));
@@ -79,15 +74,6 @@ std::vector<double> doubles_of(const json& j) {
   return out;
 }
 
-json space_to_json(const ga::SearchSpace& space) {
-  json lo = json::array(), hi = json::array();
-  for (const ga::Interval& i : space.intervals()) {
-    lo.push_back(bits_of(i.lo));
-    hi.push_back(bits_of(i.hi));
-  }
-  return {
-      {"lo", lo}, {"hi", hi}, {"bits", std::vector<int>(space.bits().begin(), space.bits().end())}};
-}
 ga::SearchSpace space_of(const json& j) {
   const json& lo = array_at(j, "lo");
   const json& hi = array_at(j, "hi");
@@ -101,9 +87,6 @@ ga::SearchSpace space_of(const json& j) {
   return ga::SearchSpace(intervals, bits);
 }
 
-json result_to_json(const core::EvaluationResult& r) {
-  return {bits_of(r.cost), r.penalized};
-}
 core::EvaluationResult result_of(const json& j) {
   if (!j.is_array() || j.size() != 2) throw std::invalid_argument("a result is [cost, penalized]");
   return {double_of(j.at(0)), j.at(1).get<bool>()};
@@ -191,53 +174,156 @@ ga::EvaluationCache cache_of_text(std::string_view text, int dimension) {
   return cache;
 }
 
-json state_to_json(const ga::GaState& s) {
-  json population = json::array();
-  for (const ga::Individual& ind : s.population) {
-    population.push_back({{"genome", ind.genome.to_string()},
-                          {"x", doubles(ind.x)},
-                          {"result", result_to_json(ind.result)}});
+// The state is written as text, not built as an nlohmann::json document: that document's
+// destructor allocates (nlohmann/json#4653, #5135), so when memory runs out while a checkpoint
+// is written the process would abort instead of reporting it (app/unwinding_memory.cpp). The
+// text is the one nlohmann's dump() of the document wrote before (tests/app/test_checkpoint.cpp
+// compares): compact, members in sorted order, doubles as the hex strings of bits_of.
+class StateWriter {
+ public:
+  explicit StateWriter(std::string& out) : out_(out) {}
+
+  /// `"key":` after a comma where a member or element came before.
+  StateWriter& key(std::string_view name) {
+    separate();
+    out_ += '"';
+    out_ += name;
+    out_ += "\":";
+    fresh_ = true;
+    return *this;
   }
-  json history = json::array();
+  void begin_object() { open('{'); }
+  void end_object() { close('}'); }
+  void begin_array() { open('['); }
+  void end_array() { close(']'); }
+  /// A value: inside an array, after a comma where an element came before.
+  void bits(double v) { text('"' + bits_of(v) + '"'); }
+  void boolean(bool v) { text(v ? "true" : "false"); }
+  void integer(long long v) { text(fmt::format("{}", v)); }
+  void count(std::size_t v) { text(fmt::format("{}", v)); }
+  /// A value already written as JSON text.
+  void raw(std::string_view json_text) { text(json_text); }
+  /// A string that needs no escaping (the genome's '0' and '1').
+  void plain_string(std::string_view v) {
+    separate();
+    out_ += '"';
+    out_ += v;
+    out_ += '"';
+  }
+  void doubles(std::span<const double> values) {
+    begin_array();
+    for (const double v : values) bits(v);
+    end_array();
+  }
+  void result(const core::EvaluationResult& r) {
+    begin_array();
+    bits(r.cost);
+    boolean(r.penalized);
+    end_array();
+  }
+  void space(const ga::SearchSpace& space) {
+    begin_object();
+    key("bits").begin_array();
+    for (const int b : space.bits()) integer(b);
+    end_array();
+    key("hi").begin_array();
+    for (const ga::Interval& i : space.intervals()) bits(i.hi);
+    end_array();
+    key("lo").begin_array();
+    for (const ga::Interval& i : space.intervals()) bits(i.lo);
+    end_array();
+    end_object();
+  }
+
+ private:
+  void separate() {
+    if (!fresh_) out_ += ',';
+    fresh_ = false;
+  }
+  void text(std::string_view v) {
+    separate();
+    out_ += v;
+  }
+  void open(char c) {
+    separate();
+    out_ += c;
+    fresh_ = true;
+  }
+  void close(char c) {
+    out_ += c;
+    fresh_ = false;
+  }
+
+  std::string& out_;
+  bool fresh_ = true;  ///< nothing written yet in the innermost object or array (or after a key)
+};
+
+/// The state as one JSON object without its closing brace, so the cache can follow as the last
+/// member. `baseline_state`, when not empty, is the "baseline" member.
+void append_state_text(std::string& out, const ga::GaState& s, int cache_dimension,
+                       std::string_view baseline_state) {
+  StateWriter w(out);
+  w.begin_object();
+  if (!baseline_state.empty()) {
+    // Escaped by nlohmann: a json string has no nested values, so it allocates nothing to be
+    // destroyed.
+    w.key(kBaselineField).raw(json(std::string(baseline_state)).dump());
+  }
+  w.key("best").begin_object();
+  w.key("generation").integer(s.best.generation);
+  w.key("result").result(s.best.result);
+  w.key("x").doubles(s.best.x);
+  w.end_object();
+  w.key("cache_dimension").integer(cache_dimension);
+  w.key("cache_hits").count(s.cache_hits);
+  w.key("evaluations").count(s.evaluations);
+  w.key("history").begin_array();
   for (const ga::GenerationRecord& r : s.history) {
-    history.push_back({{"generation", r.generation},
-                       {"best_cost", bits_of(r.best_cost)},
-                       {"best_x", doubles(r.best_x)},
-                       {"pop_best", bits_of(r.pop_best)},
-                       {"pop_mean", bits_of(r.pop_mean)},
-                       {"pop_median", bits_of(r.pop_median)},
-                       {"pop_worst", bits_of(r.pop_worst)},
-                       {"vss_state", state_number(r.vss_state)},
-                       {"space", space_to_json(r.space)},
-                       {"evaluations", r.evaluations},
-                       {"cache_hits", r.cache_hits},
-                       {"penalized", r.penalized},
-                       {"wall_time_s", bits_of(r.wall_time_s)}});
+    w.begin_object();
+    w.key("best_cost").bits(r.best_cost);
+    w.key("best_x").doubles(r.best_x);
+    w.key("cache_hits").count(r.cache_hits);
+    w.key("evaluations").count(r.evaluations);
+    w.key("generation").integer(r.generation);
+    w.key("penalized").count(r.penalized);
+    w.key("pop_best").bits(r.pop_best);
+    w.key("pop_mean").bits(r.pop_mean);
+    w.key("pop_median").bits(r.pop_median);
+    w.key("pop_worst").bits(r.pop_worst);
+    w.key("space").space(r.space);
+    w.key("vss_state").integer(state_number(r.vss_state));
+    w.key("wall_time_s").bits(r.wall_time_s);
+    w.end_object();
   }
-  json transitions = json::array();
+  w.end_array();
+  w.key("next_generation").integer(s.next_generation);
+  w.key("penalized").count(s.penalized);
+  w.key("population").begin_array();
+  for (const ga::Individual& ind : s.population) {
+    w.begin_object();
+    w.key("genome").plain_string(ind.genome.to_string());
+    w.key("result").result(ind.result);
+    w.key("x").doubles(ind.x);
+    w.end_object();
+  }
+  w.end_array();
+  w.key("space").space(s.space);
+  w.key("stagnation").begin_object();
+  w.key("narrowed_generations").integer(s.stagnation.narrowed_generations);
+  w.key("reference_best_cost").bits(s.stagnation.reference_best_cost);
+  w.key("stagnant_generations").integer(s.stagnation.stagnant_generations);
+  w.key("state").integer(state_number(s.stagnation.state));
+  w.end_object();
+  w.key("transitions").begin_array();
   for (const ga::Transition& t : s.transitions) {
-    transitions.push_back({{"generation", t.generation},
-                           {"from", state_number(t.from)},
-                           {"to", state_number(t.to)},
-                           {"space_after", space_to_json(t.space_after)}});
+    w.begin_object();
+    w.key("from").integer(state_number(t.from));
+    w.key("generation").integer(t.generation);
+    w.key("space_after").space(t.space_after);
+    w.key("to").integer(state_number(t.to));
+    w.end_object();
   }
-  return {{"next_generation", s.next_generation},
-          {"population", population},
-          {"space", space_to_json(s.space)},
-          {"stagnation",
-           {{"state", state_number(s.stagnation.state)},
-            {"stagnant_generations", s.stagnation.stagnant_generations},
-            {"narrowed_generations", s.stagnation.narrowed_generations},
-            {"reference_best_cost", bits_of(s.stagnation.reference_best_cost)}}},
-          {"best",
-           {{"x", doubles(s.best.x)},
-            {"result", result_to_json(s.best.result)},
-            {"generation", s.best.generation}}},
-          {"evaluations", s.evaluations},
-          {"cache_hits", s.cache_hits},
-          {"penalized", s.penalized},
-          {"history", history},
-          {"transitions", transitions}};
+  w.end_array();
 }
 
 ga::GaState state_of_json(const json& j) {
@@ -287,12 +373,12 @@ ga::GaState state_of_json(const json& j) {
 }
 
 std::string header_line(std::string_view state_json, const CheckpointOwner& owner) {
-  const json header = {{"format", kFormat},
-                       {"version", VSSGA_VERSION_STRING},
-                       {"config_hash", owner.config_hash},
-                       {"case", owner.case_number},
-                       {"checksum", fnv1a_64_hex(state_json)}};
-  return header.dump() + '\n';
+  // By hand like the state (members in sorted order); the strings escaped by nlohmann.
+  const auto quoted = [](std::string_view v) { return json(std::string(v)).dump(); };
+  return fmt::format(R"({{"case":{},"checksum":{},"config_hash":{},"format":{},"version":{}}})"
+                     "\n",
+                     owner.case_number, quoted(fnv1a_64_hex(state_json)), quoted(owner.config_hash),
+                     quoted(kFormat), quoted(VSSGA_VERSION_STRING));
 }
 
 }  // namespace
@@ -307,12 +393,8 @@ void write_checkpoint(const std::filesystem::path& path, const ga::GaState& stat
   // The state without its cache, then the cache spliced in as the object's last member: the
   // line stays one JSON object, and the bulk of it skips nlohmann's per-character escaping.
   const int dimension = cache_dimension(state.cache);
-  json document = state_to_json(state);
-  document["cache_dimension"] = dimension;
-  // Only a baseline's checkpoint has the field: a VSS-GA checkpoint keeps its bytes.
-  if (!baseline_state.empty()) document[kBaselineField] = std::string(baseline_state);
-  std::string state_json = document.dump();
-  state_json.pop_back();  // the object's closing brace
+  std::string state_json;
+  append_state_text(state_json, state, dimension, baseline_state);
   state_json += ",\"cache\":\"";
   append_cache_text(state_json, state.cache, dimension);
   state_json += "\"}";
