@@ -127,7 +127,13 @@ add_library(vssga_app INTERFACE)
 add_library(vssga::app ALIAS vssga_app)
 target_link_libraries(vssga_app INTERFACE vssga::app_cli)
 
-add_executable(vssga main.cpp unwinding_memory.cpp)
+# unwinding_memory.cpp replaces the global operator new: left out of sanitizer and fuzz builds,
+# whose own operator new checks more (and test_cli skips the memory-limit test there).
+set(vssga_executable_sources main.cpp terminate_handler.cpp)
+if(NOT VSSGA_SANITIZE AND NOT VSSGA_FUZZ)
+  list(APPEND vssga_executable_sources unwinding_memory.cpp)
+endif()
+add_executable(vssga ${vssga_executable_sources})
 target_link_libraries(vssga PRIVATE vssga::app_cli spdlog::spdlog fmt::fmt vssga::options)
 if(VSSGA_PAGMO)
   # The plugin's undefined symbols (tune, ga, core) resolve against the executable.

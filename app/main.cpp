@@ -10,6 +10,7 @@
 #include <iostream>
 #include <new>
 
+#include "terminate_handler.hpp"
 #include "vssga/app/cli/command_dynamics.hpp"
 #include "vssga/app/cli/command_simulate.hpp"
 #include "vssga/app/cli/command_sweep.hpp"
@@ -86,6 +87,9 @@ int main(int argc, char** argv) {
   // Past a file-size limit (ulimit -f) a write fails with EFBIG, which the atomic writers
   // report with the file's name, instead of the default SIGXFSZ killing the process.
   std::signal(SIGXFSZ, SIG_IGN);
+  // A thread that cannot start, or memory that runs out, inside a library's noexcept code is
+  // still reported by name (exit 2), not by abort.
+  vssga::app::install_terminate_handler();
   // Data on stdout (JSON, CSV, TOML, reports), every log line and warning on stderr: a
   // command's output stays parseable whatever it logs. The logger ends tune's live status
   // line first, so a line logged by any thread starts on its own line.

@@ -7,16 +7,16 @@
 // objects without recursion (nlohmann/json#4653 and #5135, open in 3.11). An allocation failing
 // in a destructor ends the process with std::terminate (abort, exit 134, a core file). So while
 // an exception is in flight or being handled, an allocation that malloc cannot serve is served
-// from a static reserve instead, which only that thread draws on (a new-handler that merely
-// freed memory would let another thread of a sweep take it first). Elsewhere a failure throws
+// from a static reserve instead, which only threads that are unwinding or handling an exception
+// draw on (a new-handler that merely freed memory would let a thread that is still running
+// normally, another run of a sweep, take it first). Elsewhere a failure throws
 // std::bad_alloc, as the default operator new does; a destructor that allocates outside any
 // exception can still end the process when memory runs out there. Memory of the
 // reserve is never handed back (delete ignores it): a few failures' unwinding needs a few KiB.
 //
 // Compiled into the executable, not a library, so that it replaces the allocation functions of
-// vssga alone (not of Python's process through the module). Left out under AddressSanitizer and
-// ThreadSanitizer, whose own operator new checks more.
-#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+// vssga alone (not of Python's process through the module). app/CMakeLists.txt leaves it out of
+// sanitizer and fuzz builds, whose own operator new checks more.
 
 #include <atomic>
 #include <cstddef>
@@ -32,10 +32,15 @@ constexpr std::size_t kAlignment = __STDCPP_DEFAULT_NEW_ALIGNMENT__;
 alignas(kAlignment) unsigned char reserve[kReserveBytes];
 std::atomic<std::size_t> reserve_used{0};
 
+/// A block of the reserve, or nullptr where what is left is too small (the offset then stays,
+/// so a large request does not use up the rest for the small ones after it).
 void* from_reserve(std::size_t size) {
+  if (size > kReserveBytes) return nullptr;
   const std::size_t rounded = (size + kAlignment - 1) / kAlignment * kAlignment;
-  const std::size_t offset = reserve_used.fetch_add(rounded);
-  if (offset > kReserveBytes || rounded > kReserveBytes - offset) return nullptr;
+  std::size_t offset = reserve_used.load();
+  do {
+    if (rounded > kReserveBytes - offset) return nullptr;
+  } while (!reserve_used.compare_exchange_weak(offset, offset + rounded));
   return reserve + offset;
 }
 
@@ -103,5 +108,3 @@ void operator delete(void* p, const std::nothrow_t&) noexcept {
 void operator delete[](void* p, const std::nothrow_t&) noexcept {
   release(p);
 }
-
-#endif

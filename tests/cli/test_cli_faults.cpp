@@ -770,58 +770,65 @@ TEST_CASE("faults: memory stays within the documented bound (up to 1.5 KiB per e
 
 TEST_CASE(
     "faults: under any memory limit a sweep or a tune run ends with its results or a named "
-    "out-of-memory error, never abort") {
+    "memory or threads error, never abort") {
 #if defined(VSSGA_SANITIZED)
-  MESSAGE("skipped under sanitizers: their shadow memory needs more address space than any limit");
+  MESSAGE("skipped in sanitizer builds: the executable keeps the sanitizers' operator new");
 #else
-  // ulimit -v from 18 to 40 MiB, 1 MiB apart: from "no run can start" to "every run fits". One
-  // job and one thread, so that where memory runs out is the same in every repetition. Before
-  // the reserve of app/unwinding_memory.cpp, 6 of these limits ended in std::terminate (exit
-  // 134) on the project's machine: nlohmann::json's destructor allocates, and it failed there
-  // while a checkpoint's JSON was unwound.
+  // Where memory runs out under ulimit -v: the evaluator's threads that cannot start (oneTBB
+  // starts the later ones from its own workers, in noexcept code: app/terminate_handler.cpp),
+  // a run's allocation (then nlohmann::json's destructor allocates while the error unwinds:
+  // app/unwinding_memory.cpp), or nowhere. Before those two files, on the project's machine,
+  // 6 of the sweep's limits below ended in abort (exit 134), 9 of the 2-thread tune's in exit 1
+  // and of the 8-thread tune's 3 in exit 1 and 6 in abort.
   test::TempTree dir("memory-limits");
   const fs::path spec = dir.write("sweep.toml", test::tiny_sweep_toml(3));
-  int failed_cleanly = 0, finished = 0;
-  for (long limit_mib = 18; limit_mib <= 40; ++limit_mib) {
-    test::RunOptions options;
-    options.memory_limit_kib = limit_mib * 1024;
-    const fs::path out = dir.path() / fmt::format("out{}", limit_mib);
-    const test::RunResult r =
-        test::run_vssga({"sweep", "--config", spec.string(), "--out", out.string(), "--quiet",
-                         "--jobs", "1", "--threads", "1"},
-                        options);
-    INFO("ulimit -v " << limit_mib * 1024 << ": " << r.describe() << ": " << r.err);
-    REQUIRE(r.signal == 0);
-    REQUIRE((r.status == 0 || r.status == 2));
-    if (r.status == 2) {
-      // Runs that ran out, or (the lowest limits) the sweep's threads that could not start.
-      CHECK((r.err.find("out of memory (std::bad_alloc") != std::string::npos ||
-             r.err.find("threads: expected memory and processes") != std::string::npos));
-      ++failed_cleanly;
-    } else {
-      ++finished;
-    }
-  }
-  MESSAGE(failed_cleanly << " limits ended in a named memory error, " << finished
-                         << " finished the sweep");
-  // A tune run on 2 threads, from 16 to 30 MiB: oneTBB's workers that cannot start are named
-  // (exit 2, "threads: ..."), not a bug's exit 1.
   const fs::path config = dir.write("c.toml", test::tiny_tune_config(12, 4));
-  for (long limit_mib = 16; limit_mib <= 30; ++limit_mib) {
-    test::RunOptions options;
-    options.memory_limit_kib = limit_mib * 1024;
-    const fs::path out = dir.path() / fmt::format("tune{}", limit_mib);
-    const test::RunResult r = test::run_vssga(
-        {"tune", "--config", config.string(), "--out", out.string(), "--quiet", "--threads", "2"},
-        options);
-    INFO("ulimit -v " << limit_mib * 1024 << ": " << r.describe() << ": " << r.err);
-    REQUIRE(r.signal == 0);
-    REQUIRE((r.status == 0 || r.status == 2));
-    if (r.status == 2) {
-      CHECK((r.err.find("vssga: error: memory: expected enough memory") != std::string::npos ||
-             r.err.find("vssga: error: threads: expected memory and processes") !=
-                 std::string::npos));
+  struct Outcomes {
+    int finished = 0, out_of_memory = 0, threads = 0;
+  };
+  const auto scan = [&](const std::string& name, long from_mib, long to_mib, long step_mib,
+                        const std::vector<std::string>& args) {
+    Outcomes seen;
+    for (long limit_mib = from_mib; limit_mib <= to_mib; limit_mib += step_mib) {
+      test::RunOptions options;
+      options.memory_limit_kib = limit_mib * 1024;
+      std::vector<std::string> argv = args;
+      argv.insert(argv.end(),
+                  {"--out", (dir.path() / fmt::format("{}{}", name, limit_mib)).string()});
+      const test::RunResult r = test::run_vssga(argv, options);
+      INFO(name << " under ulimit -v " << limit_mib * 1024 << ": " << r.describe() << ": "
+                << r.err);
+      REQUIRE(r.signal == 0);
+      REQUIRE((r.status == 0 || r.status == 2));
+      if (r.status == 0) {
+        ++seen.finished;
+      } else if (r.err.find("threads: expected memory and processes") != std::string::npos) {
+        ++seen.threads;
+      } else {
+        // vssga tune's own message, or a sweep's failed run.
+        CHECK((r.err.find("memory: expected enough memory") != std::string::npos ||
+               r.err.find("out of memory (std::bad_alloc") != std::string::npos));
+        ++seen.out_of_memory;
+      }
     }
-  }
+    MESSAGE(name << ": " << seen.finished << " limits finished, " << seen.out_of_memory
+                 << " ran out of memory, " << seen.threads << " could not start threads");
+    return seen;
+  };
+  // One job and one thread, so that where memory runs out repeats from run to run.
+  const Outcomes sweep =
+      scan("sweep", 18, 40, 1,
+           {"sweep", "--config", spec.string(), "--quiet", "--jobs", "1", "--threads", "1"});
+  // The scan must reach each ending, or it tests nothing.
+  CHECK(sweep.finished > 0);
+  CHECK(sweep.out_of_memory > 0);
+  const Outcomes two =
+      scan("tune2-", 16, 30, 1, {"tune", "--config", config.string(), "--quiet", "--threads", "2"});
+  CHECK(two.finished > 0);
+  CHECK(two.threads > 0);
+  const Outcomes eight =
+      scan("tune8-", 16, 60, 4, {"tune", "--config", config.string(), "--quiet", "--threads", "8"});
+  CHECK(eight.finished > 0);
+  CHECK(eight.threads > 0);
 #endif
 }

@@ -174,6 +174,12 @@ ga::EvaluationCache cache_of_text(std::string_view text, int dimension) {
   return cache;
 }
 
+/// `v` as a JSON string, escaped by nlohmann: a json string has no nested values, so it
+/// allocates nothing to be destroyed (see below).
+std::string json_quoted(std::string_view v) {
+  return json(std::string(v)).dump();
+}
+
 // The state is written as text, not built as an nlohmann::json document: that document's
 // destructor allocates (nlohmann/json#4653, #5135), so when memory runs out while a checkpoint
 // is written the process would abort instead of reporting it (app/unwinding_memory.cpp). The
@@ -265,9 +271,7 @@ void append_state_text(std::string& out, const ga::GaState& s, int cache_dimensi
   StateWriter w(out);
   w.begin_object();
   if (!baseline_state.empty()) {
-    // Escaped by nlohmann: a json string has no nested values, so it allocates nothing to be
-    // destroyed.
-    w.key(kBaselineField).raw(json(std::string(baseline_state)).dump());
+    w.key(kBaselineField).raw(json_quoted(baseline_state));
   }
   w.key("best").begin_object();
   w.key("generation").integer(s.best.generation);
@@ -373,12 +377,12 @@ ga::GaState state_of_json(const json& j) {
 }
 
 std::string header_line(std::string_view state_json, const CheckpointOwner& owner) {
-  // By hand like the state (members in sorted order); the strings escaped by nlohmann.
-  const auto quoted = [](std::string_view v) { return json(std::string(v)).dump(); };
+  // By hand like the state (members in sorted order).
   return fmt::format(R"({{"case":{},"checksum":{},"config_hash":{},"format":{},"version":{}}})"
                      "\n",
-                     owner.case_number, quoted(fnv1a_64_hex(state_json)), quoted(owner.config_hash),
-                     quoted(kFormat), quoted(VSSGA_VERSION_STRING));
+                     owner.case_number, json_quoted(fnv1a_64_hex(state_json)),
+                     json_quoted(owner.config_hash), json_quoted(kFormat),
+                     json_quoted(VSSGA_VERSION_STRING));
 }
 
 }  // namespace
