@@ -157,7 +157,15 @@ void links_in_base(const RobotModel& model, const KinematicFrames& frames, Links
   for (std::size_t j = 0; j < kJointCount; ++j) {
     const Matrix3& rotation = frames.rotation[j + 1];
     links.com[j] = frames.origin[j + 1] + rotation * model.link(j).com_m;
-    links.inertia[j].noalias() = rotation * model.link(j).inertia_kgm2 * rotation.transpose();
+    // R I R^T. With a diagonal I, R I is R's columns scaled: the full product's entries are the
+    // same products plus exact zeros, so only the sign of an entry that is zero can differ.
+    Matrix3 rotated;
+    if (model.inertia_is_diagonal(j)) {
+      rotated = rotation * model.inertia_diagonal(j).asDiagonal();
+    } else {
+      rotated.noalias() = rotation * model.link(j).inertia_kgm2;
+    }
+    links.inertia[j].noalias() = rotated * rotation.transpose();
   }
 }
 

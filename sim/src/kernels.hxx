@@ -422,7 +422,16 @@ inline void links_in_base(const KernelModel& model, const Frames<T>& f, LinksInB
   for (int j = 0; j < 6; ++j) {
     const M3<T>& rotation = f.rotation[j + 1];
     links.com[j] = f.origin[j + 1] + matvec(rotation.m, broadcast<T>(model.com[j]));
-    links.inertia[j] = matmul_transposed(matmul(rotation, model.inertia[j]), rotation);
+    // As links_in_base in dynamics.cpp: a diagonal inertia scales R's columns.
+    M3<T> rotated;
+    if (model.inertia_is_diagonal[j]) {
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          rotated.m[r][c] = rotation.m[r][c] * T(model.inertia_diagonal[j][c]);
+    } else {
+      rotated = matmul(rotation, model.inertia[j]);
+    }
+    links.inertia[j] = matmul_transposed(rotated, rotation);
   }
 }
 

@@ -65,15 +65,27 @@ sim::RobotModel kinematically_different_model() {
   return sim::RobotModel(puma.name() + " (d3 + 1 mm)", links, puma.gravity_mps2(), puma.tool());
 }
 
+/// The PUMA with products of inertia on links 2 and 3 (its own are all zero): links_in_base
+/// then takes the general R I R^T instead of the diagonal inertias' column scaling.
+sim::RobotModel model_with_products_of_inertia() {
+  const sim::RobotModel puma = sim::puma560();
+  std::array<sim::LinkParameters, sim::kJointCount> links = puma.links();
+  links[1].inertia_kgm2(0, 1) = links[1].inertia_kgm2(1, 0) = 0.01;
+  links[2].inertia_kgm2(1, 2) = links[2].inertia_kgm2(2, 1) = -0.004;
+  return sim::RobotModel(puma.name() + " (products of inertia)", links, puma.gravity_mps2(),
+                         puma.tool());
+}
+
 /// A 1 s run of case 1 (1000 servo steps), to keep 1000 sets per kernel affordable.
 sim::Simulator short_simulator(
     sim::SimulationConfig config = {},
-    const sim::RobotModel& controller = sim::puma560().with_model_error(1.1, 0.9, 0.5)) {
+    const sim::RobotModel& controller = sim::puma560().with_model_error(1.1, 0.9, 0.5),
+    const sim::RobotModel& plant = sim::puma560()) {
   sim::TrajectoryConfig trajectory = sim::case_trajectory(1);
   trajectory.total_time_s = 1.0;
   trajectory.ramp_time_s = 0.25;
   trajectory.end_m.x() = 0.38;
-  return sim::Simulator(sim::puma560(), controller, trajectory, config);
+  return sim::Simulator(plant, controller, trajectory, config);
 }
 
 }  // namespace
@@ -82,9 +94,10 @@ TEST_CASE("lanes: the templated scalar kernel equals the Eigen-based run bit for
   struct Variant {
     const char* name;
     sim::SimulationConfig config;
-    bool other_kinematics = false;  ///< the controller's a, d, alpha differ from the plant's
+    bool other_kinematics = false;     ///< the controller's a, d, alpha differ from the plant's
+    bool products_of_inertia = false;  ///< plant and controller with off-diagonal inertias
   };
-  std::vector<Variant> variants(6);
+  std::vector<Variant> variants(7);
   variants[0].name = "defaults (RK4, full friction)";
   variants[1].name = "semi-implicit Euler, 2 substeps, viscous friction";
   variants[1].config.integrator = sim::Integrator::SemiImplicitEuler;
@@ -99,12 +112,18 @@ TEST_CASE("lanes: the templated scalar kernel equals the Eigen-based run bit for
   variants[4].config.max_condition_number = 30;
   variants[5].name = "the controller's kinematics not the plant's (no shared frames)";
   variants[5].other_kinematics = true;
+  variants[6].name = "products of inertia in the plant and the controller";
+  variants[6].products_of_inertia = true;
   const std::vector<sim::Gains> sets = random_gains(24, 7);
   for (const Variant& v : variants) {
     CAPTURE(v.name);
     const sim::Simulator simulator =
         v.other_kinematics ? short_simulator(v.config, kinematically_different_model())
-                           : short_simulator(v.config);
+        : v.products_of_inertia
+            ? short_simulator(v.config,
+                              model_with_products_of_inertia().with_model_error(1.1, 0.9, 0.5),
+                              model_with_products_of_inertia())
+            : short_simulator(v.config);
     sim::SimulationWorkspace ws;
     for (std::size_t i = 0; i < sets.size(); ++i) {
       CAPTURE(i);
