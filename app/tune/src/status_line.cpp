@@ -48,22 +48,24 @@ class LineAwareSink final : public spdlog::sinks::base_sink<std::mutex> {
   std::FILE* stream_;
 };
 
+/// Carriage return, erase to the end of the line, the text; with `end_line` a line end too
+/// (the line is then closed, else open on `stream`). A line open on another stream is ended.
+void draw(std::FILE* stream, std::string_view text, bool end_line) {
+  const std::lock_guard lock(line_mutex());
+  if (open_stream != nullptr && open_stream != stream) end_locked();
+  fmt::print(stream, "\r\x1b[K{}{}", text, end_line ? "\n" : "");
+  std::fflush(stream);
+  open_stream = end_line ? nullptr : stream;
+}
+
 }  // namespace
 
 void show_status_line(std::FILE* stream, std::string_view text) {
-  const std::lock_guard lock(line_mutex());
-  if (open_stream != nullptr && open_stream != stream) end_locked();
-  fmt::print(stream, "\r\x1b[K{}", text);
-  std::fflush(stream);
-  open_stream = stream;
+  draw(stream, text, false);
 }
 
 void finish_status_line(std::FILE* stream, std::string_view text) {
-  const std::lock_guard lock(line_mutex());
-  if (open_stream != nullptr && open_stream != stream) end_locked();
-  fmt::print(stream, "\r\x1b[K{}\n", text);
-  std::fflush(stream);
-  open_stream = nullptr;
+  draw(stream, text, true);
 }
 
 void end_status_line() {
