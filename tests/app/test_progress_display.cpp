@@ -221,6 +221,21 @@ class LoggerOn {
 // while the live line is open, from any thread, starts on its own line; the status line is
 // drawn again after it.
 
+TEST_CASE("status line: status_line_open follows the line (the signal handler reads it)") {
+  std::FILE* file = std::tmpfile();
+  REQUIRE(file != nullptr);
+  CHECK_FALSE(vssga::app::status_line_open());
+  vssga::app::show_status_line(file, "working");
+  CHECK(vssga::app::status_line_open());
+  vssga::app::end_status_line();
+  CHECK_FALSE(vssga::app::status_line_open());
+  vssga::app::show_status_line(file, "working");
+  vssga::app::finish_status_line(file, "done");
+  CHECK_FALSE(vssga::app::status_line_open());
+  CHECK(contents(file) == "\r\x1b[Kworking\n\r\x1b[Kworking\r\x1b[Kdone\n");
+  std::fclose(file);
+}
+
 TEST_CASE("status line: an error logged by another thread ends the open live line first") {
   std::FILE* file = std::tmpfile();
   REQUIRE(file != nullptr);

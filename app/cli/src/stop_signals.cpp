@@ -7,6 +7,8 @@
 #include <csignal>
 #include <cstring>
 
+#include "vssga/app/tune/status_line.hpp"
+
 namespace vssga::app {
 namespace {
 
@@ -18,6 +20,8 @@ std::size_t second_message_size = 0;
 
 void on_signal(int) {
   if (signal_stop.request()) {
+    // tune's live status line has no line end while it is open: start the message below it.
+    if (status_line_open()) (void)!::write(STDERR_FILENO, "\n", 1);
     (void)!::write(STDERR_FILENO, second_message.data(), second_message_size);
     ::_exit(130);
   }

@@ -4,6 +4,7 @@
 #include <spdlog/sinks/base_sink.h>
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 
@@ -18,12 +19,16 @@ std::mutex& line_mutex() {
   return m;
 }
 std::FILE* open_stream = nullptr;
+/// open_stream != nullptr, for status_line_open().
+std::atomic<bool> line_open{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
 
 void end_locked() {
   if (open_stream != nullptr) {
     std::fputc('\n', open_stream);
     std::fflush(open_stream);
     open_stream = nullptr;
+    line_open.store(false);
   }
 }
 
@@ -56,6 +61,7 @@ void draw(std::FILE* stream, std::string_view text, bool end_line) {
   fmt::print(stream, "\r\x1b[K{}{}", text, end_line ? "\n" : "");
   std::fflush(stream);
   open_stream = end_line ? nullptr : stream;
+  line_open.store(open_stream != nullptr);
 }
 
 }  // namespace
@@ -66,6 +72,10 @@ void show_status_line(std::FILE* stream, std::string_view text) {
 
 void finish_status_line(std::FILE* stream, std::string_view text) {
   draw(stream, text, true);
+}
+
+bool status_line_open() noexcept {
+  return line_open.load();
 }
 
 void end_status_line() {

@@ -24,6 +24,10 @@ void finish_status_line(std::FILE* stream, std::string_view text);
 /// on a line of its own. Does nothing when no line is open.
 void end_status_line();
 
+/// Whether a status line is open now, read without the lock: for a signal handler, which may
+/// not take one (a lock-free std::atomic<bool>, kept with the line's state under the lock).
+[[nodiscard]] bool status_line_open() noexcept;
+
 /// Makes spdlog's default logger one named `name` that writes each message as a line to
 /// `stream` (the tool's is stderr), with spdlog's default pattern, after ending an open status
 /// line. Safe from any thread.
