@@ -11,17 +11,17 @@
 // draw on (a new-handler that merely freed memory would let a thread that is still running
 // normally, another run of a sweep, take it first). Elsewhere a failure throws
 // std::bad_alloc, as the default operator new does; a destructor that allocates outside any
-// exception can still end the process when memory runs out there. Memory of the
-// reserve is never handed back (delete ignores it): a few failures' unwinding needs a few KiB.
+// exception can still end the process when memory runs out there. The reserve is free again
+// once every block taken from it is deleted.
 //
 // Compiled into the executable, not a library, so that it replaces the allocation functions of
 // vssga alone (not of Python's process through the module). app/CMakeLists.txt leaves it out of
 // sanitizer and fuzz builds, whose own operator new checks more.
 
-#include <atomic>
 #include <cstddef>
 #include <cstdlib>
 #include <exception>
+#include <mutex>
 #include <new>
 
 namespace {
@@ -30,18 +30,29 @@ constexpr std::size_t kReserveBytes = std::size_t{1} << 20;
 constexpr std::size_t kAlignment = __STDCPP_DEFAULT_NEW_ALIGNMENT__;
 
 alignas(kAlignment) unsigned char reserve[kReserveBytes];
-std::atomic<std::size_t> reserve_used{0};
+/// The reserve is a bump allocator: `used` bytes handed out, `live` blocks not yet deleted.
+/// When the last block is deleted the whole reserve is free again, so a sweep whose runs fail
+/// one after the other for memory has it for each. A mutex, taken only when malloc has failed
+/// or a reserve block is deleted (never in the simulation); it allocates nothing.
+std::mutex reserve_mutex;
+std::size_t reserve_used = 0;
+std::size_t reserve_live = 0;
 
-/// A block of the reserve, or nullptr where what is left is too small (the offset then stays,
-/// so a large request does not use up the rest for the small ones after it).
+/// A block of the reserve, or nullptr where what is left is too small.
 void* from_reserve(std::size_t size) {
   if (size > kReserveBytes) return nullptr;
   const std::size_t rounded = (size + kAlignment - 1) / kAlignment * kAlignment;
-  std::size_t offset = reserve_used.load();
-  do {
-    if (rounded > kReserveBytes - offset) return nullptr;
-  } while (!reserve_used.compare_exchange_weak(offset, offset + rounded));
-  return reserve + offset;
+  const std::lock_guard lock(reserve_mutex);
+  if (rounded > kReserveBytes - reserve_used) return nullptr;
+  void* block = reserve + reserve_used;
+  reserve_used += rounded;
+  ++reserve_live;
+  return block;
+}
+
+void back_to_reserve() {
+  const std::lock_guard lock(reserve_mutex);
+  if (--reserve_live == 0) reserve_used = 0;
 }
 
 bool in_reserve(const void* p) {
@@ -65,7 +76,12 @@ void* allocate(std::size_t size) {
 }
 
 void release(void* p) noexcept {
-  if (p != nullptr && !in_reserve(p)) std::free(p);
+  if (p == nullptr) return;
+  if (in_reserve(p)) {
+    back_to_reserve();
+  } else {
+    std::free(p);
+  }
 }
 
 }  // namespace
