@@ -779,7 +779,7 @@ TEST_CASE(
   // a run's allocation (then nlohmann::json's destructor allocates while the error unwinds:
   // app/unwinding_memory.cpp), or nowhere. Before those two files, on the project's machine,
   // 6 of the sweep's limits below ended in abort (exit 134), 9 of the 2-thread tune's in exit 1
-  // and of the 8-thread tune's 3 in exit 1 and 6 in abort.
+  // and of the 8-thread tune's 17 limits 3 in exit 1 and 6 in abort.
   test::TempTree dir("memory-limits");
   const fs::path spec = dir.write("sweep.toml", test::tiny_sweep_toml(3));
   const fs::path config = dir.write("c.toml", test::tiny_tune_config(12, 4));
@@ -827,7 +827,7 @@ TEST_CASE(
   CHECK(two.finished > 0);
   CHECK(two.threads > 0);
   const Outcomes eight =
-      scan("tune8-", 16, 60, 4, {"tune", "--config", config.string(), "--quiet", "--threads", "8"});
+      scan("tune8-", 16, 80, 4, {"tune", "--config", config.string(), "--quiet", "--threads", "8"});
   CHECK(eight.finished > 0);
   CHECK(eight.threads > 0);
 #endif
