@@ -71,8 +71,7 @@ int run_command(CLI::App& app, int argc, char** argv) {
   } catch (const std::bad_alloc&) {
     // The environment, not a bug: named like the sweep's out-of-memory runs (exit 2). The
     // message's memory comes from unwinding_memory.cpp's reserve if need be.
-    std::cerr << "vssga: error: memory: expected enough memory for vssga (ulimit -v?), found out "
-                 "of memory (std::bad_alloc)\n";
+    std::cerr << vssga::app::kOutOfMemoryError;
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "vssga: error: " << e.what() << '\n';

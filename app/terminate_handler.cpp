@@ -27,9 +27,7 @@ void write_error(const char* text) {
     try {
       std::rethrow_exception(error);
     } catch (const std::bad_alloc&) {
-      write_error(
-          "vssga: error: memory: expected enough memory for vssga (ulimit -v?), found out of "
-          "memory (std::bad_alloc)\n");
+      write_error(kOutOfMemoryError);
       std::_Exit(2);
     } catch (const std::runtime_error& e) {
       if (std::strstr(e.what(), "pthread_create") != nullptr) {

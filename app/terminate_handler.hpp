@@ -8,6 +8,11 @@
 
 namespace vssga::app {
 
+/// The line both the handler and main()'s catch of std::bad_alloc write (exit 2).
+inline constexpr const char* kOutOfMemoryError =
+    "vssga: error: memory: expected enough memory for vssga (ulimit -v?), found out of memory "
+    "(std::bad_alloc)\n";
+
 void install_terminate_handler();
 
 }  // namespace vssga::app

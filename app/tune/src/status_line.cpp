@@ -18,17 +18,15 @@ std::mutex& line_mutex() {
   static std::mutex m;
   return m;
 }
-std::FILE* open_stream = nullptr;
-/// open_stream != nullptr, for status_line_open().
-std::atomic<bool> line_open{false};
-static_assert(std::atomic<bool>::is_always_lock_free);
+/// Written under the lock; atomic so that status_line_open() may read it without.
+std::atomic<std::FILE*> open_stream{nullptr};
+static_assert(std::atomic<std::FILE*>::is_always_lock_free);
 
 void end_locked() {
-  if (open_stream != nullptr) {
-    std::fputc('\n', open_stream);
-    std::fflush(open_stream);
-    open_stream = nullptr;
-    line_open.store(false);
+  if (std::FILE* stream = open_stream.load()) {
+    std::fputc('\n', stream);
+    std::fflush(stream);
+    open_stream.store(nullptr);
   }
 }
 
@@ -57,11 +55,10 @@ class LineAwareSink final : public spdlog::sinks::base_sink<std::mutex> {
 /// (the line is then closed, else open on `stream`). A line open on another stream is ended.
 void draw(std::FILE* stream, std::string_view text, bool end_line) {
   const std::lock_guard lock(line_mutex());
-  if (open_stream != nullptr && open_stream != stream) end_locked();
+  if (open_stream.load() != stream) end_locked();
   fmt::print(stream, "\r\x1b[K{}{}", text, end_line ? "\n" : "");
   std::fflush(stream);
-  open_stream = end_line ? nullptr : stream;
-  line_open.store(open_stream != nullptr);
+  open_stream.store(end_line ? nullptr : stream);
 }
 
 }  // namespace
@@ -75,7 +72,7 @@ void finish_status_line(std::FILE* stream, std::string_view text) {
 }
 
 bool status_line_open() noexcept {
-  return line_open.load();
+  return open_stream.load() != nullptr;
 }
 
 void end_status_line() {

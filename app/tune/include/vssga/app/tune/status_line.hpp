@@ -25,7 +25,7 @@ void finish_status_line(std::FILE* stream, std::string_view text);
 void end_status_line();
 
 /// Whether a status line is open now, read without the lock: for a signal handler, which may
-/// not take one (a lock-free std::atomic<bool>, kept with the line's state under the lock).
+/// not take one (the line's stream is a lock-free atomic, written under the lock).
 [[nodiscard]] bool status_line_open() noexcept;
 
 /// Makes spdlog's default logger one named `name` that writes each message as a line to
