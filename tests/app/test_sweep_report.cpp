@@ -52,8 +52,10 @@ void write(const fs::path& path, const std::string& text) {
 }
 
 /// results.csv (with an `algorithm` axis column when `algorithm_axis`), and per run its
-/// history.csv (generation, best_ev, evaluations, cache_hits) and config.toml.
-void write_sweep(const fs::path& dir, const std::vector<FakeRun>& runs, bool algorithm_axis) {
+/// history.csv (generation, best_ev, evaluations, cache_hits) and config.toml. Run i's
+/// config_hash is `first_hash` + i.
+void write_sweep(const fs::path& dir, const std::vector<FakeRun>& runs, bool algorithm_axis,
+                 std::size_t first_hash = 0) {
   std::string csv = "run_index,run_id,case,seed,vss";
   if (algorithm_axis) csv += ",algorithm";
   csv += ",config_hash,best_ev,best_diverged";
@@ -69,7 +71,7 @@ void write_sweep(const fs::path& dir, const std::vector<FakeRun>& runs, bool alg
     for (const int e : r.evaluations) total += e;
     csv += fmt::format("{},{},{},{},{}", i, r.id, r.case_number, r.seed, r.vss ? "true" : "false");
     if (algorithm_axis) csv += "," + r.algorithm;
-    csv += fmt::format(",{:016x},{},0", i, r.best_ev.back());
+    csv += fmt::format(",{:016x},{},0", first_hash + i, r.best_ev.back());
     for (const double g : r.kv) csv += fmt::format(",{}", g);
     for (const double g : r.kp) csv += fmt::format(",{}", g);
     csv += fmt::format(",{},{},{},{},0,0,0.1\n", r.best_ev.size() - 1, r.generations_to_1pct,
@@ -472,6 +474,83 @@ TEST_CASE(
               false);
   CHECK(test::file_text(app::write_sweep_report(dir, app::ReportArms{"vss", ""}))
             .find("The sweep has no two cases that the publication orders") != std::string::npos);
+}
+
+TEST_CASE("report --with: the runs of several sweeps are reported as one, each run once") {
+  test::ScratchDir scratch("sweep-report-with");
+  const test::WithoutPlots no_plots(scratch.path() / "bin");
+  const fs::path first = scratch.path() / "seeds12", second = scratch.path() / "seed3";
+  const std::array<double, 6> kv = {200, 200, 200, 200, 200, 200};
+  const std::array<double, 6> kp = {5000, 5000, 5000, 5000, 5000, 5000};
+  const auto run = [&](const std::string& id, int seed, const std::string& algorithm, double best) {
+    return FakeRun{id, 1, seed, true, algorithm, {0.5, best}, {4, 4}, kv, kp};
+  };
+  write_sweep(
+      first,
+      {run("0000-vss-ga-seed1", 1, "vss-ga", 0.10), run("0001-vss-ga-seed2", 2, "vss-ga", 0.12),
+       run("0002-sea-seed1", 1, "sea", 0.30), run("0003-sea-seed2", 2, "sea", 0.35)},
+      true);
+  // A later sweep of one more seed: its own run indices and ids, other configurations.
+  write_sweep(second,
+              {run("0000-vss-ga-seed3", 3, "vss-ga", 0.11), run("0001-sea-seed3", 3, "sea", 0.32)},
+              true, 100);
+
+  const std::string md = test::file_text(
+      app::write_sweep_report(first, app::ReportArms{"algorithm", ""}, {}, {second}));
+  INFO(md);
+  CHECK(md.find("6 runs finished, 2 arms by `algorithm`") != std::string::npos);
+  CHECK(md.find(fmt::format("The runs of 2 sweeps, reported together: `{}` (4 runs), `{}` (2 "
+                            "runs).",
+                            first.string(), second.string())) != std::string::npos);
+  // Three runs an arm; every VSS-GA run below every sea run: U = 9 / 0, exact p = 2 / C(6, 3).
+  CHECK(md.find("| case 1 | algorithm vss-ga (reference) | 3 | 0.1100000 [0.1050000, 0.1150000] "
+                "|") != std::string::npos);
+  CHECK(md.find("| case 1 | algorithm sea | 3 | 0.3200000 [0.3100000, 0.3350000] | 0.1000 | "
+                "0.1000 |") != std::string::npos);
+  CHECK(md.find("| 0000-vss-ga-seed3 | 3 | algorithm vss-ga | 0.1100000 |") != std::string::npos);
+  CHECK(md.find("| 0001-sea-seed3 | 3 | algorithm sea | 0.3200000 |") != std::string::npos);
+  // The report of one sweep names no sources; the two-arm report merges alike.
+  CHECK(test::file_text(app::write_sweep_report(first, app::ReportArms{"algorithm", ""}))
+            .find("reported together") == std::string::npos);
+  const std::string two_arm = test::file_text(app::write_sweep_report(first, {}, {second}));
+  CHECK(two_arm.find("6 runs finished") != std::string::npos);
+  CHECK(two_arm.find("The runs of 2 sweeps, reported together") != std::string::npos);
+
+  // The same sweep twice: its first run again, named by file and line.
+  const std::string results = (first / "results.csv").string();
+  CHECK_THROWS_WITH_AS(
+      app::write_sweep_report(first, app::ReportArms{"algorithm", ""}, {}, {first}),
+      fmt::format("{}:2 column run_id: expected runs that no other merged sweep has, found "
+                  "\"0000-vss-ga-seed1\", as at {}:2",
+                  results, results)
+          .c_str(),
+      core::InputError);
+  // Other ids but a configuration of the first sweep: the same run counted twice.
+  const fs::path copy = scratch.path() / "copy";
+  write_sweep(copy, {run("0009-vss-ga-seed1-again", 1, "vss-ga", 0.10)}, true);
+  CHECK_THROWS_WITH_AS(
+      app::write_sweep_report(first, {}, {copy}),
+      fmt::format("{}:2 column config_hash: expected runs that no other merged sweep has, found "
+                  "\"0000000000000000\", as at {}:2",
+                  (copy / "results.csv").string(), results)
+          .c_str(),
+      core::InputError);
+  // Another table: the first column that differs.
+  const fs::path other = scratch.path() / "other";
+  write_sweep(other, {run("0000-x", 4, "vss-ga", 0.2)}, false, 200);
+  CHECK_THROWS_WITH_AS(
+      app::write_sweep_report(first, {}, {other}),
+      fmt::format("{}:1: expected the columns of {} (column 6: \"algorithm\"), found "
+                  "\"config_hash\"",
+                  (other / "results.csv").string(), results)
+          .c_str(),
+      core::InputError);
+  // A --with directory that is no sweep is named as --with.
+  const fs::path missing = scratch.path() / "missing";
+  CHECK_THROWS_WITH_AS(
+      app::write_sweep_report(first, {}, {missing}),
+      has(fmt::format("--with {}: DIR: expected a sweep directory", missing.string())),
+      core::InputError);
 }
 
 TEST_CASE("report: a history without evaluations, or with a bad count, is refused by line/column") {

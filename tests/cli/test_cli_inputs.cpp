@@ -123,6 +123,27 @@ void append_sweep_and_report_inputs(std::vector<BadInput>& c) {
                 {history, "generation,best_ev,evaluations\n0,0.1,16\n"}},
                2,
                "--arms: expected an axis of the sweep: vss, found \"algorithm\""});
+  // --with: a directory that holds no sweep, and the report's own sweep again (each run once).
+  const std::vector<std::pair<std::string, std::string>> one_run = {
+      {"results.csv", header + row("true", "0.1", "0")},
+      {history, "generation,best_ev,evaluations\n0,0.1,16\n"}};
+  c.push_back({"a report --with a directory that holds no sweep",
+               {"report", "{dir}", "--with", "{dir}/none"},
+               one_run,
+               2,
+               "--with {dir}/none: DIR: expected a sweep directory with results.csv (vssga sweep "
+               "--out DIR), found \"{dir}/none\""});
+  c.push_back({"a report --with its own directory",
+               {"report", "{dir}", "--with", "{dir}"},
+               one_run,
+               2,
+               "{dir}/results.csv:2 column run_id: expected runs that no other merged sweep has, "
+               "found \"0000-case1\", as at {dir}/results.csv:2"});
+  c.push_back({"an empty report --with",
+               {"report", "{dir}", "--with", ""},
+               one_run,
+               2,
+               "--with: expected a value, found an empty string"});
 }
 
 std::vector<BadInput> catalogue() {

@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <iostream>
 #include <new>
+#include <string>
 #include <system_error>
+#include <vector>
 
 #include "vssga/app/cli/stop_signals.hpp"
 #include "vssga/app/io/text_file.hpp"
@@ -166,6 +168,7 @@ void register_report_command(CLI::App& app) {
     std::string dir;
     bool quiet = false;
     std::string arms, reference;
+    std::vector<std::string> with;
   };
   auto args = std::make_shared<ReportArguments>();
   CLI::App* cmd = app.add_subcommand("report",
@@ -181,13 +184,19 @@ void register_report_command(CLI::App& app) {
   cmd->add_option("--reference", args->reference,
                   "the arm the others are tested against (default: the VSS-GA for --arms "
                   "algorithm, else VSS off, else the first)");
+  cmd->add_option("--with", args->with,
+                  "another sweep directory whose runs are reported with DIR's (repeatable; the "
+                  "same results.csv columns, no run twice), e.g. more seeds of the same arms; the "
+                  "report is written to DIR");
   cmd->callback([args] {
     if (!args->reference.empty() && args->arms.empty()) {
       throw core::InputError("--reference", "--arms AXIS with it", "--reference alone");
     }
+    const std::vector<std::filesystem::path> with(args->with.begin(), args->with.end());
     const std::filesystem::path report =
-        args->arms.empty() ? write_sweep_report(args->dir)
-                           : write_sweep_report(args->dir, ReportArms{args->arms, args->reference});
+        args->arms.empty() ? write_sweep_report(args->dir, PlotOptions{}, with)
+                           : write_sweep_report(args->dir, ReportArms{args->arms, args->reference},
+                                                PlotOptions{}, with);
     if (!args->quiet) std::cout << read_text_file(report.string(), "report", kMaxRunFileBytes);
   });
 }

@@ -6,7 +6,6 @@
 #include <string>
 #include <vector>
 
-#include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/report/arm_comparisons.hpp"
 #include "vssga/app/report/arm_groups.hpp"
 #include "vssga/app/report/arms_convergence.hpp"
@@ -51,13 +50,13 @@ const char* how_chosen(const SweepArms& arms, const std::string& axis) {
 }
 
 /// The best gains and original search space of every run, in run order.
-std::vector<RunGains> gains_of_runs(const fs::path& dir, const SweepResults& sweep) {
+std::vector<RunGains> gains_of_runs(const SweepResults& sweep) {
   std::vector<RunGains> out;
   for (const ReportedRun& r : sweep.runs) {
     RunGains g;
     std::copy(r.kv.begin(), r.kv.end(), g.kv.begin());
     std::copy(r.kp.begin(), r.kp.end(), g.kp.begin());
-    g.bounds = read_gain_bounds(dir / layout::kRuns / r.id);
+    g.bounds = read_gain_bounds(r.dir);
     out.push_back(g);
   }
   return out;
@@ -69,7 +68,7 @@ fs::path write_arms_report(const fs::path& dir, const SweepResults& sweep,
                            const ReportArms& options, const PlotOptions& plot_options) {
   const SweepArms arms = split_into_arms(sweep, options);
   // Every run's config.toml is read before anything is written.
-  const std::vector<RunGains> gains = gains_of_runs(dir, sweep);
+  const std::vector<RunGains> gains = gains_of_runs(sweep);
   const std::string& reference = arms.labels.front();
 
   const fs::path plots = dir / "plots";
@@ -83,6 +82,7 @@ fs::path write_arms_report(const fs::path& dir, const SweepResults& sweep,
       count_of(sweep.runs.size(), "run"), count_of(arms.labels.size(), "arm"), options.axis,
       count_of(arms.groups.size(), "group"), options.axis, reference,
       how_chosen(arms, options.axis), options.axis, VSSGA_VERSION_STRING);
+  md += sources_paragraph(sweep);
   md +=
       "Lower is better for every measure. p: two-sided Mann-Whitney U test of the arm against "
       "the reference (exact permutation p for small samples); p_Holm: Holm-corrected over the "

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <tuple>
 
 #include "vssga/app/io/csv_text.hpp"
 #include "vssga/app/io/numbers.hpp"
@@ -43,8 +44,8 @@ std::string sweep_name_of(const fs::path& path) {
 }
 
 /// A run's history and transitions, into `r`.
-void read_run_files(const fs::path& dir, ReportedRun& r) {
-  const fs::path case_dir = layout::case_dir(dir / layout::kRuns / r.id, r.case_number);
+void read_run_files(ReportedRun& r) {
+  const fs::path case_dir = layout::case_dir(r.dir, r.case_number);
   const CsvTable history = read_csv_table(case_dir / layout::kHistory);
   if (history.rows.empty())
     throw InputError(history.path, "a header and at least one generation", "no rows");
@@ -168,6 +169,7 @@ SweepResults read_sweep_results(const fs::path& dir) {
     once(line_of_id, out.id_column);
     ReportedRun r;
     r.id = row[out.id_column];
+    r.dir = dir / layout::kRuns / r.id;
     if (r.id.empty() || r.id.find_first_of("/\\") != std::string::npos || r.id == "." ||
         r.id == "..") {
       throw InputError(where(out.id_column), "a run directory name under runs/",
@@ -188,9 +190,65 @@ SweepResults read_sweep_results(const fs::path& dir) {
     out.runs.push_back(std::move(r));
   }
   // Then each run's files: the whole results.csv is checked before any of them is read.
-  for (ReportedRun& r : out.runs) read_run_files(dir, r);
+  for (ReportedRun& r : out.runs) read_run_files(r);
   if (out.runs.empty()) throw InputError(results.path, "at least one finished run", "no rows");
+  out.sources.push_back({dir, out.runs.size()});
   return out;
+}
+
+SweepResults merge_sweep_results(std::vector<SweepResults> parts) {
+  if (parts.empty()) throw InputError("DIR", "at least one sweep directory", "none");
+  SweepResults merged = std::move(parts.front());
+  // Where the earlier parts have each run id and configuration: "<results.csv>:<line>". Within
+  // one part, read_sweep_results has checked the ids; a configuration twice in one sweep is its
+  // own plan's business.
+  std::map<std::string, std::string> id_seen, hash_seen;
+  const auto record = [&](const SweepResults& part, bool check) {
+    std::map<std::string, std::string> ids, hashes;
+    for (std::size_t i = 0; i < part.results.rows.size(); ++i) {
+      const std::string line = fmt::format("{}:{}", part.results.path, i + 2);
+      const auto& row = part.results.rows[i];
+      for (auto [seen, mine, column, what] :
+           {std::tuple{&id_seen, &ids, part.id_column, "run_id"},
+            std::tuple{&hash_seen, &hashes, part.hash_column, "config_hash"}}) {
+        if (const auto it = seen->find(row[column]); check && it != seen->end()) {
+          throw InputError(fmt::format("{} column {}", line, what),
+                           "runs that no other merged sweep has",
+                           fmt::format("\"{}\", as at {}", row[column], it->second));
+        }
+        mine->emplace(row[column], line);
+      }
+    }
+    id_seen.merge(ids);
+    hash_seen.merge(hashes);
+  };
+  record(merged, false);
+  for (std::size_t p = 1; p < parts.size(); ++p) {
+    SweepResults& part = parts[p];
+    if (part.results.header != merged.results.header) {
+      std::size_t c = 0;
+      while (c < part.results.header.size() && c < merged.results.header.size() &&
+             part.results.header[c] == merged.results.header[c]) {
+        ++c;
+      }
+      const auto name = [c](const CsvTable& t) {
+        return c < t.header.size() ? fmt::format("\"{}\"", t.header[c]) : std::string("no column");
+      };
+      throw InputError(fmt::format("{}:1", part.results.path),
+                       fmt::format("the columns of {} (column {}: {})", merged.results.path, c + 1,
+                                   name(merged.results)),
+                       name(part.results));
+    }
+    record(part, true);
+    for (auto& row : part.results.rows) merged.results.rows.push_back(std::move(row));
+    for (auto& run : part.runs) merged.runs.push_back(std::move(run));
+    for (auto& source : part.sources) merged.sources.push_back(std::move(source));
+    if (!part.sweep_name.empty() && part.sweep_name != merged.sweep_name) {
+      merged.sweep_name =
+          merged.sweep_name.empty() ? part.sweep_name : merged.sweep_name + " + " + part.sweep_name;
+    }
+  }
+  return merged;
 }
 
 std::vector<double> values_of(const std::vector<const ReportedRun*>& runs,

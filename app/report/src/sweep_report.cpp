@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <new>
+#include <utility>
+#include <vector>
 
 #include "vssga/app/report/arms_report.hpp"
 #include "vssga/app/report/report_input.hpp"
@@ -17,10 +19,19 @@ using core::InputError;
 
 /// Reads the sweep and writes the report that `arms` asks for (nullptr: the two-arm one), with
 /// the faults of the environment turned into input errors that name what failed.
-fs::path report_entry(const fs::path& dir, const ReportArms* arms,
-                      const PlotOptions& plot_options) {
+fs::path report_entry(const fs::path& dir, const ReportArms* arms, const PlotOptions& plot_options,
+                      const std::vector<fs::path>& with) {
   try {
-    const SweepResults sweep = read_sweep_results(dir);
+    std::vector<SweepResults> parts;
+    parts.push_back(read_sweep_results(dir));
+    for (const fs::path& other : with) {
+      try {
+        parts.push_back(read_sweep_results(other));
+      } catch (const InputError& e) {
+        throw e.with_context(fmt::format("--with {}", other.string()));
+      }
+    }
+    const SweepResults sweep = merge_sweep_results(std::move(parts));
     return arms != nullptr ? write_arms_report(dir, sweep, *arms, plot_options)
                            : write_two_arm_report(dir, sweep, plot_options);
   } catch (const fs::filesystem_error& e) {
@@ -35,13 +46,14 @@ fs::path report_entry(const fs::path& dir, const ReportArms* arms,
 
 }  // namespace
 
-fs::path write_sweep_report(const fs::path& dir, const PlotOptions& plot_options) {
-  return report_entry(dir, nullptr, plot_options);
+fs::path write_sweep_report(const fs::path& dir, const PlotOptions& plot_options,
+                            const std::vector<fs::path>& with) {
+  return report_entry(dir, nullptr, plot_options, with);
 }
 
 fs::path write_sweep_report(const fs::path& dir, const ReportArms& arms,
-                            const PlotOptions& plot_options) {
-  return report_entry(dir, &arms, plot_options);
+                            const PlotOptions& plot_options, const std::vector<fs::path>& with) {
+  return report_entry(dir, &arms, plot_options, with);
 }
 
 }  // namespace vssga::app

@@ -188,6 +188,7 @@ fs::path write_two_arm_report(const fs::path& dir, const SweepResults& sweep,
       "vss). Written by `vssga report` {}.\n\n",
       count_of(runs.size(), "run"), fs::path(results.path).filename().string(),
       count_of(groups.size(), "group"), VSSGA_VERSION_STRING);
+  md += sources_paragraph(sweep);
 
   // Headline: per group, the medians and the two tests.
   md +=

@@ -31,6 +31,8 @@ struct CsvTable {
 /// One finished run as the reports need it: its row of results.csv and its history.
 struct ReportedRun {
   std::string id;
+  /// The run's folder, DIR/runs/<id> of the sweep it was read from.
+  std::filesystem::path dir;
   int case_number = 0;
   std::string seed;
   bool vss = false;
@@ -64,8 +66,16 @@ struct SweepResults {
   std::vector<ReportedRun> runs;
   /// Column indices in results.csv; the axis columns lie between id and hash.
   std::size_t id_column = 0, hash_column = 0, seed_column = 0, vss_column = 0, case_column = 0;
-  /// The [sweep] name of DIR/sweep.toml (empty without one).
+  /// The [sweep] name of DIR/sweep.toml (empty without one); for merged sweeps the names
+  /// joined by " + ".
   std::string sweep_name;
+  /// The sweep directories read, with how many runs each gave, in order: one entry unless
+  /// merged (merge_sweep_results).
+  struct Source {
+    std::filesystem::path dir;
+    std::size_t runs = 0;
+  };
+  std::vector<Source> sources;
 };
 
 /// Reads DIR/results.csv, checks every field of it (booleans, finite numbers, cases 1..4, each
@@ -74,6 +84,14 @@ struct SweepResults {
 /// core::InputError naming the file, line and column of the first bad field, or "DIR" when DIR
 /// holds no results.csv; a results.csv without rows is refused.
 [[nodiscard]] SweepResults read_sweep_results(const std::filesystem::path& dir);
+
+/// Several sweeps reported as one (`vssga report DIR --with OTHER`): for instance more seeds of
+/// the same arms, run later as a sweep of their own because a sweep's plan (and so its run
+/// ids) cannot grow. The first part's results.csv header is the merged table's; every other
+/// part must have the same columns in the same order, no run id twice, and no config_hash twice
+/// across the parts (the same run counted twice). Throws core::InputError naming the results
+/// file (and line) that breaks one of these. Rows, runs and sources follow the parts' order.
+[[nodiscard]] SweepResults merge_sweep_results(std::vector<SweepResults> parts);
 
 /// The value of `field` of every run, in their order.
 [[nodiscard]] std::vector<double> values_of(const std::vector<const ReportedRun*>& runs,

@@ -33,4 +33,8 @@ namespace vssga::app {
 [[nodiscard]] std::string group_label(const CsvTable& results, std::size_t row,
                                       const std::vector<std::size_t>& group_columns);
 
+/// For merged sweeps (`vssga report --with`), the paragraph that names the directories and
+/// their runs; "" for one sweep. Control characters of a path print as spaces.
+[[nodiscard]] std::string sources_paragraph(const SweepResults& sweep);
+
 }  // namespace vssga::app

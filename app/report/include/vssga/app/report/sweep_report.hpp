@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "vssga/app/plot/plots.hpp"
 
@@ -21,8 +22,11 @@ namespace vssga::app {
 /// results file or history (read_sweep_results).
 /// Group labels (axis values from results.csv) reach gnuplot only as gnuplot_text; a plot that
 /// cannot be rendered is a warning (render_plot) under `plot_options`.
+/// `with`: more sweep directories whose runs are reported with DIR's (merge_sweep_results);
+/// the report and its plots are still written to DIR.
 std::filesystem::path write_sweep_report(const std::filesystem::path& dir,
-                                         const PlotOptions& plot_options = {});
+                                         const PlotOptions& plot_options = {},
+                                         const std::vector<std::filesystem::path>& with = {});
 
 /// How to compare more than two arms (`vssga report --arms AXIS [--reference ARM]`).
 struct ReportArms {
@@ -49,6 +53,7 @@ struct ReportArms {
 /// does not have, the file and key of a bad config.toml, and as write_sweep_report for bad
 /// files.
 std::filesystem::path write_sweep_report(const std::filesystem::path& dir, const ReportArms& arms,
-                                         const PlotOptions& plot_options = {});
+                                         const PlotOptions& plot_options = {},
+                                         const std::vector<std::filesystem::path>& with = {});
 
 }  // namespace vssga::app
