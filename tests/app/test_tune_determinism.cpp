@@ -1,5 +1,5 @@
-// Same seed and configuration: identical bits for 1, 2 and 4 threads, on a repeat, after a
-// resume from a checkpoint, and equal to the shipped golden files.
+// Same seed and configuration: identical bits for 1, 2 and 4 threads and every lane width, on a
+// repeat, after a resume from a checkpoint, and equal to the shipped golden files.
 #include <doctest/doctest.h>
 
 #include <cstring>
@@ -31,9 +31,10 @@ void check_same_outputs(const std::filesystem::path& a, const std::filesystem::p
 }
 
 int run(const app::TuneConfig& config, const std::filesystem::path& dir, std::size_t threads,
-        std::optional<int> stop_after = {}) {
+        std::optional<int> stop_after = {}, int lanes = 0) {
   app::TuneRunOptions options;
   options.threads = threads;
+  options.lanes = lanes;
   options.quiet = true;
   options.stop_after_generation = stop_after;
   return app::run_tuning(config, dir, options);
@@ -41,17 +42,26 @@ int run(const app::TuneConfig& config, const std::filesystem::path& dir, std::si
 
 }  // namespace
 
-TEST_CASE("tune determinism: 1, 2 and 4 threads and a repeat give identical files") {
+TEST_CASE(
+    "tune determinism: 1, 2 and 4 threads, lanes 1, 2, 4 and 8 and a repeat give identical "
+    "files") {
   test::ScratchDir scratch("determinism");
   const app::TuneConfig config = test::small_config();
   const auto one = scratch.path() / "t1";
-  REQUIRE(run(config, one, 1) == 0);
-  for (const auto& [run_name, threads] : {std::pair{"t2", 2}, {"t4", 4}, {"t1-repeat", 1}}) {
-    const char* name =
-        run_name;  // INFO captures by reference, and clang 14 cannot capture a binding
-    INFO("run " << name);
-    const auto dir = scratch.path() / name;
-    REQUIRE(run(config, dir, static_cast<std::size_t>(threads)) == 0);
+  REQUIRE(run(config, one, 1) == 0);  // lanes 0: the widest kernel this CPU runs
+  struct Variant {
+    const char* name;
+    std::size_t threads;
+    int lanes;
+  };
+  // Lanes 1 is the scalar path; 2, 4 and 8 take the widest instruction set that has them (on an
+  // AVX2 machine: SSE2 x2, AVX2 x4, AVX2 x8 in two registers).
+  for (const Variant& v : {Variant{"t2", 2, 0}, Variant{"t4", 4, 0}, Variant{"t1-repeat", 1, 0},
+                           Variant{"t1-lanes1", 1, 1}, Variant{"t2-lanes2", 2, 2},
+                           Variant{"t4-lanes4", 4, 4}, Variant{"t2-lanes8", 2, 8}}) {
+    INFO("run " << v.name);
+    const auto dir = scratch.path() / v.name;
+    REQUIRE(run(config, dir, v.threads, {}, v.lanes) == 0);
     check_same_outputs(one, dir);
   }
 }
