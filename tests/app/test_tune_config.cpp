@@ -39,6 +39,24 @@ TEST_CASE("tune config: a changed field changes the hash") {
   CHECK(app::config_hash(config) != before);
 }
 
+TEST_CASE("tune config: simulation.lanes is read and checked but, like threads, not hashed") {
+  const app::TuneConfig defaults;
+  CHECK(defaults.lanes == 0);
+  const app::TuneConfig scalar = app::parse_tune_config("[simulation]\nlanes = 1\n", "t.toml");
+  CHECK(scalar.lanes == 1);
+  // Every width gives the same bits: no part of the configuration's text or hash.
+  CHECK(app::to_toml(scalar) == app::to_toml(defaults));
+  CHECK(app::to_toml(scalar).find("lanes") == std::string::npos);
+  CHECK(app::config_hash(scalar) == app::config_hash(defaults));
+  // 2 is SSE2's register width, on every x86-64.
+  CHECK(app::parse_tune_config("[simulation]\nlanes = 2\n", "t.toml").lanes == 2);
+  CHECK(error_of("[simulation]\nlanes = 3\n") ==
+        "simulation.lanes: expected 0 (automatic), 1 (scalar), 2, 4 or 8, found 3");
+  CHECK(error_of("[simulation]\nlanes = -1\n") ==
+        "simulation.lanes: expected 0 (automatic), 1 (scalar), 2, 4 or 8, found -1");
+  CHECK(error_of("[simulation]\nlanes = \"auto\"\n").starts_with("simulation.lanes: expected"));
+}
+
 TEST_CASE("tune config: an unknown key is refused with the nearest valid key") {
   CHECK(error_of("[ga]\npopulaton = 10\n") ==
         "ga.populaton: expected a known key (did you mean ga.population?), found an unknown key");

@@ -31,7 +31,7 @@ void check_same_outputs(const std::filesystem::path& a, const std::filesystem::p
 }
 
 int run(const app::TuneConfig& config, const std::filesystem::path& dir, std::size_t threads,
-        std::optional<int> stop_after = {}, int lanes = 0) {
+        std::optional<int> stop_after = {}, std::optional<int> lanes = {}) {
   app::TuneRunOptions options;
   options.threads = threads;
   options.lanes = lanes;
@@ -48,7 +48,7 @@ TEST_CASE(
   test::ScratchDir scratch("determinism");
   const app::TuneConfig config = test::small_config();
   const auto one = scratch.path() / "t1";
-  REQUIRE(run(config, one, 1) == 0);  // lanes 0: the widest kernel this CPU runs
+  REQUIRE(run(config, one, 1) == 0);  // lanes unset, so simulation.lanes = 0: the widest
   struct Variant {
     const char* name;
     std::size_t threads;
@@ -64,6 +64,12 @@ TEST_CASE(
     REQUIRE(run(config, dir, v.threads, {}, v.lanes) == 0);
     check_same_outputs(one, dir);
   }
+  // The width from the configuration (simulation.lanes) when the run options leave it unset.
+  app::TuneConfig from_config = config;
+  from_config.lanes = 2;
+  const auto dir = scratch.path() / "t2-config-lanes2";
+  REQUIRE(run(from_config, dir, 2) == 0);
+  check_same_outputs(one, dir);
 }
 
 TEST_CASE("tune resume: interrupted after generation 5 and resumed, every output byte equal") {

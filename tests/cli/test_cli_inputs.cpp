@@ -189,6 +189,13 @@ std::vector<BadInput> catalogue() {
              "simulation.integrator: expected rk4 or euler, found \"rk5\""),
       config("an unknown friction mode", "[simulation]\nfriction = \"sticky\"\n",
              "simulation.friction: expected full, viscous or none, found \"sticky\""),
+      config("a lane width that does not exist", "[simulation]\nlanes = 3\n",
+             "simulation.lanes: expected 0 (automatic), 1 (scalar), 2, 4 or 8, found 3"),
+      {"a --lanes width that does not exist",
+       {"tune", "--lanes", "3", "--out", "{dir}/out"},
+       {},
+       2,
+       "--lanes: expected 0 (automatic), 1 (scalar), 2, 4 or 8, found 3"},
       // --- cases
       config("case 5", "[run]\ncases = [5]\n",
              "run.cases: expected case numbers 1, 2, 3 or 4, found 5"),

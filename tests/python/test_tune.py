@@ -67,6 +67,18 @@ def test_overrides(tmp_path):
     assert r[1]["generations"] == 2 and r[1]["history"]["generation"].shape == (3,)
 
 
+def test_lanes_from_the_argument_or_the_configuration_change_no_bit():
+    config = tiny_config()
+    automatic = vssga.tune(config, progress=False, threads=1)
+    assert_same_results(automatic, vssga.tune(config, progress=False, threads=2, lanes=1))
+    with_lanes = {**config, "simulation": {**config.get("simulation", {}), "lanes": 2}}
+    assert_same_results(automatic, vssga.tune(with_lanes, progress=False, threads=1))
+    with pytest.raises(ValueError, match="simulation.lanes: expected 0"):
+        vssga.tune({**config, "simulation": {"lanes": 3}}, progress=False)
+    with pytest.raises(ValueError, match="lanes: expected 0"):
+        vssga.tune(config, progress=False, lanes=3)
+
+
 def test_stop_hook_then_resume(tmp_path):
     config = tiny_config(generations=8)
     with pytest.raises(KeyboardInterrupt):

@@ -30,7 +30,7 @@ struct TuneArguments {
   std::optional<std::string> algorithm;
   std::optional<std::int64_t> generations, population;
   std::size_t threads = 0;
-  int lanes = 0;
+  std::optional<int> lanes;
   double checkpoint_interval_s = std::chrono::duration<double>(kCheckpointInterval).count();
   bool no_vss = false, print_config = false, quiet = false, force = false;
   std::optional<int> stop_after;
@@ -45,8 +45,14 @@ std::string default_run_directory() {
 int run_tune(const TuneArguments& args) {
   TuneRunOptions options;
   options.threads = args.threads;
-  options.lanes = args.lanes;
-  (void)sim::lane_kernel_for(args.lanes);  // an unsupported width is refused before any write
+  if (args.lanes) {
+    options.lanes = *args.lanes;
+    try {
+      (void)sim::lane_kernel_for(*args.lanes);  // an unsupported width is refused before any write
+    } catch (const core::InputError& e) {
+      throw core::InputError("--" + std::string(e.what()));  // "--lanes: expected ..."
+    }
+  }
   options.quiet = args.quiet;
   options.stop_after_generation = args.stop_after;
   if (!(args.checkpoint_interval_s >= 0 && args.checkpoint_interval_s <= kMaxCheckpointIntervalS)) {
@@ -137,8 +143,8 @@ void register_tune_command(CLI::App& app) {
                   "worker threads (0: all cores); results do not depend on it")
       ->check(in_range(kThreadsRange));
   cmd->add_option("--lanes", args->lanes,
-                  "gain sets per SIMD batch (0: widest this CPU runs, 1: scalar); results do "
-                  "not depend on it")
+                  "gain sets per SIMD batch (0: widest this CPU runs, 1: scalar; default: "
+                  "simulation.lanes of the configuration, 0); results do not depend on it")
       ->check(in_range(kLanesRange));
   settings.push_back(
       cmd->add_flag("--no-vss", args->no_vss, "the same GA without the variable search space"));

@@ -532,11 +532,13 @@ py::object tune(const py::object& config_obj, const std::optional<std::vector<st
                 const std::optional<std::int64_t>& seed,
                 const std::optional<std::int64_t>& generations,
                 const std::optional<std::string>& out, const std::optional<std::string>& resume,
-                bool force, std::int64_t threads, int lanes, bool progress,
+                bool force, std::int64_t threads, const std::optional<int>& lanes, bool progress,
                 const std::optional<int>& stop_after_generation) {
   app::kThreadsRange.check(threads, "threads");
-  app::kLanesRange.check(lanes, "lanes");
-  (void)sim::lane_kernel_for(lanes);
+  if (lanes) {
+    app::kLanesRange.check(*lanes, "lanes");
+    (void)sim::lane_kernel_for(*lanes);
+  }
   app::TuneConfig config;
   std::filesystem::path dir;
   if (resume) {
@@ -615,7 +617,8 @@ py::object tune(const py::object& config_obj, const std::optional<std::vector<st
   const bool pending = run_interruptible(
       [&] {
         states =
-            tune_in_memory(config, thread_count, lanes, !progress, app::StopToken(stop), stopped);
+            tune_in_memory(config, thread_count, lanes.value_or(static_cast<int>(config.lanes)),
+                           !progress, app::StopToken(stop), stopped);
       },
       stop);
   if (pending || stopped) raise_interrupt(pending);

@@ -77,7 +77,7 @@ def read_run(run_dir):
 
 
 def tune(config=None, *, cases=None, seed=None, generations=None, out=None, threads=0,
-         progress=True, resume=None, force=False, lanes=0, _stop_after_generation=None):
+         progress=True, resume=None, force=False, lanes=None, _stop_after_generation=None):
     """Tune the 12 gains with the VSS-GA, as ``vssga tune`` does.
 
     config: None (the method's experiment: cases 1-4, Table 1's settings), a dict with the
@@ -91,8 +91,9 @@ def tune(config=None, *, cases=None, seed=None, generations=None, out=None, thre
         refused unless force=True. None: nothing is written.
     resume: a run directory stopped earlier (Ctrl-C, a kill): continues it to the same result
         as the uninterrupted run; its config.toml decides everything (no other setting beside).
-    threads: evaluator threads (0: all cores); lanes: gain sets per SIMD batch (0: widest).
-        Results never depend on either.
+    threads: evaluator threads (0: all cores); lanes: gain sets per SIMD batch (0: widest, 1:
+        scalar, 2, 4, 8; None: the configuration's simulation.lanes, 0 by default). Results
+        never depend on either.
     progress: a status line per case on stderr.
 
     Returns {case number: result}, result a dict: "Ev" (best Ev, the penalty when diverged),

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <vector>
 
 #include "vssga/app/io/fnv1a.hpp"
 #include "vssga/app/io/toml_schema.hpp"
@@ -15,6 +16,7 @@
 #include "vssga/core/error.hpp"
 #include "vssga/sim/inverse_kinematics.hpp"
 #include "vssga/sim/puma560.hpp"
+#include "vssga/sim/simulator.hpp"
 
 namespace vssga::app {
 namespace {
@@ -193,6 +195,7 @@ std::vector<Field> fields(TuneConfig& c) {
   add_double("simulation", "penalty", c.penalty);
   add_bool("simulation", "enforce_joint_limits", c.enforce_joint_limits);
   add_string("simulation", "initial_configuration", c.initial_configuration);
+  add_integer("simulation", "lanes", c.lanes);
   add_point("trajectory", "start_m", c.start_m);
   add_point("trajectory", "end_m", c.end_m);
   add_double("trajectory", "total_time_s", c.total_time_s);
@@ -286,6 +289,19 @@ void TuneConfig::validate() const {
   (void)parse_friction(friction, "simulation.friction");
   (void)parse_error_measure(error, "simulation.error");
   (void)sim::parse_arm_configuration(initial_configuration, "simulation.initial_configuration");
+  require(lanes == 0 || lanes == 1 || lanes == 2 || lanes == 4 || lanes == 8, "simulation.lanes",
+          "0 (automatic), 1 (scalar), 2, 4 or 8", std::to_string(lanes));
+  if (lanes > 1) {
+    std::vector<int> widths;  // what the instruction sets of this CPU give
+    for (const sim::LaneKernel& k : sim::available_lane_kernels()) {
+      if (std::find(widths.begin(), widths.end(), k.width) == widths.end())
+        widths.push_back(k.width);
+    }
+    std::sort(widths.begin(), widths.end());
+    require(std::find(widths.begin(), widths.end(), lanes) != widths.end(), "simulation.lanes",
+            fmt::format("0 or a width this CPU runs: {}", fmt::join(widths, ", ")),
+            std::to_string(lanes));
+  }
   require(phase_reference == "start" || phase_reference == "origin", "trajectory.phase_reference",
           "start or origin", fmt::format("\"{}\"", phase_reference));
   // The GA and simulator validate the rest with their own field names.
@@ -345,6 +361,8 @@ std::string to_toml(const TuneConfig& config) {
   std::string current;
   for (const Field& f : fields(copy)) {
     if (f.section == "ga" && f.key == "algorithm" && !is_baseline(config)) continue;
+    // A run option, not part of the configuration (TuneConfig::lanes).
+    if (f.section == "simulation" && f.key == "lanes") continue;
     if (f.section != current) {
       out += fmt::format("{}[{}]\n", current.empty() ? "" : "\n", f.section);
       current = f.section;

@@ -113,7 +113,8 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
     }
     auto simulator = std::make_shared<const sim::Simulator>(
         sim::puma560(), controller_model, make_trajectory_config(config, case_number), sim_config);
-    const GainTuningProblem simulation_problem(simulator, options.lanes);
+    const GainTuningProblem simulation_problem(
+        simulator, options.lanes.value_or(static_cast<int>(config.lanes)));
     // An evaluation that throws or returns a non-finite Ev gets the penalty (and counts as
     // diverged) instead of ending the run; the first one is logged with its gains.
     const core::ContainedProblem problem(simulation_problem, sim_config.penalty,

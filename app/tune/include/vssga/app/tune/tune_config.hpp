@@ -74,6 +74,11 @@ struct TuneConfig {
   double penalty = 1e3;
   bool enforce_joint_limits = false;
   std::string initial_configuration = "run";
+  /// Gain sets simulated at once in SIMD lanes: 0 the widest this CPU runs, 1 the scalar path,
+  /// 2, 4 or 8 (`--lanes` and Python's lanes= win over it). A run option like the thread count:
+  /// every value gives the same bits, so to_toml leaves it out, and with it config_hash and the
+  /// run's config.toml (a resumed run is automatic unless told otherwise).
+  std::int64_t lanes = 0;
   // [trajectory] (the case sets plane and wave number)
   std::array<double, 3> start_m{0.28, -0.15, 0.0};
   std::array<double, 3> end_m{0.78, -0.15, 0.0};

@@ -24,9 +24,9 @@ inline constexpr double kMaxCheckpointIntervalS = 86400;
 struct TuneRunOptions {
   std::size_t threads = 0;  ///< 0: all cores
   /// Gain sets simulated at once in SIMD lanes: 0 the widest this CPU runs, 1 the scalar path,
-  /// 2, 4 or 8 that width. Like `threads`, not part of the configuration: results are the
-  /// same bits for every value.
-  int lanes = 0;
+  /// 2, 4 or 8 that width; unset, the configuration's `simulation.lanes`. Like `threads`, not
+  /// part of the configuration's hash: results are the same bits for every value.
+  std::optional<int> lanes;
   /// Polled between generations: finish the generation, checkpoint, return 130. While a
   /// finished case's plots render it kills gnuplot; the case then returns 130 before best.json,
   /// its checkpoint kept, so a resume renders the plots and finishes it.
