@@ -471,17 +471,25 @@ std::vector<LaneKernel> available_lane_kernels() {
   return kernels;
 }
 
-LaneKernel lane_kernel_for(int lanes) {
+LaneKernel lane_kernel_for(int lanes, std::string_view field) {
   if (lanes == 1) return LaneKernel{};
-  if (lanes == 0 || lanes == 2 || lanes == 4 || lanes == 8) {
-    for (const KernelEntry& entry : kKernels) {
-      // Automatic: the first entry this CPU runs (the widest instruction set, 8 lanes there).
-      if ((lanes == 0 || entry.kernel.width == lanes) && cpu_has(entry.cpu_feature)) {
-        return entry.kernel;
-      }
+  if (lanes != 0 && lanes != 2 && lanes != 4 && lanes != 8) {
+    throw InputError(field, "0 (automatic), 1 (scalar), 2, 4 or 8", std::to_string(lanes));
+  }
+  for (const KernelEntry& entry : kKernels) {
+    // Automatic: the first entry this CPU runs (the widest instruction set, 8 lanes there).
+    if ((lanes == 0 || entry.kernel.width == lanes) && cpu_has(entry.cpu_feature)) {
+      return entry.kernel;
     }
   }
-  throw InputError("lanes", "0 (automatic), 1 (scalar), 2, 4 or 8", std::to_string(lanes));
+  std::vector<int> widths;  // what this CPU's instruction sets give, the scalar 1 included
+  for (const LaneKernel& k : available_lane_kernels()) {
+    if (std::find(widths.begin(), widths.end(), k.width) == widths.end()) widths.push_back(k.width);
+  }
+  std::sort(widths.begin(), widths.end());
+  std::string list = "0 (automatic)";
+  for (const int w : widths) list += fmt::format(", {}", w);
+  throw InputError(field, fmt::format("a width this CPU runs: {}", list), std::to_string(lanes));
 }
 
 DesiredMotion Simulator::desired_at_step(std::size_t step) const noexcept {

@@ -545,6 +545,26 @@ TEST_CASE("report --with: the runs of several sweeps are reported as one, each r
                   (other / "results.csv").string(), results)
           .c_str(),
       core::InputError);
+  // Sweep files: the same [base] is required (only axes and seeds may differ), and the title
+  // joins the distinct names.
+  const std::string base = "[base.ga]\npopulation = 4\n";
+  write(first / "sweep.toml", "[sweep]\nname = \"A\"\n" + base + "[axes]\nseed = [1, 2]\n");
+  write(second / "sweep.toml", "[sweep]\nname = \"B\"\n" + base + "[axes]\nseed = [3]\n");
+  const fs::path third = scratch.path() / "seed4";
+  write_sweep(third, {run("0000-vss-ga-seed4", 4, "vss-ga", 0.13)}, true, 300);
+  write(third / "sweep.toml", "[sweep]\nname = \"A\"\n" + base + "[axes]\nseed = [4]\n");
+  CHECK(test::file_text(
+            app::write_sweep_report(first, app::ReportArms{"algorithm", ""}, {}, {second, third}))
+            .starts_with("# A + B\n"));
+  write(third / "sweep.toml", "[sweep]\nname = \"A\"\n[base.ga]\npopulation = 8\n");
+  CHECK_THROWS_WITH_AS(
+      app::write_sweep_report(first, {}, {second, third}),
+      fmt::format("{}: base.ga.population: expected the [base] of {} (merged runs share their "
+                  "settings; only axes and seeds may differ), found another value, or a key only "
+                  "one of them has",
+                  (third / "sweep.toml").string(), (first / "sweep.toml").string())
+          .c_str(),
+      core::InputError);
   // A --with directory that is no sweep is named as --with.
   const fs::path missing = scratch.path() / "missing";
   CHECK_THROWS_WITH_AS(

@@ -136,6 +136,25 @@ TEST_CASE("sweep errors: unknown names are refused with the nearest valid one") 
   CHECK(error_of("[sweep]\nnme = \"x\"\n").find("sweep.nme") == 0);
 }
 
+TEST_CASE("sweep lanes: a run option, set in [base.simulation], never an axis or a run's key") {
+  const app::SweepPlan plan =
+      parse("[base.simulation]\nlanes = 2\n[axes]\ncase = [1]\nseed = [1, 2]\n");
+  REQUIRE(plan.runs.size() == 2);
+  for (const auto& run : plan.runs) CHECK(run.config.lanes == 2);
+  // Neither the ids nor the columns nor the hashes say anything of it.
+  const app::SweepPlan automatic = parse("[axes]\ncase = [1]\nseed = [1, 2]\n");
+  CHECK(plan.columns == automatic.columns);
+  CHECK(plan.runs[0].id == automatic.runs[0].id);
+  CHECK(plan.runs[0].config_hash == automatic.runs[0].config_hash);
+  const std::string expected =
+      "expected an axis that changes results (lanes is a run option: set it in "
+      "[base.simulation]), found \"lanes\"";
+  CHECK(error_of("[axes]\nlanes = [1, 4]\n") == "axes.lanes: " + expected);
+  CHECK(error_of("[[runs]]\nlanes = 4\n") == "runs[0].lanes: " + expected);
+  CHECK(error_of("[base.simulation]\nlanes = 5\n").find("simulation.lanes: expected 0") !=
+        std::string::npos);
+}
+
 TEST_CASE("sweep errors: values, empty axes, conflicts and repeated configurations") {
   CHECK(error_of("[axes]\nseed = 3\n") ==
         "axes.seed: expected an array of values (e.g. seed = [...]), found an integer");

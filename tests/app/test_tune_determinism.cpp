@@ -3,9 +3,11 @@
 #include <doctest/doctest.h>
 
 #include <cstring>
+#include <filesystem>
 
 #include "app_test_support.hpp"
 #include "vssga/app/tune/tune_runner.hpp"
+#include "vssga/core/error.hpp"
 
 namespace {
 
@@ -70,6 +72,17 @@ TEST_CASE(
   const auto dir = scratch.path() / "t2-config-lanes2";
   REQUIRE(run(from_config, dir, 2) == 0);
   check_same_outputs(one, dir);
+  // That the run reads it shows with a width that is none (validate() would refuse it): named
+  // as the configuration's, refused before anything is written; the run options' width wins.
+  from_config.lanes = 3;
+  const auto refused = scratch.path() / "config-lanes3";
+  CHECK_THROWS_WITH_AS(run(from_config, refused, 1),
+                       "simulation.lanes: expected 0 (automatic), 1 (scalar), 2, 4 or 8, found 3",
+                       core::InputError);
+  CHECK_FALSE(std::filesystem::exists(refused));
+  const auto overridden = scratch.path() / "config-lanes3-options-lanes1";
+  REQUIRE(run(from_config, overridden, 1, {}, 1) == 0);
+  check_same_outputs(one, overridden);
 }
 
 TEST_CASE("tune resume: interrupted after generation 5 and resumed, every output byte equal") {

@@ -139,6 +139,13 @@ void append_sweep_and_report_inputs(std::vector<BadInput>& c) {
                2,
                "{dir}/results.csv:2 column run_id: expected runs that no other merged sweep has, "
                "found \"0000-case1\", as at {dir}/results.csv:2"});
+  // --with takes one directory, so DIR may follow it.
+  c.push_back({"a report --with its own directory, given before it",
+               {"report", "--with", "{dir}", "{dir}"},
+               one_run,
+               2,
+               "{dir}/results.csv:2 column run_id: expected runs that no other merged sweep has, "
+               "found \"0000-case1\", as at {dir}/results.csv:2"});
   c.push_back({"an empty report --with",
                {"report", "{dir}", "--with", ""},
                one_run,

@@ -206,4 +206,8 @@ TEST_CASE("lanes: lane_kernel_for maps the lanes setting and refuses other value
   CHECK_THROWS_WITH_AS((void)sim::lane_kernel_for(3),
                        "lanes: expected 0 (automatic), 1 (scalar), 2, 4 or 8, found 3",
                        core::InputError);
+  // The caller's name for the setting.
+  CHECK_THROWS_WITH_AS((void)sim::lane_kernel_for(-2, "--lanes"),
+                       "--lanes: expected 0 (automatic), 1 (scalar), 2, 4 or 8, found -2",
+                       core::InputError);
 }

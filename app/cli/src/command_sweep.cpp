@@ -186,8 +186,9 @@ void register_report_command(CLI::App& app) {
                   "algorithm, else VSS off, else the first)");
   cmd->add_option("--with", args->with,
                   "another sweep directory whose runs are reported with DIR's (repeatable; the "
-                  "same results.csv columns, no run twice), e.g. more seeds of the same arms; the "
-                  "report is written to DIR");
+                  "same results.csv columns and [base], no run twice), e.g. more seeds of the "
+                  "same arms; the report is written to DIR")
+      ->allow_extra_args(false);  // one directory per --with: DIR may follow it
   cmd->callback([args] {
     if (!args->reference.empty() && args->arms.empty()) {
       throw core::InputError("--reference", "--arms AXIS with it", "--reference alone");

@@ -47,11 +47,7 @@ int run_tune(const TuneArguments& args) {
   options.threads = args.threads;
   if (args.lanes) {
     options.lanes = *args.lanes;
-    try {
-      (void)sim::lane_kernel_for(*args.lanes);  // an unsupported width is refused before any write
-    } catch (const core::InputError& e) {
-      throw core::InputError("--" + std::string(e.what()));  // "--lanes: expected ..."
-    }
+    (void)sim::lane_kernel_for(*args.lanes, "--lanes");  // refused before any write
   }
   options.quiet = args.quiet;
   options.stop_after_generation = args.stop_after;
@@ -96,8 +92,15 @@ int run_tune(const TuneArguments& args) {
   if (is_baseline(config)) (void)require_baseline_starter();  // before the output directory
   if (args.print_config) {
     std::cout << to_toml(config);
+    if (config.lanes != 0) {  // read, but a run option: not part of the configuration's text
+      std::cout << fmt::format(
+          "\n# simulation.lanes = {} was read: a run option like --threads, left out of the "
+          "configuration above and of its hash\n",
+          config.lanes);
+    }
     return 0;
   }
+  if (!args.lanes) (void)sim::lane_kernel_for(static_cast<int>(config.lanes), "simulation.lanes");
   const std::string out = args.out.empty() ? default_run_directory() : args.out;
   const auto dir = prepare_output_directory(out, "--out", args.force);
   options.stop = install_stop_signal_handlers(

@@ -585,6 +585,8 @@ py::object tune(const py::object& config_obj, const std::optional<std::vector<st
       config.generations = *generations;
     }
     config.validate();
+    // Before anything is written: a width this CPU cannot run.
+    if (!lanes) (void)sim::lane_kernel_for(static_cast<int>(config.lanes), "simulation.lanes");
     if (out) {
       try {
         dir = app::prepare_output_directory(*out, "out", force);

@@ -1,10 +1,13 @@
 #include "vssga/app/report/report_input.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
+#include <sstream>
 #include <tuple>
 
 #include "vssga/app/io/csv_text.hpp"
@@ -41,6 +44,43 @@ std::string sweep_name_of(const fs::path& path) {
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';  // one heading line
   }
   return title;
+}
+
+/// The [base] table of DIR/sweep.toml, nullopt without the file (a hand-made directory).
+std::optional<toml::table> sweep_base_of(const fs::path& dir) {
+  const fs::path path = dir / layout::kSweepFile;
+  if (!fs::exists(path)) return std::nullopt;
+  const toml::table file =
+      parse_toml(read_text_file(path.string(), "DIR", kMaxInputFileBytes), path.string());
+  if (const toml::table* base = file["base"].as_table()) return *base;
+  return toml::table{};
+}
+
+std::string text_of(const toml::node& node) {
+  std::ostringstream out;
+  out << toml::node_view<const toml::node>(&node);
+  return out.str();
+}
+
+/// The first dotted key whose value differs between two tables ("ga.population"), "" if none.
+std::string first_difference(const toml::table& a, const toml::table& b,
+                             const std::string& prefix) {
+  for (const auto* t : {&a, &b}) {
+    const toml::table& other = t == &a ? b : a;
+    for (const auto& [key, node] : *t) {
+      const std::string name = prefix + std::string(key.str());
+      const toml::node* there = other.get(key.str());
+      if (there == nullptr) return name;
+      if (node.is_table() && there->is_table()) {
+        if (std::string d = first_difference(*node.as_table(), *there->as_table(), name + ".");
+            !d.empty())
+          return d;
+      } else if (text_of(node) != text_of(*there)) {
+        return name;
+      }
+    }
+  }
+  return "";
 }
 
 /// A run's history and transitions, into `r`.
@@ -223,8 +263,23 @@ SweepResults merge_sweep_results(std::vector<SweepResults> parts) {
     hash_seen.merge(hashes);
   };
   record(merged, false);
+  // Runs of the same settings: the [base] of the sweep files agree (axes and seeds may differ).
+  const std::optional<toml::table> first_base = sweep_base_of(merged.sources.front().dir);
+  std::vector<std::string> names;  // the distinct sweep names, in order
+  if (!merged.sweep_name.empty()) names.push_back(merged.sweep_name);
   for (std::size_t p = 1; p < parts.size(); ++p) {
     SweepResults& part = parts[p];
+    if (const std::optional<toml::table> base = sweep_base_of(part.sources.front().dir);
+        first_base && base) {
+      if (const std::string key = first_difference(*first_base, *base, "base."); !key.empty()) {
+        throw InputError(
+            fmt::format("{}: {}", (part.sources.front().dir / layout::kSweepFile).string(), key),
+            fmt::format("the [base] of {} (merged runs share their settings; only axes and seeds "
+                        "may differ)",
+                        (merged.sources.front().dir / layout::kSweepFile).string()),
+            "another value, or a key only one of them has");
+      }
+    }
     if (part.results.header != merged.results.header) {
       std::size_t c = 0;
       while (c < part.results.header.size() && c < merged.results.header.size() &&
@@ -243,11 +298,12 @@ SweepResults merge_sweep_results(std::vector<SweepResults> parts) {
     for (auto& row : part.results.rows) merged.results.rows.push_back(std::move(row));
     for (auto& run : part.runs) merged.runs.push_back(std::move(run));
     for (auto& source : part.sources) merged.sources.push_back(std::move(source));
-    if (!part.sweep_name.empty() && part.sweep_name != merged.sweep_name) {
-      merged.sweep_name =
-          merged.sweep_name.empty() ? part.sweep_name : merged.sweep_name + " + " + part.sweep_name;
+    if (!part.sweep_name.empty() &&
+        std::find(names.begin(), names.end(), part.sweep_name) == names.end()) {
+      names.push_back(part.sweep_name);
     }
   }
+  merged.sweep_name = fmt::format("{}", fmt::join(names, " + "));
   return merged;
 }
 

@@ -29,6 +29,10 @@ fs::path report_entry(const fs::path& dir, const ReportArms* arms, const PlotOpt
         parts.push_back(read_sweep_results(other));
       } catch (const InputError& e) {
         throw e.with_context(fmt::format("--with {}", other.string()));
+      } catch (const fs::filesystem_error& e) {
+        throw InputError(fmt::format("--with {}", other.string()),
+                         "a sweep directory that can be read",
+                         fmt::format("\"{}\" ({})", e.path1().string(), e.code().message()));
       }
     }
     const SweepResults sweep = merge_sweep_results(std::move(parts));

@@ -32,6 +32,7 @@
 #include "vssga/core/atomic_file.hpp"
 #include "vssga/core/batch_evaluator.hpp"
 #include "vssga/core/error.hpp"
+#include "vssga/sim/simulator.hpp"
 
 namespace vssga::app {
 namespace {
@@ -523,6 +524,14 @@ int execute_sweep_run(const SweepRun& run, const fs::path& run_dir, std::size_t 
 SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, const fs::path& dir,
                        const SweepOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  // Before the directory is touched: a lane width that this CPU cannot run (read from the sweep
+  // file, whose parsing does not depend on the machine).
+  for (const SweepRun& run : plan.runs) {
+    if (options.shard.contains(run.index)) {
+      (void)sim::lane_kernel_for(static_cast<int>(run.config.lanes),
+                                 fmt::format("run {}: simulation.lanes", run.id));
+    }
+  }
   SweepDirectory directory(plan, sweep_text, dir, "--out", options.force);
   SweepOutcome outcome;
   std::vector<const SweepRun*> todo;

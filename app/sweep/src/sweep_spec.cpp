@@ -26,6 +26,7 @@ const std::vector<AxisKey>& axis_keys() {
   static const std::vector<AxisKey> keys = [] {
     std::vector<AxisKey> out;
     for (const auto& [section, key] : tune_config_keys()) {
+      if (section == "simulation" && key == "lanes") continue;  // a run option (refuse_run_option)
       std::string name = key;
       if (section == "run" && key == "cases") name = "case";
       if (section == "vss" && key == "enabled") name = "vss";
@@ -39,6 +40,17 @@ const std::vector<AxisKey>& axis_keys() {
   return keys;
 }
 
+/// simulation.lanes as an axis or a [[runs]] key: no bit depends on it, so its runs would be one
+/// configuration (and its column would change the run ids and results.csv for nothing).
+void refuse_run_option(const std::string& name, const std::string& where) {
+  if (name == "lanes") {
+    throw InputError(where,
+                     "an axis that changes results (lanes is a run option: set it in "
+                     "[base.simulation])",
+                     "\"lanes\"");
+  }
+}
+
 const AxisKey* find_axis(const std::string& name) {
   for (const AxisKey& a : axis_keys()) {
     if (a.name == name) return &a;
@@ -47,6 +59,7 @@ const AxisKey* find_axis(const std::string& name) {
 }
 
 const AxisKey& require_axis(const std::string& name, const std::string& where) {
+  refuse_run_option(name, where);
   if (const AxisKey* a = find_axis(name)) return *a;
   throw InputError(
       where, fmt::format("a known axis (did you mean {}?)", nearest_name(name, sweep_axis_names())),
@@ -229,6 +242,7 @@ SweepPlan parse_sweep(const std::string& toml_text, const std::string& source) {
           run.name = *name;
           continue;
         }
+        refuse_run_option(key, where);
         const AxisKey* axis = find_axis(key);
         if (axis == nullptr) {
           std::vector<std::string> names = sweep_axis_names();

@@ -16,7 +16,6 @@
 #include "vssga/core/error.hpp"
 #include "vssga/sim/inverse_kinematics.hpp"
 #include "vssga/sim/puma560.hpp"
-#include "vssga/sim/simulator.hpp"
 
 namespace vssga::app {
 namespace {
@@ -291,17 +290,8 @@ void TuneConfig::validate() const {
   (void)sim::parse_arm_configuration(initial_configuration, "simulation.initial_configuration");
   require(lanes == 0 || lanes == 1 || lanes == 2 || lanes == 4 || lanes == 8, "simulation.lanes",
           "0 (automatic), 1 (scalar), 2, 4 or 8", std::to_string(lanes));
-  if (lanes > 1) {
-    std::vector<int> widths;  // what the instruction sets of this CPU give
-    for (const sim::LaneKernel& k : sim::available_lane_kernels()) {
-      if (std::find(widths.begin(), widths.end(), k.width) == widths.end())
-        widths.push_back(k.width);
-    }
-    std::sort(widths.begin(), widths.end());
-    require(std::find(widths.begin(), widths.end(), lanes) != widths.end(), "simulation.lanes",
-            fmt::format("0 or a width this CPU runs: {}", fmt::join(widths, ", ")),
-            std::to_string(lanes));
-  }
+  // Whether this CPU runs the width is checked where a run starts (a sweep file is read on
+  // machines that do not run it: sweep merge, --print-plan, another node of an MPI job).
   require(phase_reference == "start" || phase_reference == "origin", "trajectory.phase_reference",
           "start or origin", fmt::format("\"{}\"", phase_reference));
   // The GA and simulator validate the rest with their own field names.

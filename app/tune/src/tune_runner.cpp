@@ -71,7 +71,10 @@ void check_checkpoint_kind(const CheckpointContents& contents, const TuneConfig&
 int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
                const TuneRunOptions& options) {
   const std::string hash = config_hash(config);
-  // Before anything is written: a build or installation without the baselines refuses.
+  // Before anything is written: a lane width this CPU cannot run, and a build or installation
+  // without the baselines, are refused.
+  const int lanes = options.lanes.value_or(static_cast<int>(config.lanes));
+  (void)sim::lane_kernel_for(lanes, options.lanes ? "lanes" : "simulation.lanes");
   const BaselineStarter baseline = is_baseline(config) ? require_baseline_starter() : nullptr;
   std::filesystem::create_directories(run_dir);
   // One process per run directory; under the lock, any temporary file is a leftover of a
@@ -113,8 +116,7 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
     }
     auto simulator = std::make_shared<const sim::Simulator>(
         sim::puma560(), controller_model, make_trajectory_config(config, case_number), sim_config);
-    const GainTuningProblem simulation_problem(
-        simulator, options.lanes.value_or(static_cast<int>(config.lanes)));
+    const GainTuningProblem simulation_problem(simulator, lanes);
     // An evaluation that throws or returns a non-finite Ev gets the penalty (and counts as
     // diverged) instead of ending the run; the first one is logged with its gains.
     const core::ContainedProblem problem(simulation_problem, sim_config.penalty,

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <memory>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "vssga/sim/controller.hpp"
@@ -94,8 +95,9 @@ struct LaneKernel {
 /// The variant for a lanes setting: 0 = automatic (the widest instruction set of this
 /// machine at its register width: 8 lanes on AVX-512, 4 on AVX2, 2 on SSE2), 1 = scalar,
 /// 2, 4 or 8 = that width on the widest instruction set that has it. Throws core::InputError
-/// ("lanes") for another value.
-[[nodiscard]] LaneKernel lane_kernel_for(int lanes);
+/// naming `field` for another value, and for a width this machine cannot run (listing those it
+/// can).
+[[nodiscard]] LaneKernel lane_kernel_for(int lanes, std::string_view field = "lanes");
 
 /// All mutable state of one simulation. Reuse one per thread.
 struct SimulationWorkspace {
