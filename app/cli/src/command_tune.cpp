@@ -100,7 +100,7 @@ int run_tune(const TuneArguments& args) {
     }
     return 0;
   }
-  if (!args.lanes) (void)sim::lane_kernel_for(static_cast<int>(config.lanes), "simulation.lanes");
+  (void)run_lanes(config, args.lanes, "--lanes");  // before the output directory
   const std::string out = args.out.empty() ? default_run_directory() : args.out;
   const auto dir = prepare_output_directory(out, "--out", args.force);
   options.stop = install_stop_signal_handlers(

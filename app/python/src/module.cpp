@@ -585,8 +585,7 @@ py::object tune(const py::object& config_obj, const std::optional<std::vector<st
       config.generations = *generations;
     }
     config.validate();
-    // Before anything is written: a width this CPU cannot run.
-    if (!lanes) (void)sim::lane_kernel_for(static_cast<int>(config.lanes), "simulation.lanes");
+    (void)app::run_lanes(config, lanes, "lanes");  // before anything is written
     if (out) {
       try {
         dir = app::prepare_output_directory(*out, "out", force);
@@ -618,9 +617,8 @@ py::object tune(const py::object& config_obj, const std::optional<std::vector<st
   std::vector<std::pair<int, ga::GaState>> states;
   const bool pending = run_interruptible(
       [&] {
-        states =
-            tune_in_memory(config, thread_count, lanes.value_or(static_cast<int>(config.lanes)),
-                           !progress, app::StopToken(stop), stopped);
+        states = tune_in_memory(config, thread_count, app::run_lanes(config, lanes, "lanes"),
+                                !progress, app::StopToken(stop), stopped);
       },
       stop);
   if (pending || stopped) raise_interrupt(pending);

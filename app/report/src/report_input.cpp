@@ -16,6 +16,7 @@
 #include "vssga/app/io/text_file.hpp"
 #include "vssga/app/io/toml_schema.hpp"
 #include "vssga/app/report/convergence_measures.hpp"
+#include "vssga/app/report/report_text.hpp"
 #include "vssga/core/error.hpp"
 
 namespace vssga::app {
@@ -39,11 +40,7 @@ std::string sweep_name_of(const fs::path& path) {
   if (name == nullptr) return "";
   const auto text = name->value<std::string>();
   if (!text) throw InputError(path.string() + ": sweep.name", "a string", toml_type_name(*name));
-  std::string title = *text;
-  for (char& c : title) {
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';  // one heading line
-  }
-  return title;
+  return controls_as_spaces(*text);  // one heading line
 }
 
 /// The [base] table of DIR/sweep.toml, nullopt without the file (a hand-made directory).
@@ -239,11 +236,12 @@ SweepResults read_sweep_results(const fs::path& dir) {
 SweepResults merge_sweep_results(std::vector<SweepResults> parts) {
   if (parts.empty()) throw InputError("DIR", "at least one sweep directory", "none");
   SweepResults merged = std::move(parts.front());
-  // Where the earlier parts have each run id and configuration: "<results.csv>:<line>". Within
-  // one part, read_sweep_results has checked the ids; a configuration twice in one sweep is its
-  // own plan's business.
+  // Where the earlier parts have each run id and configuration: "<results.csv>:<line>". A part
+  // is checked against the earlier ones only (none for the first): within one part,
+  // read_sweep_results has checked the ids, and a configuration twice in one sweep is its own
+  // plan's business.
   std::map<std::string, std::string> id_seen, hash_seen;
-  const auto record = [&](const SweepResults& part, bool check) {
+  const auto record = [&](const SweepResults& part) {
     std::map<std::string, std::string> ids, hashes;
     for (std::size_t i = 0; i < part.results.rows.size(); ++i) {
       const std::string line = fmt::format("{}:{}", part.results.path, i + 2);
@@ -251,7 +249,7 @@ SweepResults merge_sweep_results(std::vector<SweepResults> parts) {
       for (auto [seen, mine, column, what] :
            {std::tuple{&id_seen, &ids, part.id_column, "run_id"},
             std::tuple{&hash_seen, &hashes, part.hash_column, "config_hash"}}) {
-        if (const auto it = seen->find(row[column]); check && it != seen->end()) {
+        if (const auto it = seen->find(row[column]); it != seen->end()) {
           throw InputError(fmt::format("{} column {}", line, what),
                            "runs that no other merged sweep has",
                            fmt::format("\"{}\", as at {}", row[column], it->second));
@@ -262,7 +260,7 @@ SweepResults merge_sweep_results(std::vector<SweepResults> parts) {
     id_seen.merge(ids);
     hash_seen.merge(hashes);
   };
-  record(merged, false);
+  record(merged);
   // Runs of the same settings: the [base] of the sweep files agree (axes and seeds may differ).
   const std::optional<toml::table> first_base = sweep_base_of(merged.sources.front().dir);
   std::vector<std::string> names;  // the distinct sweep names, in order
@@ -294,7 +292,7 @@ SweepResults merge_sweep_results(std::vector<SweepResults> parts) {
                                    name(merged.results)),
                        name(part.results));
     }
-    record(part, true);
+    record(part);
     for (auto& row : part.results.rows) merged.results.rows.push_back(std::move(row));
     for (auto& run : part.runs) merged.runs.push_back(std::move(run));
     for (auto& source : part.sources) merged.sources.push_back(std::move(source));

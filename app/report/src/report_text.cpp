@@ -49,15 +49,19 @@ std::string group_label(const CsvTable& results, std::size_t row,
   return parts.empty() ? "all runs" : fmt::format("{}", fmt::join(parts, ", "));
 }
 
+std::string controls_as_spaces(std::string text) {
+  for (char& c : text) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  }
+  return text;
+}
+
 std::string sources_paragraph(const SweepResults& sweep) {
   if (sweep.sources.size() <= 1) return "";
   std::vector<std::string> parts;
   for (const SweepResults::Source& source : sweep.sources) {
-    std::string path = source.dir.string();
-    for (char& c : path) {
-      if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
-    }
-    parts.push_back(fmt::format("`{}` ({})", path, count_of(source.runs, "run")));
+    parts.push_back(fmt::format("`{}` ({})", controls_as_spaces(source.dir.string()),
+                                count_of(source.runs, "run")));
   }
   return fmt::format("The runs of {} sweeps, reported together: {}.\n\n", sweep.sources.size(),
                      fmt::join(parts, ", "));

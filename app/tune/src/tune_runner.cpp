@@ -68,13 +68,18 @@ void check_checkpoint_kind(const CheckpointContents& contents, const TuneConfig&
 
 }  // namespace
 
+int run_lanes(const TuneConfig& config, std::optional<int> lanes, std::string_view option) {
+  const int width = lanes.value_or(static_cast<int>(config.lanes));
+  (void)sim::lane_kernel_for(width, lanes ? option : "simulation.lanes");
+  return width;
+}
+
 int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
                const TuneRunOptions& options) {
   const std::string hash = config_hash(config);
   // Before anything is written: a lane width this CPU cannot run, and a build or installation
   // without the baselines, are refused.
-  const int lanes = options.lanes.value_or(static_cast<int>(config.lanes));
-  (void)sim::lane_kernel_for(lanes, options.lanes ? "lanes" : "simulation.lanes");
+  const int lanes = run_lanes(config, options.lanes, "lanes");
   const BaselineStarter baseline = is_baseline(config) ? require_baseline_starter() : nullptr;
   std::filesystem::create_directories(run_dir);
   // One process per run directory; under the lock, any temporary file is a leftover of a

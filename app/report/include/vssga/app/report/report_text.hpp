@@ -33,6 +33,10 @@ namespace vssga::app {
 [[nodiscard]] std::string group_label(const CsvTable& results, std::size_t row,
                                       const std::vector<std::size_t>& group_columns);
 
+/// `text` with every control character (a line break among them) a space: a user's name or
+/// path kept to one line of the report.
+[[nodiscard]] std::string controls_as_spaces(std::string text);
+
 /// For merged sweeps (`vssga report --with`), the paragraph that names the directories and
 /// their runs; "" for one sweep. Control characters of a path print as spaces.
 [[nodiscard]] std::string sources_paragraph(const SweepResults& sweep);

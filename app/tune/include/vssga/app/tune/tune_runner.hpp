@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <optional>
+#include <string_view>
 
 #include "vssga/app/io/integer_range.hpp"
 #include "vssga/app/io/stop_token.hpp"
@@ -39,6 +40,12 @@ struct TuneRunOptions {
   /// Test hook: stop (as on SIGINT) after this generation of the first unfinished case.
   std::optional<int> stop_after_generation;
 };
+
+/// The lane width a run uses: `lanes` when given (a run option), else the configuration's
+/// `simulation.lanes`. Throws core::InputError naming `option`, or "simulation.lanes" for the
+/// configuration's, for a width this CPU cannot run: callers ask before they write anything.
+[[nodiscard]] int run_lanes(const TuneConfig& config, std::optional<int> lanes,
+                            std::string_view option);
 
 /// Exit status of a run: 0 when every case finished, 130 when stopped (options.stop, or the
 /// test hook) after writing a checkpoint.
