@@ -117,7 +117,8 @@ struct Layer {
   template <class FD, class Control>
   void compute(int s, FD forward_dynamics, Control control, Outputs* out, double& sink) {
     T qdd[6], control_tau[6], error_norm;
-    forward_dynamics(run_inputs().plant[0], 0, q[s], qd[s], tau[s], fd_ws, qdd);
+    forward_dynamics(run_inputs().plant[0], vssga::sim::FrictionMode::Full, q[s], qd[s], tau[s],
+                     fd_ws, qdd);
     const DesiredPoint desired{{0.5, 0.1, 0.3}, {0.1, 0.0, 0.0}, {0.0, 0.2, 0.0}};
     const auto singular =
         control(run_inputs(), q[s], qd[s], desired, kv, kp, control_ws, control_tau, error_norm);

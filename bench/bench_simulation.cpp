@@ -1,5 +1,8 @@
 // Cost of the closed loop: one whole 5 s evaluation (5000 servo steps at 1 ms) on one thread,
-// with RK4 and with semi-implicit Euler; a servo step is the evaluation time / 5000.
+// with RK4 and with semi-implicit Euler; a servo step is the evaluation time / 5000. The
+// "_puma" variants run the realistic servo loop of simulation.plant = "puma" (encoder counts,
+// difference velocity, one period of delay, torque limits; docs/METHOD.md section 4.1) beside
+// the ideal one, for the ratio of issue 22.
 // Run: build/default/bench/bench_simulation --benchmark_repetitions=3
 // --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -15,9 +18,10 @@ namespace {
 
 using namespace vssga;
 
-void BM_Evaluation(benchmark::State& st, sim::Integrator integrator) {
+void BM_Evaluation(benchmark::State& st, sim::Integrator integrator, bool puma_loop) {
   sim::SimulationConfig config;
   config.integrator = integrator;
+  if (puma_loop) config.servo = sim::puma560_servo_loop();
   const sim::Simulator simulator(sim::puma560(), sim::puma560(), sim::case_trajectory(1), config);
   sim::SimulationWorkspace ws;
   sim::Gains gains;
@@ -31,8 +35,10 @@ void BM_Evaluation(benchmark::State& st, sim::Integrator integrator) {
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   st.SetItemsProcessed(st.iterations());
 }
-BENCHMARK_CAPTURE(BM_Evaluation, rk4, sim::Integrator::Rk4)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Evaluation, semi_implicit_euler, sim::Integrator::SemiImplicitEuler)
+BENCHMARK_CAPTURE(BM_Evaluation, rk4, sim::Integrator::Rk4, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Evaluation, rk4_puma, sim::Integrator::Rk4, true)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Evaluation, semi_implicit_euler, sim::Integrator::SemiImplicitEuler, false)
     ->Unit(benchmark::kMillisecond);
 
 void BM_ServoStepController(benchmark::State& st) {
@@ -54,9 +60,12 @@ BENCHMARK(BM_ServoStepController);
 
 /// Evaluations per second on one core: 64 gain sets of the search space (none diverges), case
 /// 1, defaults, through Simulator::run_batch with one lane kernel. The scalar kernel
-/// (scalar_x1) is the baseline of the same run; items/s = evaluations/s.
-void BM_Batch(benchmark::State& st, sim::LaneKernel kernel) {
-  const sim::Simulator simulator(sim::puma560(), sim::puma560(), sim::case_trajectory(1), {});
+/// (scalar_x1) is the baseline of the same run; items/s = evaluations/s. BM_BatchPuma: the
+/// same under the puma servo loop.
+void BM_Batch(benchmark::State& st, sim::LaneKernel kernel, bool puma_loop) {
+  sim::SimulationConfig config;
+  if (puma_loop) config.servo = sim::puma560_servo_loop();
+  const sim::Simulator simulator(sim::puma560(), sim::puma560(), sim::case_trajectory(1), config);
   std::vector<sim::Gains> sets(64);
   std::uint64_t seed = 99;
   const auto next01 = [&seed] {
@@ -81,10 +90,13 @@ void BM_Batch(benchmark::State& st, sim::LaneKernel kernel) {
 }
 
 const bool kBatchRegistered = [] {
-  for (const sim::LaneKernel kernel : sim::available_lane_kernels()) {
-    const std::string name = std::string("BM_Batch/") + sim::to_string(kernel.target) + "_x" +
-                             std::to_string(kernel.width);
-    benchmark::RegisterBenchmark(name.c_str(), BM_Batch, kernel)->Unit(benchmark::kMillisecond);
+  for (const bool puma_loop : {false, true}) {
+    for (const sim::LaneKernel kernel : sim::available_lane_kernels()) {
+      const std::string name = std::string(puma_loop ? "BM_BatchPuma/" : "BM_Batch/") +
+                               sim::to_string(kernel.target) + "_x" + std::to_string(kernel.width);
+      benchmark::RegisterBenchmark(name.c_str(), BM_Batch, kernel, puma_loop)
+          ->Unit(benchmark::kMillisecond);
+    }
   }
   return true;
 }();

@@ -9,6 +9,7 @@ add_library(vssga_sim STATIC
   src/trajectory.cpp
   src/controller.cpp
   src/condition_bound.cpp
+  src/servo_loop.cpp
   src/simulator.cpp
   src/lanes_sse2.cpp
   src/lanes_avx2.cpp

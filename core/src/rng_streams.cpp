@@ -71,6 +71,15 @@ std::uint64_t Rng::uniform_index(std::uint64_t n) noexcept {
   return static_cast<std::uint64_t>(product >> 64);
 }
 
+double Rng::standard_normal() noexcept {
+  while (true) {
+    const double u = 2 * uniform01() - 1;
+    const double v = 2 * uniform01() - 1;
+    const double s = u * u + v * v;
+    if (s > 0 && s < 1) return u * std::sqrt(-2 * std::log(s) / s);
+  }
+}
+
 bool Rng::bernoulli(double p) noexcept {
   return uniform01() < p;
 }

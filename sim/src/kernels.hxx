@@ -16,6 +16,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>  // the mask tests of lane.hxx
 #endif
@@ -250,19 +251,19 @@ inline void forward_kinematics(const KernelModel& model, const Trig<T>& trig, Fr
     M3<T>& child = f.rotation[j + 1];
     set_col(child, 0, x);
     switch (model.twist[j]) {
-      case 0:
+      case TwistKind::Zero:
         set_col(child, 1, y_rotated);
         set_col(child, 2, p2);
         break;
-      case 1:
+      case TwistKind::PlusHalfPi:
         set_col(child, 1, p2);
         set_col(child, 2, -y_rotated);
         break;
-      case 2:
+      case TwistKind::MinusHalfPi:
         set_col(child, 1, -p2);
         set_col(child, 2, y_rotated);
         break;
-      default: {
+      case TwistKind::General: {
         const T ca(model.cos_alpha[j]), sa(model.sin_alpha[j]);
         set_col(child, 1, scale(ca, y_rotated) + scale(sa, p2));
         set_col(child, 2, scale(ca, p2) - scale(sa, y_rotated));
@@ -323,10 +324,10 @@ inline V3<T> to_child(const KernelModel& model, const Trig<T>& trig, int j, cons
   const T x = c * v.x + s * v.y;
   const T y = c * v.y - s * v.x;
   switch (model.twist[j]) {
-    case 0: return {x, y, v.z};
-    case 1: return {x, v.z, -y};
-    case 2: return {x, -v.z, y};
-    default: break;
+    case TwistKind::Zero: return {x, y, v.z};
+    case TwistKind::PlusHalfPi: return {x, v.z, -y};
+    case TwistKind::MinusHalfPi: return {x, -v.z, y};
+    case TwistKind::General: break;
   }
   const T ca(model.cos_alpha[j]), sa(model.sin_alpha[j]);
   return {x, ca * y + sa * v.z, ca * v.z - sa * y};
@@ -334,12 +335,12 @@ inline V3<T> to_child(const KernelModel& model, const Trig<T>& trig, int j, cons
 
 template <class T>
 inline V3<T> to_parent(const KernelModel& model, const Trig<T>& trig, int j, const V3<T>& v) {
-  T y, z;
+  T y = v.y, z = v.z;
   switch (model.twist[j]) {
-    case 0: y = v.y; z = v.z; break;
-    case 1: y = -v.z; z = v.y; break;
-    case 2: y = v.z; z = -v.y; break;
-    default: {
+    case TwistKind::Zero: break;
+    case TwistKind::PlusHalfPi: y = -v.z; z = v.y; break;
+    case TwistKind::MinusHalfPi: y = v.z; z = -v.y; break;
+    case TwistKind::General: {
       const T ca(model.cos_alpha[j]), sa(model.sin_alpha[j]);
       y = ca * v.y - sa * v.z;
       z = sa * v.y + ca * v.z;
@@ -396,12 +397,12 @@ inline void rigid_body_torque(const KernelModel& model, const Trig<T>& trig, con
   }
 }
 
-/// friction_torque for mode 0 (Full) or 1 (Viscous); mode 2 (None) is never asked for.
+/// friction_torque for FrictionMode::Full or Viscous; None is never asked for.
 template <class T>
-inline void friction_torque(const KernelModel& model, const T* qd, int mode, T* tau) {
+inline void friction_torque(const KernelModel& model, const T* qd, FrictionMode mode, T* tau) {
   for (int j = 0; j < 6; ++j) {
     const T value = T(model.viscous[j]) * qd[j];
-    if (mode == 0) {
+    if (mode == FrictionMode::Full) {
       const MaskOf<T> positive = qd[j] > T(0.0), negative = qd[j] < T(0.0);
       tau[j] = select(positive, value + T(model.coulomb_positive[j]),
                       select(negative, value + T(model.coulomb_negative[j]), value));
@@ -789,7 +790,7 @@ struct DynamicsScratch {
 
 /// forward_dynamics_from_frames with gravity and motor inertia on and the plant's friction mode.
 template <class T>
-inline void forward_dynamics_from_frames(const KernelModel& model, int friction_mode,
+inline void forward_dynamics_from_frames(const KernelModel& model, FrictionMode friction_mode,
                                          const Frames<T>& frames, const T* qd, const T* tau,
                                          DynamicsScratch<T>& ws, T* qdd) {
   links_in_base(model, frames, ws.links);
@@ -797,7 +798,7 @@ inline void forward_dynamics_from_frames(const KernelModel& model, int friction_
   T bias[6];
   bias_in_base(model, frames, ws.links, qd, true, bias);
   for (int i = 0; i < 6; ++i) qdd[i] = tau[i] - bias[i];
-  if (friction_mode != 2) {
+  if (friction_mode != FrictionMode::None) {
     T friction[6];
     friction_torque(model, qd, friction_mode, friction);
     for (int i = 0; i < 6; ++i) qdd[i] = qdd[i] - friction[i];
@@ -808,7 +809,7 @@ inline void forward_dynamics_from_frames(const KernelModel& model, int friction_
 
 /// forward_dynamics with gravity and motor inertia on and the plant's friction mode.
 template <class T>
-inline void forward_dynamics(const KernelModel& model, int friction_mode, const T* q,
+inline void forward_dynamics(const KernelModel& model, FrictionMode friction_mode, const T* q,
                              const T* qd, const T* tau, DynamicsScratch<T>& ws, T* qdd) {
   joint_trig(model, q, ws.trig);
   forward_kinematics(model, ws.trig, ws.frames);
@@ -888,6 +889,93 @@ inline MaskOf<T> control(const RunInputs& in, const T* q, const T* qd, const Des
   return singular;
 }
 
+// ---------------------------------------------------------------- servo stages
+// What lies between the plant and the controller (docs/METHOD.md section 4.1), one small
+// stage each: measurement, velocity estimate, torque clip, delay.
+
+/// The angles the controller sees: q plus the step's noise, then the encoder's count,
+/// floor(x c) / c (c = 0: not quantised). `noise`: 6 angles or nullptr.
+template <class T>
+inline void measure_angles(const ServoInputs& servo, const double* noise, const T* q, T* measured) {
+  for (int j = 0; j < 6; ++j) {
+    T x = q[j];
+    if (noise != nullptr) x = x + T(noise[j]);
+    const double c = servo.counts_per_rad[j];
+    if (c > 0) x = kfloor(x * T(c)) / T(c);
+    measured[j] = x;
+  }
+}
+
+/// The noise of servo step `step` (nullptr without noise); `buffer` holds it when computed.
+inline const double* noise_at_step(const ServoInputs& servo, std::size_t step, double* buffer) {
+  if (!servo.has_noise) return nullptr;
+  if (servo.noise_rad != nullptr) return servo.noise_rad + 6 * step;
+  servo.noise_at(servo.noise_context, step, buffer);
+  return buffer;
+}
+
+/// The velocity estimator's memory: the previous measured angles and the filter's output.
+template <class T>
+struct VelocityEstimator {
+  T previous[6];
+  T filtered[6];
+
+  /// At rest before step 0: q_m(-1) = q_m(0), v_f(-1) = 0.
+  void start(const T* measured) {
+    for (int j = 0; j < 6; ++j) {
+      previous[j] = measured[j];
+      filtered[j] = T(0.0);
+    }
+  }
+
+  /// The estimate of step n from its measured angles (Difference or Filtered).
+  void estimate(const ServoInputs& servo, double period_s, const T* measured, T* velocity) {
+    for (int j = 0; j < 6; ++j) {
+      const T difference = (measured[j] - previous[j]) / T(period_s);
+      previous[j] = measured[j];
+      if (servo.velocity == VelocityEstimate::Filtered) {
+        filtered[j] = filtered[j] + T(servo.filter_gain) * (difference - filtered[j]);
+        velocity[j] = filtered[j];
+      } else {
+        velocity[j] = difference;
+      }
+    }
+  }
+};
+
+/// The amplifiers' clip to +-limit; `saturated` counts, per joint, the active lanes' steps in
+/// which it acted.
+template <class T>
+inline void clip_torque(const ServoInputs& servo, const MaskOf<T>& active, T* tau, T* saturated) {
+  for (int j = 0; j < 6; ++j) {
+    const T limit(servo.torque_limit_nm[j]);
+    const MaskOf<T> above = tau[j] > limit, below = tau[j] < -limit;
+    tau[j] = select(above, limit, select(below, -limit, tau[j]));
+    saturated[j] = select(active & (above | below), saturated[j] + T(1.0), saturated[j]);
+  }
+}
+
+/// The torques on their way to the motors: what step n commands is applied at step n + d; the
+/// first d periods apply none.
+template <class T>
+struct TorqueDelay {
+  T held[kMaxDelayPeriods][6];
+
+  void start() {
+    for (auto& slot : held)
+      for (T& x : slot) x = T(0.0);
+  }
+
+  /// Puts step n's command in and takes out the torque to apply over period n.
+  void pass(int delay_periods, std::size_t step, const T* commanded, T* applied) {
+    T* slot = held[step % static_cast<std::size_t>(delay_periods)];
+    for (int j = 0; j < 6; ++j) {
+      applied[j] = slot[j];
+      slot[j] = commanded[j];
+    }
+  }
+};
+
 // ---------------------------------------------------------------- the closed loop
 
 /// Simulator::integrate; `frames_at_q` as there (the controller's frames of q, or nullptr).
@@ -896,7 +984,7 @@ inline void integrate(const RunInputs& in, T* q, T* qd, const T* tau, const Fram
                       DynamicsScratch<T>& ws) {
   const KernelModel& plant = *in.plant;
   const double h = in.servo_period_s / in.substeps;
-  const int friction = in.plant_friction;
+  const FrictionMode friction = in.plant_friction;
   for (int sub = 0; sub < in.substeps; ++sub) {
     const auto at_start = [&](T* qdd) {
       if (sub == 0 && frames_at_q != nullptr) {
@@ -905,7 +993,7 @@ inline void integrate(const RunInputs& in, T* q, T* qd, const T* tau, const Fram
         forward_dynamics(plant, friction, q, qd, tau, ws, qdd);
       }
     };
-    if (in.integrator == 1) {
+    if (in.integrator == Integrator::SemiImplicitEuler) {
       T qdd[6];
       at_start(qdd);
       for (int i = 0; i < 6; ++i) qd[i] = qd[i] + T(h) * qdd[i];
@@ -963,16 +1051,53 @@ template <class T>
 struct RunScratch {
   ControllerScratch<T> controller;
   DynamicsScratch<T> plant;
+  VelocityEstimator<T> velocity;
+  TorqueDelay<T> delay;
 };
 
-/// Simulator::run for LaneTraits<T>::kLanes gain sets at once (gains[k * 12 ..] for lane k).
+/// One recorded instant of a run (trace, T = double): the true state at t_s, and what the
+/// controller measured, estimated and commanded, and the torque applied, over the period that
+/// ends at t_s (at t = 0: the measurement of step 0, no torque).
+template <class T>
+struct TracePoint {
+  double t_s;
+  const double* desired;  ///< desired position [m]
+  V3<T> actual;           ///< the plant's end-effector position [m]
+  const T *q, *qd, *q_measured, *qd_estimated, *tau_commanded, *tau_applied;
+};
+
+/// The run's observer when nobody records: every call compiles away.
+struct NoTrace {
+  static constexpr bool kEnabled = false;
+  [[nodiscard]] bool every_step() const { return false; }
+  template <class T>
+  void record(const TracePoint<T>&) {}
+};
+
+/// The desired motion of servo step `step`: the simulator's table, or computed for a run too
+/// long to tabulate (the same values either way).
+inline DesiredPoint desired_point(const RunInputs& in, std::size_t step) {
+  if (in.desired != nullptr) return in.desired[step];
+  DesiredPoint point;
+  in.desired_at(in.desired_context, step, point);
+  return point;
+}
+
+/// Simulator::run for LaneTraits<T>::kLanes gain sets at once (gains[k * 12 ..] for lane k):
+/// the closed loop, written once. With T = double it is Simulator::run itself; `trace` (one
+/// lane only) receives t = 0 and every error sample, or every servo step when
+/// trace.every_step().
 /// A lane that stops is frozen: its outcome is kept, and its state is reset to the initial
 /// state so that it computes ordinary numbers (no NaN or subnormal slow paths) until all stop.
-template <class T>
-inline void run(const RunInputs& in, const double* gains, RunScratch<T>& ws, LaneOutcome* out) {
+template <class T, class Trace = NoTrace>
+inline void run(const RunInputs& in, const double* gains, RunScratch<T>& ws, LaneOutcome* out,
+                Trace&& trace = Trace{}) {
   using Tr = LaneTraits<T>;
   constexpr int kLanes = Tr::kLanes;
+  constexpr bool kTrace = std::remove_reference_t<Trace>::kEnabled;
+  static_assert(!kTrace || kLanes == 1, "a trace records one lane");
   using Mask = MaskOf<T>;
+  const ServoInputs& servo = in.servo;
   T kv[6], kp[6];
   for (int i = 0; i < 6; ++i) {
     for (int k = 0; k < kLanes; ++k) {
@@ -980,21 +1105,55 @@ inline void run(const RunInputs& in, const double* gains, RunScratch<T>& ws, Lan
       Tr::set(kp[i], k, gains[k * kGainValues + 6 + i]);
     }
   }
-  T q[6], qd[6], tau[6];
+  // q, qd: the plant's state; q_measured, qd_estimated: what the controller computes from;
+  // requested: its torque; commanded: after the clip, on its way through the delay; tau: the
+  // torque applied over the period.
+  T q[6], qd[6], tau[6], requested[6], commanded[6], q_measured[6], qd_estimated[6];
+  T peak[6], saturated[6];
   for (int i = 0; i < 6; ++i) {
     q[i] = T(in.initial_q[i]);
     qd[i] = T(0.0);
     tau[i] = T(0.0);
+    requested[i] = T(0.0);
+    commanded[i] = T(0.0);
+    peak[i] = T(0.0);
+    saturated[i] = T(0.0);
   }
+  double noise_buffer[6];
+  // Without a measurement stage the controller reads the plant's angles themselves.
+  const T* const angles = servo.measure ? q_measured : q;
+  const auto measure = [&](std::size_t step) {
+    if (servo.measure) {
+      measure_angles(servo, noise_at_step(servo, step, noise_buffer), q, q_measured);
+    } else if constexpr (kTrace) {
+      for (int i = 0; i < 6; ++i) q_measured[i] = q[i];
+    }
+  };
+  measure(0);
+  ws.velocity.start(angles);
+  for (int i = 0; i < 6; ++i) qd_estimated[i] = qd[i];
+  if (servo.delay_periods > 0) ws.delay.start();
   const double period = in.servo_period_s;
   T error_sum(0.0), square_sum(0.0), max_error(0.0);
   const T start_excursion = joint_limit_excursion(*in.plant, q);
   T max_excursion = start_excursion;
   for (int k = 0; k < kLanes; ++k) {
-    out[k] = LaneOutcome{0, 0, 0, 0, 0, 0, 0, 0};
+    out[k] = LaneOutcome{};
+    out[k].reason = DivergenceReason::None;
+  }
+  const auto record = [&](double t_s, const double* desired, const V3<T>& actual) {
+    if constexpr (kTrace) {
+      trace.record(TracePoint<T>{t_s, desired, actual, q, qd, q_measured, qd_estimated,
+                                 requested, tau});
+    }
+  };
+  if constexpr (kTrace) {
+    // At t = 0 the arm is at the path's start (IK): the actual position is the desired one.
+    const DesiredPoint start = desired_point(in, 0);
+    record(0.0, start.position, broadcast<T>(start.position));
   }
   Mask active = Tr::all_true();
-  const auto stop = [&](const Mask& which, int reason, double t) {
+  const auto stop = [&](const Mask& which, DivergenceReason reason, double t) {
     for (int k = 0; k < kLanes; ++k) {
       if (Tr::get(which, k)) {
         out[k].reason = reason;
@@ -1003,28 +1162,56 @@ inline void run(const RunInputs& in, const double* gains, RunScratch<T>& ws, Lan
     }
     active = active & !which;
   };
-  if (in.enforce_joint_limits) stop(active & (max_excursion > T(0.0)), 4, 0.0);
+  if (in.enforce_joint_limits) {
+    stop(active & (max_excursion > T(0.0)), DivergenceReason::JointLimit, 0.0);
+  }
   int samples = 0;
   const KernelModel& plant = *in.plant;
   for (std::size_t step = 0; step < in.servo_steps && any_of(active); ++step) {
     const double t = static_cast<double>(step) * period;
+    // Measure (step 0's measurement is taken above), estimate, control, clip, delay.
+    if (step > 0) measure(step);
+    const T* velocity = qd;
+    if (servo.velocity != VelocityEstimate::Exact) {
+      ws.velocity.estimate(servo, period, angles, qd_estimated);
+      velocity = qd_estimated;
+    } else if constexpr (kTrace) {
+      for (int i = 0; i < 6; ++i) qd_estimated[i] = qd[i];
+    }
+    // The ideal loop applies the controller's torque as it is: written straight into tau.
+    const bool direct = servo.delay_periods == 0 && !servo.limit_torque;
+    T* const request = direct ? tau : requested;
     T position_norm;
-    const Mask singular =
-        control(in, q, qd, in.desired[step], kv, kp, ws.controller, tau, position_norm);
-    stop(active & singular, 3, t);
-    stop(active & !(position_norm <= T(in.divergence_bound_m)), 2, t);
+    const Mask singular = control(in, angles, velocity, desired_point(in, step), kv, kp,
+                                  ws.controller, request, position_norm);
+    stop(active & singular, DivergenceReason::SingularJacobian, t);
+    stop(active & !(position_norm <= T(in.divergence_bound_m)), DivergenceReason::ErrorBound, t);
     if (!any_of(active)) break;
+    for (int i = 0; i < 6; ++i) {
+      const T magnitude = kabs(request[i]);
+      peak[i] = select(active & (peak[i] < magnitude), magnitude, peak[i]);
+    }
+    if (!direct) {
+      T* const held = servo.delay_periods > 0 ? commanded : tau;
+      for (int i = 0; i < 6; ++i) held[i] = requested[i];
+      if (servo.limit_torque) clip_torque(servo, active, held, saturated);
+      if (servo.delay_periods > 0) ws.delay.pass(servo.delay_periods, step, commanded, tau);
+    } else if constexpr (kTrace) {
+      for (int i = 0; i < 6; ++i) requested[i] = tau[i];
+    }
     integrate(in, q, qd, tau, in.shared_kinematics ? &ws.controller.dynamics.frames : nullptr,
               ws.plant);
     for (int k = 0; k < kLanes; ++k) {
       if (Tr::get(active, k)) out[k].steps = step + 1;
     }
     const double t_next = static_cast<double>(step + 1) * period;
-    stop(active & !(all_finite(q) & all_finite(qd)), 1, t_next);
+    stop(active & !(all_finite(q) & all_finite(qd)), DivergenceReason::NonFiniteState, t_next);
     const T excursion = joint_limit_excursion(plant, q);
     const Mask larger = active & (max_excursion < excursion);
     max_excursion = select(larger, excursion, max_excursion);
-    if (in.enforce_joint_limits) stop(active & (excursion > T(0.0)), 4, t_next);
+    if (in.enforce_joint_limits) {
+      stop(active & (excursion > T(0.0)), DivergenceReason::JointLimit, t_next);
+    }
     if constexpr (kLanes > 1) {
       // Frozen lanes restart from the initial state (their results are already kept).
       for (int i = 0; i < 6; ++i) {
@@ -1033,21 +1220,24 @@ inline void run(const RunInputs& in, const double* gains, RunScratch<T>& ws, Lan
       }
     }
     if (!any_of(active)) break;
-    if ((step + 1) % in.steps_per_sample != 0) continue;
+    const bool sample = (step + 1) % in.steps_per_sample == 0;
+    if (!sample && !(kTrace && trace.every_step())) continue;
 
-    const DesiredPoint& desired = in.desired[step + 1];
+    const DesiredPoint desired = desired_point(in, step + 1);
     DynamicsScratch<T>& dyn = ws.controller.dynamics;
     joint_trig(plant, q, dyn.trig);
     forward_kinematics(plant, dyn.trig, dyn.frames);
+    record(t_next, desired.position, dyn.frames.ee_position);
+    if (!sample) continue;
     const V3<T> position_error = broadcast<T>(desired.position) - dyn.frames.ee_position;
     const T squared = dot(position_error, position_error);
     const T norm = ksqrt(squared);
-    T measure = norm;
-    if (in.pose_measure) {
+    T measure_value = norm;
+    if (in.error_measure == ErrorMeasure::Pose) {
       const V3<T> rotation_error = orientation_error(dyn.frames.ee_rotation, in.orientation);
-      measure = ksqrt(squared + dot(rotation_error, rotation_error));
+      measure_value = ksqrt(squared + dot(rotation_error, rotation_error));
     }
-    error_sum = select(active, error_sum + measure, error_sum);
+    error_sum = select(active, error_sum + measure_value, error_sum);
     square_sum = select(active, square_sum + norm * norm, square_sum);
     max_error = select(active & (max_error < norm), norm, max_error);
     ++samples;
@@ -1060,6 +1250,10 @@ inline void run(const RunInputs& in, const double* gains, RunScratch<T>& ws, Lan
     out[k].square_sum = Tr::get(square_sum, k);
     out[k].max_error_m = Tr::get(max_error, k);
     out[k].max_excursion_rad = Tr::get(max_excursion, k);
+    for (int i = 0; i < 6; ++i) {
+      out[k].peak_torque_nm[i] = Tr::get(peak[i], k);
+      out[k].saturated_steps[i] = Tr::get(saturated[i], k);
+    }
   }
 }
 

@@ -6,12 +6,15 @@
 #include <cassert>
 #include <cmath>
 #include <cstring>
+#include <new>
 #include <numbers>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 
 #include "kernel_types.hxx"
 #include "vssga/core/error.hpp"
+#include "vssga/core/rng_streams.hpp"
 #define VSSGA_KERNEL_NS scalar_kernels
 #include "kernels.hxx"
 #undef VSSGA_KERNEL_NS
@@ -21,6 +24,7 @@ namespace vssga::sim {
 struct Simulator::Kernels {
   detail::KernelModel plant{}, controller{};
   std::vector<detail::DesiredPoint> desired;
+  std::vector<double> noise_rad;  ///< servo_steps x 6, when the loop has noise
   detail::RunInputs inputs{};
 };
 
@@ -35,7 +39,7 @@ KernelModel flatten(const RobotModel& model) {
     k.offset[j] = link.offset_rad;
     k.cos_alpha[j] = model.cos_alpha(j);
     k.sin_alpha[j] = model.sin_alpha(j);
-    k.twist[j] = static_cast<int>(model.twist(j));
+    k.twist[j] = model.twist(j);
     k.mass[j] = link.mass_kg;
     for (int r = 0; r < 3; ++r) {
       k.com[j][r] = link.com_m[r];
@@ -82,8 +86,36 @@ bool same_kinematics(const detail::KernelModel& x, const detail::KernelModel& y)
 
 using core::InputError;
 
-bool all_finite(const JointVector& v) noexcept {
-  return v.allFinite();
+/// The stream purpose of the sensor noise (core::RngStreams under simulation.noise_seed).
+constexpr std::uint64_t kNoisePurpose = 0x6e6f697365;  // "noise"
+
+/// The noise of servo step `step`: sigma_j times a standard normal draw keyed by (step, j).
+void sensor_noise(const ServoLoopConfig& servo, std::size_t step, double* out) {
+  const core::RngStreams streams(servo.noise_seed);
+  for (std::size_t j = 0; j < 6; ++j) {
+    out[j] =
+        servo.noise_sigma_rad[j] == 0
+            ? 0.0
+            : servo.noise_sigma_rad[j] * streams.stream(kNoisePurpose, step, j).standard_normal();
+  }
+}
+
+/// The servo loop's stages as the kernels read them (the noise table is filled by the caller).
+detail::ServoInputs servo_inputs(const ServoLoopConfig& servo, double period_s) {
+  detail::ServoInputs in{};
+  in.measure = servo.measures_angles();
+  in.has_noise = servo.has_noise();
+  for (std::size_t j = 0; j < 6; ++j) {
+    in.counts_per_rad[j] = servo.counts_per_rad[j];
+    in.torque_limit_nm[j] = servo.torque_limit_nm[j];
+  }
+  in.velocity = servo.velocity_estimate;
+  in.filter_gain = servo.velocity_estimate == VelocityEstimate::Filtered
+                       ? -std::expm1(-2 * std::numbers::pi * servo.velocity_cutoff_hz * period_s)
+                       : 0.0;
+  in.delay_periods = servo.delay_periods;
+  in.limit_torque = servo.has_torque_limits();
+  return in;
 }
 
 Matrix4 pose_of(const DesiredMotion& m) {
@@ -150,16 +182,17 @@ void SimulationConfig::validate(const TrajectoryConfig& trajectory) const {
   if (!(penalty > 0) || !std::isfinite(penalty)) {
     throw InputError("simulation.penalty", "a finite penalty > 0", core::format_number(penalty));
   }
+  const auto servo_steps =
+      static_cast<std::size_t>(static_cast<double>(trajectory.sample_count()) * std::round(ratio));
+  servo.validate(servo_period_s, servo_steps);
 }
 
 Simulator::Simulator(RobotModel plant, RobotModel controller_model, TrajectoryConfig trajectory,
                      SimulationConfig config)
     : plant_(std::move(plant)),
-      controller_((config.validate(trajectory), std::move(controller_model)),
-                  config.max_condition_number),
+      controller_model_((config.validate(trajectory), std::move(controller_model))),
       trajectory_(trajectory),
-      config_(config),
-      plant_options_{true, true, config.plant_friction} {
+      config_(config) {
   const std::size_t samples = static_cast<std::size_t>(trajectory.sample_count());
   steps_per_sample_ =
       static_cast<std::size_t>(std::lround(trajectory.sample_period_s / config.servo_period_s));
@@ -177,8 +210,15 @@ Simulator::Simulator(RobotModel plant, RobotModel controller_model, TrajectoryCo
   check_path();
   auto kernels = std::make_shared<Kernels>();
   kernels->plant = detail::flatten(plant_);
-  kernels->controller = detail::flatten(controller_.model());
-  shared_kinematics_ = same_kinematics(kernels->plant, kernels->controller);
+  kernels->controller = detail::flatten(controller_model_);
+  // Measured angles are not the plant's: its frames must then be its own.
+  shared_kinematics_ =
+      same_kinematics(kernels->plant, kernels->controller) && !config.servo.measures_angles();
+  for (std::size_t j = 0; j < 6; ++j) {
+    torque_reference_nm_[j] = config.servo.torque_limit_nm[j] == ServoLoopConfig::kNoLimit
+                                  ? kPuma560MaxTorqueNm[j]
+                                  : config.servo.torque_limit_nm[j];
+  }
   detail::RunInputs& in = kernels->inputs;
   in.plant = &kernels->plant;
   in.controller = &kernels->controller;
@@ -195,21 +235,47 @@ Simulator::Simulator(RobotModel plant, RobotModel controller_model, TrajectoryCo
       }
     }
   }
-  in.desired = kernels->desired.data();
+  // An empty table (a run too long to tabulate): the kernels ask desired_at_step instead.
+  in.desired = kernels->desired.empty() ? nullptr : kernels->desired.data();
+  in.desired_at = [](const void* context, std::size_t step, detail::DesiredPoint& point) {
+    const DesiredMotion m = static_cast<const Simulator*>(context)->trajectory_.at(
+        static_cast<double>(step) * static_cast<const Simulator*>(context)->config_.servo_period_s);
+    for (int i = 0; i < 3; ++i) {
+      point.position[i] = m.position_m[i];
+      point.velocity[i] = m.velocity_mps[i];
+      point.acceleration[i] = m.acceleration_mps2[i];
+    }
+  };
+  in.desired_context = this;
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) in.orientation[r][c] = trajectory_.config().orientation(r, c);
   for (int i = 0; i < 6; ++i) in.initial_q[i] = initial_q_[i];
   in.servo_period_s = config.servo_period_s;
   in.substeps = config.substeps;
-  in.integrator = config.integrator == Integrator::SemiImplicitEuler ? 1 : 0;
-  in.plant_friction = static_cast<int>(config.plant_friction);
-  in.pose_measure = config.error_measure == ErrorMeasure::Pose;
+  in.integrator = config.integrator;
+  in.plant_friction = config.plant_friction;
+  in.error_measure = config.error_measure;
   in.enforce_joint_limits = config.enforce_joint_limits;
   in.divergence_bound_m = config.divergence_bound_m;
   in.min_reciprocal_condition = 1.0 / config.max_condition_number;  // as the controller's
   in.shared_kinematics = shared_kinematics_;
   in.servo_steps = servo_steps_;
   in.steps_per_sample = steps_per_sample_;
+  in.servo = servo_inputs(config.servo, config.servo_period_s);
+  if (in.servo.has_noise) {
+    // Common random numbers: one table for every gain set, lane and thread of this simulator.
+    if (servo_steps_ < kMaxTabulatedSteps) {
+      kernels->noise_rad.resize(6 * servo_steps_);
+      for (std::size_t step = 0; step < servo_steps_; ++step) {
+        sensor_noise(config.servo, step, kernels->noise_rad.data() + 6 * step);
+      }
+      in.servo.noise_rad = kernels->noise_rad.data();
+    }
+    in.servo.noise_at = [](const void* context, std::size_t step, double* out) {
+      sensor_noise(static_cast<const Simulator*>(context)->config_.servo, step, out);
+    };
+    in.servo.noise_context = this;
+  }
   kernels_ = std::move(kernels);
 }
 
@@ -257,148 +323,66 @@ void Simulator::check_path() const {
   }
 }
 
-double Simulator::joint_limit_excursion(const JointVector& q) const noexcept {
-  // Angles are compared modulo 2 pi: the distance from the nearest equivalent angle.
-  constexpr double kTwoPi = 2 * std::numbers::pi;
-  double worst = 0;
-  for (std::size_t j = 0; j < kJointCount; ++j) {
-    const LinkParameters& link = plant_.link(j);
-    const double value = q[static_cast<Eigen::Index>(j)];
-    double best = INFINITY;
-    for (int turns = -2; turns <= 2; ++turns) {
-      const double shifted = value + turns * kTwoPi;
-      const double outside = std::max({link.q_min_rad - shifted, shifted - link.q_max_rad, 0.0});
-      best = std::min(best, outside);
-    }
-    worst = std::max(worst, best);
+namespace {
+
+/// Hands the scalar kernel's samples to a TraceSink as TraceSample values.
+struct TraceToSink {
+  static constexpr bool kEnabled = true;
+  TraceSink& sink;
+  [[nodiscard]] bool every_step() const { return sink.every_servo_step(); }
+  void record(const detail::scalar_kernels::TracePoint<double>& p) {
+    const TraceSample sample{p.t_s,
+                             {p.desired[0], p.desired[1], p.desired[2]},
+                             {p.actual.x, p.actual.y, p.actual.z},
+                             JointVector::Map(p.q),
+                             JointVector::Map(p.qd),
+                             JointVector::Map(p.tau_applied),
+                             JointVector::Map(p.q_measured),
+                             JointVector::Map(p.qd_estimated),
+                             JointVector::Map(p.tau_commanded)};
+    sink.record(sample);
   }
-  return worst;
+};
+
+using ScalarScratch = detail::scalar_kernels::RunScratch<double>;
+static_assert(std::is_trivially_default_constructible_v<ScalarScratch> &&
+                  std::is_trivially_copyable_v<ScalarScratch> &&
+                  std::is_trivially_destructible_v<ScalarScratch>,
+              "SimulationWorkspace holds the scratch as bytes");
+static_assert(sizeof(ScalarScratch) <= SimulationWorkspace::kScratchBytes &&
+                  alignof(ScalarScratch) <= SimulationWorkspace::kScratchAlignment,
+              "SimulationWorkspace::kScratchBytes is too small for the kernels' scratch");
+
+ScalarScratch& scratch_of(SimulationWorkspace& ws) noexcept {
+  return *std::launder(reinterpret_cast<ScalarScratch*>(ws.scratch));
 }
 
-void Simulator::integrate(JointVector& q, JointVector& qd, const JointVector& tau,
-                          const KinematicFrames* frames_at_q, DynamicsWorkspace& ws) const {
-  const double h = config_.servo_period_s / config_.substeps;
-  for (int sub = 0; sub < config_.substeps; ++sub) {
-    // The dynamics at the period's (q, qd): from the frames handed in, for the first substep.
-    const auto at_start = [&] {
-      return sub == 0 && frames_at_q != nullptr
-                 ? forward_dynamics_from_frames(plant_, *frames_at_q, qd, tau, plant_options_, ws)
-                 : forward_dynamics(plant_, q, qd, tau, plant_options_, ws);
-    };
-    if (config_.integrator == Integrator::SemiImplicitEuler) {
-      const JointVector qdd = at_start();
-      qd += h * qdd;
-      q += h * qd;
-      continue;
-    }
-    const JointVector a1 = at_start();
-    const JointVector v2 = qd + (h / 2) * a1;
-    const JointVector a2 = forward_dynamics(plant_, q + (h / 2) * qd, v2, tau, plant_options_, ws);
-    const JointVector v3 = qd + (h / 2) * a2;
-    const JointVector a3 = forward_dynamics(plant_, q + (h / 2) * v2, v3, tau, plant_options_, ws);
-    const JointVector v4 = qd + h * a3;
-    const JointVector a4 = forward_dynamics(plant_, q + h * v3, v4, tau, plant_options_, ws);
-    q += (h / 6) * (qd + 2 * v2 + 2 * v3 + v4);
-    qd += (h / 6) * (a1 + 2 * a2 + 2 * a3 + a4);
-  }
-}
+}  // namespace
 
-SimulationOutcome Simulator::run(const Gains& gains, SimulationWorkspace& ws,
-                                 TraceSink* trace) const {
-  SimulationOutcome out;
-  JointVector q = initial_q_;
-  JointVector qd = JointVector::Zero();
-  JointVector tau = JointVector::Zero();
-  const double period = config_.servo_period_s;
-  double error_sum = 0;   // sum of ||e(k)|| (the measure chosen for Ev)
-  double square_sum = 0;  // sum of ||e_position(k)||^2
-
-  out.max_joint_limit_excursion_rad = joint_limit_excursion(q);
-  if (trace != nullptr) {
-    const DesiredMotion d = trajectory_.at(0.0);
-    trace->record({0.0, d.position_m, d.position_m, q, qd, tau});
-  }
-  const auto stop = [&](DivergenceReason reason, double t) {
-    out.diverged = true;
-    out.reason = reason;
-    out.stop_time_s = t;
-  };
-  if (config_.enforce_joint_limits && out.max_joint_limit_excursion_rad > 0) {
-    stop(DivergenceReason::JointLimit, 0.0);
-  }
-
-  for (std::size_t step = 0; step < servo_steps_ && !out.diverged; ++step) {
-    const double t = static_cast<double>(step) * period;
-    const ControlOutput control =
-        controller_.control(q, qd, desired_at_step(step), gains, ws.controller);
-    if (control.singular) {
-      stop(DivergenceReason::SingularJacobian, t);
-      break;
-    }
-    if (!(control.error.head<3>().norm() <= config_.divergence_bound_m)) {
-      stop(DivergenceReason::ErrorBound, t);
-      break;
-    }
-    tau = control.tau;
-    integrate(q, qd, tau, shared_kinematics_ ? &ws.controller.dynamics.frames : nullptr, ws.plant);
-    out.steps = step + 1;
-    const double t_next = static_cast<double>(step + 1) * period;
-    if (!all_finite(q) || !all_finite(qd)) {
-      stop(DivergenceReason::NonFiniteState, t_next);
-      break;
-    }
-    const double excursion = joint_limit_excursion(q);
-    out.max_joint_limit_excursion_rad = std::max(out.max_joint_limit_excursion_rad, excursion);
-    if (config_.enforce_joint_limits && excursion > 0) {
-      stop(DivergenceReason::JointLimit, t_next);
-      break;
-    }
-    if ((step + 1) % steps_per_sample_ != 0) continue;
-
-    // An error sample at t = k * sample period.
-    const DesiredMotion desired = desired_at_step(step + 1);
-    DynamicsWorkspace& dyn = ws.controller.dynamics;
-    compute_joint_trig(plant_, q, dyn.trig);
-    forward_kinematics(plant_, dyn.trig, dyn.frames);
-    const Vector3 position_error = desired.position_m - dyn.frames.ee_position;
-    const double position_norm = position_error.norm();
-    double measure = position_norm;
-    if (config_.error_measure == ErrorMeasure::Pose) {
-      const Vector3 rotation_error = orientation_error(dyn.frames.ee_rotation, desired.orientation);
-      measure = std::sqrt(position_error.squaredNorm() + rotation_error.squaredNorm());
-    }
-    error_sum += measure;
-    square_sum += position_norm * position_norm;
-    out.max_error_m = std::max(out.max_error_m, position_norm);
-    ++out.samples;
-    if (trace != nullptr) {
-      trace->record({t_next, desired.position_m, dyn.frames.ee_position, q, qd, tau});
-    }
-  }
-
-  if (out.samples > 0) out.rms_error_m = std::sqrt(square_sum / out.samples);
-  if (out.diverged) {
-    out.ev = config_.penalty;
-  } else {
-    out.ev = std::sqrt(error_sum);
-    out.stop_time_s = static_cast<double>(servo_steps_) * period;
-  }
-  return out;
+SimulationWorkspace::SimulationWorkspace() noexcept {
+  ::new (static_cast<void*>(scratch)) ScalarScratch;
 }
 
 namespace {
 
 SimulationOutcome to_outcome(const detail::LaneOutcome& lane, const SimulationConfig& config,
-                             std::size_t servo_steps) {
+                             std::size_t servo_steps,
+                             const std::array<double, 6>& torque_reference_nm) {
   SimulationOutcome out;
+  for (std::size_t j = 0; j < 6; ++j) {
+    out.peak_torque_nm[j] = lane.peak_torque_nm[j];
+    out.peak_torque_ratio[j] = lane.peak_torque_nm[j] / torque_reference_nm[j];
+    out.saturated_fraction[j] =
+        lane.steps > 0 ? lane.saturated_steps[j] / static_cast<double>(lane.steps) : 0.0;
+  }
   out.max_error_m = lane.max_error_m;
   out.steps = lane.steps;
   out.samples = lane.samples;
   out.max_joint_limit_excursion_rad = lane.max_excursion_rad;
   if (out.samples > 0) out.rms_error_m = std::sqrt(lane.square_sum / out.samples);
-  if (lane.reason != 0) {
+  if (lane.reason != DivergenceReason::None) {
     out.diverged = true;
-    out.reason = static_cast<DivergenceReason>(lane.reason);
+    out.reason = lane.reason;
     out.stop_time_s = lane.stop_time_s;
     out.ev = config.penalty;
   } else {
@@ -507,27 +491,34 @@ DesiredMotion Simulator::desired_at_step(std::size_t step) const noexcept {
   return m;
 }
 
-SimulationOutcome Simulator::run_scalar_kernel(const Gains& gains) const {
+std::array<double, 6> Simulator::measurement_noise_rad(std::size_t step) const {
+  std::array<double, 6> noise{};
+  if (config_.servo.has_noise()) sensor_noise(config_.servo, step, noise.data());
+  return noise;
+}
+
+SimulationOutcome Simulator::run(const Gains& gains, SimulationWorkspace& ws,
+                                 TraceSink* trace) const {
   double values[detail::kGainValues];
   put_gains(gains, values);
-  detail::scalar_kernels::RunScratch<double> scratch;
   detail::LaneOutcome lane;
-  detail::scalar_kernels::run(kernels_->inputs, values, scratch, &lane);
-  return to_outcome(lane, config_, servo_steps_);
+  if (trace != nullptr) {
+    detail::scalar_kernels::run(kernels_->inputs, values, scratch_of(ws), &lane,
+                                TraceToSink{*trace});
+  } else {
+    detail::scalar_kernels::run(kernels_->inputs, values, scratch_of(ws), &lane);
+  }
+  return to_outcome(lane, config_, servo_steps_, torque_reference_nm_);
 }
 
 void Simulator::run_batch(std::span<const Gains> gains, std::span<SimulationOutcome> out,
                           LaneKernel kernel) const {
   assert(out.size() == gains.size());
   const KernelEntry* entry = kernel.width > 1 ? find_kernel(kernel) : nullptr;
-  if (kernels_->desired.empty()) {  // too long to tabulate: the reference loop
-    SimulationWorkspace ws;
-    for (std::size_t i = 0; i < gains.size(); ++i) out[i] = run(gains[i], ws);
-    return;
-  }
   if (entry == nullptr) {
     assert(kernel.width == 1);
-    for (std::size_t i = 0; i < gains.size(); ++i) out[i] = run_scalar_kernel(gains[i]);
+    SimulationWorkspace ws;
+    for (std::size_t i = 0; i < gains.size(); ++i) out[i] = run(gains[i], ws);
     return;
   }
   constexpr std::size_t kMaxWidth = 8;
@@ -542,7 +533,7 @@ void Simulator::run_batch(std::span<const Gains> gains, std::span<SimulationOutc
     }
     entry->function(kernels_->inputs, values, lanes);
     for (std::size_t k = 0; k < count; ++k) {
-      out[first + k] = to_outcome(lanes[k], config_, servo_steps_);
+      out[first + k] = to_outcome(lanes[k], config_, servo_steps_, torque_reference_nm_);
     }
   }
 }

@@ -144,3 +144,27 @@ TEST_CASE("bernoulli(p) has frequency p and is exact at 0 and 1") {
   CHECK(never == 0);
   CHECK(always == kN);
 }
+
+TEST_CASE("standard_normal has mean 0, variance 1 and normal tails, the same for the same key") {
+  vssga::core::Rng rng(2026);
+  constexpr int kDraws = 200000;
+  double sum = 0, squares = 0;
+  int beyond_two = 0, beyond_three = 0;
+  for (int i = 0; i < kDraws; ++i) {
+    const double x = rng.standard_normal();
+    REQUIRE(std::isfinite(x));
+    sum += x;
+    squares += x * x;
+    beyond_two += std::abs(x) > 2;
+    beyond_three += std::abs(x) > 3;
+  }
+  const double mean = sum / kDraws;
+  const double variance = squares / kDraws - mean * mean;
+  CHECK(std::abs(mean) < 0.01);           // 4.5 standard errors
+  CHECK(std::abs(variance - 1) < 0.015);  // about 5 standard errors
+  // P(|X| > 2) = 0.0455, P(|X| > 3) = 0.0027 for a standard normal.
+  CHECK(std::abs(beyond_two / double(kDraws) - 0.0455) < 0.003);
+  CHECK(std::abs(beyond_three / double(kDraws) - 0.0027) < 0.0006);
+  vssga::core::Rng a(7), b(7);
+  for (int i = 0; i < 100; ++i) CHECK(a.standard_normal() == b.standard_normal());
+}

@@ -14,4 +14,8 @@ vssga_add_test_suite(test_sim
     test_numerical_edges.cpp
     test_sin_cos.cpp
     test_lanes.cpp
+    reference_loop.cpp
+    test_servo_loop.cpp
   LIBS vssga::sim nlohmann_json::nlohmann_json fmt::fmt)
+# test_servo_loop.cpp checks the servo stages of the kernels themselves (sim/src/kernels.hxx).
+target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/sim/src)

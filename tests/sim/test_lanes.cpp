@@ -1,4 +1,5 @@
-// The templated kernels: the scalar run equals the Eigen-based reference run bit for bit, and
+// The templated kernels: Simulator::run (their double instantiation) equals the loop put
+// together from the Eigen-based functions (reference_loop.hpp) bit for bit, and
 // every lane kernel this machine can run equals the scalar run bit for bit, lane by lane, on
 // gain sets over the search space and far beyond it (sets that diverge at different steps
 // inside one chunk).
@@ -11,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "reference_loop.hpp"
 #include "test_support.hpp"
 #include "vssga/core/error.hpp"
 #include "vssga/sim/puma560.hpp"
@@ -90,7 +92,7 @@ sim::Simulator short_simulator(
 
 }  // namespace
 
-TEST_CASE("lanes: the templated scalar kernel equals the Eigen-based run bit for bit") {
+TEST_CASE("lanes: the templated scalar loop equals the Eigen-based reference loop bit for bit") {
   struct Variant {
     const char* name;
     sim::SimulationConfig config;
@@ -117,22 +119,86 @@ TEST_CASE("lanes: the templated scalar kernel equals the Eigen-based run bit for
   const std::vector<sim::Gains> sets = random_gains(24, 7);
   for (const Variant& v : variants) {
     CAPTURE(v.name);
+    const sim::RobotModel controller =
+        v.other_kinematics      ? kinematically_different_model()
+        : v.products_of_inertia ? model_with_products_of_inertia().with_model_error(1.1, 0.9, 0.5)
+                                : sim::puma560().with_model_error(1.1, 0.9, 0.5);
     const sim::Simulator simulator =
-        v.other_kinematics ? short_simulator(v.config, kinematically_different_model())
-        : v.products_of_inertia
-            ? short_simulator(v.config,
-                              model_with_products_of_inertia().with_model_error(1.1, 0.9, 0.5),
-                              model_with_products_of_inertia())
-            : short_simulator(v.config);
+        v.products_of_inertia
+            ? short_simulator(v.config, controller, model_with_products_of_inertia())
+            : short_simulator(v.config, controller);
     sim::SimulationWorkspace ws;
     for (std::size_t i = 0; i < sets.size(); ++i) {
       CAPTURE(i);
-      const sim::SimulationOutcome reference = simulator.run(sets[i], ws);
+      const sim::SimulationOutcome reference = test::reference_run(simulator, controller, sets[i]);
+      CHECK(difference(simulator.run(sets[i], ws), reference) == "");
       sim::SimulationOutcome kernel;
       simulator.run_batch(std::span(&sets[i], 1), std::span(&kernel, 1), sim::LaneKernel{});
       CHECK(difference(kernel, reference) == "");
     }
   }
+}
+
+namespace {
+
+struct RecordedTrace final : sim::TraceSink {
+  std::vector<sim::TraceSample> samples;
+  void record(const sim::TraceSample& sample) override { samples.push_back(sample); }
+};
+
+bool same_vector_bits(const auto& a, const auto& b) {
+  for (Eigen::Index i = 0; i < a.size(); ++i) {
+    if (!same_bits(a[i], b[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("lanes: the trace of a run is the reference loop's, sample for sample") {
+  const sim::RobotModel controller = sim::puma560().with_model_error(1.1, 0.9, 0.5);
+  const sim::Simulator simulator = short_simulator({}, controller);
+  sim::Gains gains;
+  gains.kp.setConstant(20000);
+  RecordedTrace kernel, reference;
+  sim::SimulationWorkspace ws;
+  (void)simulator.run(gains, ws, &kernel);
+  (void)test::reference_run(simulator, controller, gains, &reference);
+  REQUIRE(kernel.samples.size() == reference.samples.size());
+  CHECK(kernel.samples.size() == 101);  // t = 0 and 100 samples of 10 ms
+  for (std::size_t k = 0; k < kernel.samples.size(); ++k) {
+    CAPTURE(k);
+    const sim::TraceSample &a = kernel.samples[k], &b = reference.samples[k];
+    CHECK(same_bits(a.t_s, b.t_s));
+    CHECK(same_vector_bits(a.desired_m, b.desired_m));
+    CHECK(same_vector_bits(a.actual_m, b.actual_m));
+    CHECK(same_vector_bits(a.q, b.q));
+    CHECK(same_vector_bits(a.qd, b.qd));
+    CHECK(same_vector_bits(a.tau, b.tau));
+  }
+}
+
+TEST_CASE("lanes: a run too long to tabulate its desired motion gives the same bits in lanes") {
+  // 1.4 s at a 5 us servo period: 280 000 servo steps, above kMaxTabulatedSteps, so the
+  // kernels compute the desired motion per step instead of reading the table.
+  sim::TrajectoryConfig trajectory = sim::case_trajectory(1);
+  trajectory.total_time_s = 1.4;
+  trajectory.ramp_time_s = 0.25;
+  trajectory.end_m.x() = 0.38;
+  sim::SimulationConfig config;
+  config.servo_period_s = 5e-6;
+  config.integrator = sim::Integrator::SemiImplicitEuler;  // a fifth of RK4's cost
+  const sim::RobotModel controller = sim::puma560().with_model_error(1.1, 0.9, 0.5);
+  const sim::Simulator simulator(sim::puma560(), controller, trajectory, config);
+  REQUIRE(simulator.servo_steps() >= sim::Simulator::kMaxTabulatedSteps);
+  const std::vector<sim::Gains> sets(2, sim::Gains{});
+  sim::SimulationWorkspace ws;
+  const sim::SimulationOutcome scalar = simulator.run(sets[0], ws);
+  CHECK_FALSE(scalar.diverged);
+  CHECK(difference(scalar, test::reference_run(simulator, controller, sets[0])) == "");
+  std::vector<sim::SimulationOutcome> lanes(sets.size());
+  simulator.run_batch(sets, lanes, sim::lane_kernel_for(2));
+  for (const auto& o : lanes) CHECK(difference(o, scalar) == "");
 }
 
 TEST_CASE("lanes: every lane kernel equals the scalar run bit for bit on 1000 gain sets") {

@@ -41,6 +41,11 @@ class Rng {
   /// so the position of later draws does not depend on p.
   bool bernoulli(double p) noexcept;
 
+  /// A standard normal variate (mean 0, variance 1): Marsaglia's polar method on pairs of
+  /// uniform draws, rejecting pairs outside the unit disc (consumes 2 draws, 2.55 on average).
+  /// Uses std::log and std::sqrt: the same bits for the same binary and C library.
+  double standard_normal() noexcept;
+
   friend bool operator==(const Rng&, const Rng&) = default;
 
  private:

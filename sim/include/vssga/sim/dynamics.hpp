@@ -11,15 +11,9 @@
 #include <Eigen/Cholesky>
 
 #include "vssga/sim/kinematics.hpp"
+#include "vssga/sim/loop_enums.hpp"
 
 namespace vssga::sim {
-
-/// Which friction terms act at the joints.
-enum class FrictionMode {
-  Full,     ///< viscous + Coulomb
-  Viscous,  ///< Coulomb off
-  None,     ///< no friction
-};
 
 /// Switches for the terms of inverse and forward dynamics.
 struct DynamicsOptions {

@@ -10,6 +10,7 @@
 #include <array>
 #include <string>
 
+#include "vssga/sim/loop_enums.hpp"
 #include "vssga/sim/types.hpp"
 
 namespace vssga::sim {
@@ -39,10 +40,6 @@ struct JointActuator {
   double coulomb_positive_nm;  ///< |G| Tc+ [N m]
   double coulomb_negative_nm;  ///< |G| Tc- [N m]
 };
-
-/// The twist alpha of a link, classified once so the kernels can skip multiplications by the
-/// exact 0 and +-1 of the common right-angle twists.
-enum class TwistKind { Zero, PlusHalfPi, MinusHalfPi, General };
 
 /// Immutable robot description. Construction validates every parameter (throws
 /// core::InputError naming the field) and precomputes constant per-link quantities, so the

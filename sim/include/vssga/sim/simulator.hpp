@@ -6,6 +6,7 @@
 /// optional sub-steps. The error is sampled every sample period. Divergence is an outcome,
 /// never an exception and never NaN.
 
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <span>
@@ -14,14 +15,11 @@
 
 #include "vssga/sim/controller.hpp"
 #include "vssga/sim/inverse_kinematics.hpp"
+#include "vssga/sim/loop_enums.hpp"
+#include "vssga/sim/servo_loop.hpp"
 #include "vssga/sim/trajectory.hpp"
 
 namespace vssga::sim {
-
-enum class Integrator { Rk4, SemiImplicitEuler };
-/// What e(k) in Ev is: the position error (default) or the 6-vector with orientation.
-enum class ErrorMeasure { Position, Pose };
-enum class DivergenceReason { None, NonFiniteState, ErrorBound, SingularJacobian, JointLimit };
 
 [[nodiscard]] const char* to_string(DivergenceReason reason) noexcept;
 
@@ -40,10 +38,12 @@ struct SimulationConfig {
   double max_condition_number = 1e8;  ///< of J (1-norm estimate); above it: diverged
   double penalty = 1e3;               ///< Ev of a diverged run
   ErrorMeasure error_measure = ErrorMeasure::Position;
+  /// Measurement, delay and torque limits between plant and controller; ideal by default.
+  ServoLoopConfig servo{};
 
   /// Range checks with the field name, including that the servo period divides the sample
-  /// period of `trajectory` and that a run has at most kMaxIntegratorSteps integrator steps.
-  /// Throws core::InputError.
+  /// period of `trajectory`, that a run has at most kMaxIntegratorSteps integrator steps, and
+  /// the servo loop's fields (ServoLoopConfig::validate). Throws core::InputError.
   void validate(const TrajectoryConfig& trajectory) const;
 };
 
@@ -57,22 +57,35 @@ struct SimulationOutcome {
   std::size_t steps = 0;                     ///< servo steps run
   int samples = 0;                           ///< error samples taken
   double max_joint_limit_excursion_rad = 0;  ///< largest excursion beyond a limit (mod 2 pi)
+  /// Per joint: the largest |torque| the controller commanded, before any clip [N m].
+  std::array<double, 6> peak_torque_nm{};
+  /// Per joint: peak_torque_nm over the torque limit (the PUMA 560's, kPuma560MaxTorqueNm,
+  /// where the loop sets none).
+  std::array<double, 6> peak_torque_ratio{};
+  /// Per joint: the fraction of the servo steps run in which the torque limit clipped.
+  std::array<double, 6> saturated_fraction{};
 };
 
-/// One recorded instant (t = 0 and every sample).
+/// One recorded instant (t = 0 and every sample, or every servo step): the plant's true state
+/// at t_s and what the servo loop did over the period that ends at t_s.
 struct TraceSample {
   double t_s;
   Vector3 desired_m;
   Vector3 actual_m;
   JointVector q, qd;
-  JointVector tau;  ///< the torque held over the period that ends at t_s (0 at t = 0)
+  JointVector tau;            ///< the torque applied over the period that ends at t_s (0 at t = 0)
+  JointVector q_measured;     ///< the angles the controller computed from (at t = 0: step 0's)
+  JointVector qd_estimated;   ///< the velocity it computed from (the plant's when exact)
+  JointVector tau_commanded;  ///< what it commanded, before the clip and the delay [N m]
 };
 
-/// Receives the full per-sample record when a caller asks for it (plots, CSV).
+/// Receives the full record when a caller asks for it (plots, CSV).
 class TraceSink {
  public:
   virtual ~TraceSink() = default;
   virtual void record(const TraceSample& sample) = 0;
+  /// Whether to record every servo step instead of t = 0 and the error samples.
+  [[nodiscard]] virtual bool every_servo_step() const { return false; }
 };
 
 /// Which instruction set runs the lanes of Simulator::run_batch.
@@ -99,10 +112,15 @@ struct LaneKernel {
 /// can).
 [[nodiscard]] LaneKernel lane_kernel_for(int lanes, std::string_view field = "lanes");
 
-/// All mutable state of one simulation. Reuse one per thread.
+/// All mutable state of one simulation: the scratch of the closed loop's kernels (the
+/// trigonometry, frames, mass matrix and factors, the Jacobian and its LU of the controller and
+/// of the plant), kept as bytes so that the kernels' types stay out of this header. Reuse one
+/// per thread; a dirty one gives the same results as a fresh one.
 struct SimulationWorkspace {
-  ControllerWorkspace controller;
-  DynamicsWorkspace plant;
+  static constexpr std::size_t kScratchBytes = 16384;
+  static constexpr std::size_t kScratchAlignment = 64;
+  SimulationWorkspace() noexcept;
+  alignas(kScratchAlignment) unsigned char scratch[kScratchBytes];
 };
 
 class Simulator {
@@ -113,19 +131,18 @@ class Simulator {
   Simulator(RobotModel plant, RobotModel controller_model, TrajectoryConfig trajectory,
             SimulationConfig config);
 
-  /// Runs one closed-loop simulation with `gains`. Allocates nothing (the trace sink aside);
-  /// thread-safe on distinct workspaces.
+  /// Runs one closed-loop simulation with `gains`: the templated loop of sim/src/kernels.hxx
+  /// in its double instantiation (one source for this path and the lanes). Allocates nothing
+  /// (the trace sink aside); thread-safe on distinct workspaces.
   [[nodiscard]] SimulationOutcome run(const Gains& gains, SimulationWorkspace& ws,
                                       TraceSink* trace = nullptr) const;
 
   /// Runs gains.size() gain sets, `kernel.width` at a time in SIMD lanes (the last chunk
   /// padded with copies of its last set), writing outcome i to out[i]; outcome i equals
-  /// run(gains[i]) bit for bit whatever the kernel. run() itself is the Eigen-based loop
-  /// (kinematics.hpp, dynamics.hpp, controller.hpp: the reference, and the faster scalar
-  /// path); run_batch runs the templated kernels (sim/src/kernels.hxx), with width 1 their
-  /// double instantiation, which the tests hold to run() bit for bit. Allocates nothing;
-  /// thread-safe. Precondition: out.size() == gains.size(), `kernel` one of
-  /// available_lane_kernels().
+  /// run(gains[i]) bit for bit whatever the kernel (the same loop on Lane<L>; the tests hold
+  /// the kernels' kinematics and dynamics, and the whole loop, to the Eigen-based functions
+  /// of kinematics.hpp, dynamics.hpp and controller.hpp). Allocates nothing; thread-safe.
+  /// Precondition: out.size() == gains.size(), `kernel` one of available_lane_kernels().
   void run_batch(std::span<const Gains> gains, std::span<SimulationOutcome> out,
                  LaneKernel kernel) const;
 
@@ -135,8 +152,8 @@ class Simulator {
   [[nodiscard]] const CaseTrajectory& trajectory() const noexcept { return trajectory_; }
   [[nodiscard]] const RobotModel& plant() const noexcept { return plant_; }
   /// Servo steps below which the desired motion of every step is tabulated at construction
-  /// (72 bytes a step: 0.36 MB for the method's 5000) and the templated kernels run; longer
-  /// runs compute it per step, and run_batch() falls back to run() (same results, slower).
+  /// (72 bytes a step: 0.36 MB for the method's 5000); longer runs compute it per step (the
+  /// same values, slower).
   static constexpr std::size_t kMaxTabulatedSteps = std::size_t{1} << 18;
 
   /// The desired motion at servo instant t = step * servo_period_s, step = 0..servo_steps():
@@ -144,20 +161,17 @@ class Simulator {
   /// simulator and shared read-only by every run, lane and thread.
   [[nodiscard]] DesiredMotion desired_at_step(std::size_t step) const noexcept;
 
+  /// The sensor noise added to the angles measured at servo step `step` [rad] (zeros without
+  /// noise): the same for every gain set, lane and thread (common random numbers).
+  [[nodiscard]] std::array<double, 6> measurement_noise_rad(std::size_t step) const;
+
  private:
   void check_path() const;
-  [[nodiscard]] SimulationOutcome run_scalar_kernel(const Gains& gains) const;
-  [[nodiscard]] double joint_limit_excursion(const JointVector& q) const noexcept;
-  /// One servo period of the plant from (q, qd) under `tau`. `frames_at_q`: the link frames of
-  /// q when already known (the controller's, see shared_kinematics_), else nullptr.
-  void integrate(JointVector& q, JointVector& qd, const JointVector& tau,
-                 const KinematicFrames* frames_at_q, DynamicsWorkspace& ws) const;
 
   RobotModel plant_;
-  ResolvedAccelerationController controller_;
+  RobotModel controller_model_;  ///< the controller's own (friction-free) model of the arm
   CaseTrajectory trajectory_;
   SimulationConfig config_;
-  DynamicsOptions plant_options_;
   JointVector initial_q_;
   std::size_t servo_steps_ = 0;
   std::size_t steps_per_sample_ = 0;
@@ -166,6 +180,7 @@ class Simulator {
   /// the controller's link frames of a state are then the plant's too, and the first forward
   /// dynamics of a servo period reuses them instead of computing the trig and frames again.
   bool shared_kinematics_ = false;
+  std::array<double, 6> torque_reference_nm_{};  ///< the denominators of peak_torque_ratio
   struct Kernels;  // flattened models and desired table of the templated kernels
   std::shared_ptr<const Kernels> kernels_;
 };

@@ -1,6 +1,7 @@
 #pragma once
 /// The record of one simulation as files: trajectory CSV and tracking plots.
 
+#include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -10,24 +11,44 @@
 
 namespace vssga::app {
 
-/// Collects every sample of a run (t = 0 and each 10 ms).
+/// Collects every sample of a run (t = 0 and each error sample), or every servo step.
 class TraceRecorder : public sim::TraceSink {
  public:
+  explicit TraceRecorder(bool every_servo_step = false) : every_servo_step_(every_servo_step) {}
   void record(const sim::TraceSample& sample) override { samples_.push_back(sample); }
+  [[nodiscard]] bool every_servo_step() const override { return every_servo_step_; }
   [[nodiscard]] const std::vector<sim::TraceSample>& samples() const noexcept { return samples_; }
 
  private:
+  bool every_servo_step_;
   std::vector<sim::TraceSample> samples_;
 };
 
-/// Writes `<prefix>trajectory.csv` (t, desired xyz, actual xyz, error xyz, q, qd, tau) and the
-/// plots `<prefix>path` (desired vs actual in the case's plane) and `<prefix>error` (error norm
-/// against time), PNG and SVG, into `dir`. `prefix` is vssga's ("" or "best_"); `title` may
-/// be any text (gnuplot_text). The CSV is written atomically (throws InputError on failure);
-/// a plot that cannot be rendered is a warning (render_plot), under `plot_options`. Returns
-/// whether both plots were rendered.
+/// What the tracking report says of the servo loop: whether to write its columns (a loop other
+/// than the ideal one), and the torque limits drawn in the torque plot (the PUMA 560's maximum
+/// torques, dashed, when the loop sets none).
+struct TrackingServo {
+  bool servo_columns = false;
+  std::array<double, 6> torque_limit_nm{
+      sim::ServoLoopConfig::kNoLimit, sim::ServoLoopConfig::kNoLimit,
+      sim::ServoLoopConfig::kNoLimit, sim::ServoLoopConfig::kNoLimit,
+      sim::ServoLoopConfig::kNoLimit, sim::ServoLoopConfig::kNoLimit};
+};
+
+/// The tracking report's view of a simulator's loop.
+[[nodiscard]] TrackingServo tracking_servo(const sim::SimulationConfig& config);
+
+/// Writes `<prefix>trajectory.csv` (t, desired xyz, actual xyz, error xyz, q, qd, tau applied;
+/// with `servo.servo_columns` also the measured angles q_m, estimated velocities qd_e and
+/// commanded torques tau_c, appended) and the plots `<prefix>path` (desired vs actual in the
+/// case's plane), `<prefix>error` (error norm against time) and `<prefix>torque` (the six
+/// applied torques with their limits), PNG and SVG, into `dir`. `prefix` is vssga's ("" or
+/// "best_"); `title` may be any text (gnuplot_text). The CSV is written atomically (throws
+/// InputError on failure); a plot that cannot be rendered is a warning (render_plot), under
+/// `plot_options`. Returns whether every plot was rendered.
 bool write_tracking_report(const std::filesystem::path& dir, const std::string& prefix,
                            const std::vector<sim::TraceSample>& samples, sim::PathPlane plane,
-                           const std::string& title, const PlotOptions& plot_options = {});
+                           const std::string& title, const PlotOptions& plot_options = {},
+                           const TrackingServo& servo = {});
 
 }  // namespace vssga::app
