@@ -9,8 +9,7 @@
 #include "vssga/app/cli/cli_values.hpp"
 #include "vssga/app/io/output_directory.hpp"
 #include "vssga/app/plot/tracking_report.hpp"
-#include "vssga/app/tune/robot_source.hpp"
-#include "vssga/app/tune/simulation_setup.hpp"
+#include "vssga/app/tune/single_simulation.hpp"
 #include "vssga/core/error.hpp"
 
 namespace vssga::app {
@@ -36,45 +35,31 @@ void run_simulate(const SimulateArguments& args) {
     if (!(gains.kv[i] > 0))
       throw core::InputError("--kv", "gains > 0", core::format_number(gains.kv[i]));
   }
-  sim::SimulationConfig config;
-  config.servo_period_s = args.servo_period_s;
-  config.substeps = args.substeps;
-  config.integrator = parse_integrator(args.integrator, "--integrator");
-  config.plant_friction =
-      args.no_friction ? sim::FrictionMode::None : parse_friction(args.friction, "--friction");
-  config.error_measure = parse_error_measure(args.error_measure, "--error");
-  config.enforce_joint_limits = args.enforce_limits;
-  if (args.case_number < 1 || args.case_number > 4) {
-    throw core::InputError("--case", "a case number 1, 2, 3 or 4",
-                           std::to_string(args.case_number));
-  }
-  const sim::TrajectoryConfig trajectory = sim::case_trajectory(args.case_number);
-  const sim::RobotModel plant = load_robot(args.robot);
-
+  SingleSimulationSettings settings;
+  settings.case_number = args.case_number;
+  settings.integrator = args.integrator;
+  settings.friction = args.no_friction ? "none" : args.friction;
+  settings.error = args.error_measure;
+  settings.servo_period_s = args.servo_period_s;
+  settings.substeps = args.substeps;
+  settings.enforce_joint_limits = args.enforce_limits;
+  settings.robot_file = args.robot;
   // Settings errors name the flag the user typed, not the configuration field behind it.
-  try {
-    config.validate(trajectory);
-  } catch (const core::InputError& e) {
-    const std::string field = e.field();
-    const std::string flag = field == "simulation.servo_period_s" ? "--servo-period"
-                             : field == "simulation.substeps"     ? "--substeps"
-                                                                  : field;
-    std::string message = e.what();
-    if (message.starts_with(field)) message.replace(0, field.size(), flag);
-    throw core::InputError(message);
-  }
-  const sim::Simulator simulator(plant, plant, trajectory, config);
+  const auto simulator = make_single_simulator(
+      settings,
+      {"--case", "--integrator", "--friction", "--error", "--servo-period", "--substeps"});
   // Created only once everything is known to be valid: a refused run leaves nothing behind.
   std::filesystem::path out_dir;
   if (!args.out.empty()) out_dir = prepare_output_directory(args.out, "--out", true);
   sim::SimulationWorkspace ws;
   TraceRecorder recorder;
   const sim::SimulationOutcome outcome =
-      simulator.run(gains, ws, args.out.empty() ? nullptr : &recorder);
+      simulator->run(gains, ws, args.out.empty() ? nullptr : &recorder);
 
   bool plotted = false;
   if (!args.out.empty()) {
-    plotted = write_tracking_report(out_dir, "", recorder.samples(), trajectory.plane,
+    plotted = write_tracking_report(out_dir, "", recorder.samples(),
+                                    simulator->trajectory().config().plane,
                                     fmt::format("case {}", args.case_number));
   }
   if (args.json) {

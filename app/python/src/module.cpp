@@ -32,10 +32,11 @@
 #include "vssga/app/io/stop_token.hpp"
 #include "vssga/app/io/text_file.hpp"
 #include "vssga/app/plot/tracking_report.hpp"
+#include "vssga/app/tune/case_simulator.hpp"
 #include "vssga/app/tune/gain_tuning_problem.hpp"
 #include "vssga/app/tune/progress_display.hpp"
 #include "vssga/app/tune/robot_source.hpp"
-#include "vssga/app/tune/simulation_setup.hpp"
+#include "vssga/app/tune/single_simulation.hpp"
 #include "vssga/app/tune/status_line.hpp"
 #include "vssga/app/tune/tune_config.hpp"
 #include "vssga/app/tune/tune_runner.hpp"
@@ -132,41 +133,13 @@ sim::JointVector per_axis_gains(const py::handle& obj, const std::string& name) 
   return v;
 }
 
-/// The simulation settings that simulate and evaluate share (the flags of `vssga simulate`).
-struct SimulationSettings {
-  std::string friction = "full", integrator = "rk4", error = "position";
-  double servo_period_s = 1e-3;
-  int substeps = 1;
-  bool enforce_limits = false;
-  std::optional<std::string> robot;
-};
-
-/// The simulator of `vssga simulate --case N` with these settings: the plant (built-in or a
-/// robot file) is also the controller's model. Errors name the Python argument.
-std::shared_ptr<const sim::Simulator> make_simulator(int case_number, const SimulationSettings& s) {
-  sim::SimulationConfig config;
-  config.servo_period_s = s.servo_period_s;
-  config.substeps = s.substeps;
-  config.integrator = app::parse_integrator(s.integrator, "integrator");
-  config.plant_friction = app::parse_friction(s.friction, "friction");
-  config.error_measure = app::parse_error_measure(s.error, "error");
-  config.enforce_joint_limits = s.enforce_limits;
-  if (case_number < 1 || case_number > 4)
-    throw core::InputError("case", "a case number 1, 2, 3 or 4", std::to_string(case_number));
-  const sim::TrajectoryConfig trajectory = sim::case_trajectory(case_number);
-  const sim::RobotModel plant = app::load_robot(s.robot.value_or(""));
-  try {
-    config.validate(trajectory);
-  } catch (const core::InputError& e) {
-    const std::string field = e.field();
-    const std::string name = field == "simulation.servo_period_s" ? "servo_period_s"
-                             : field == "simulation.substeps"     ? "substeps"
-                                                                  : field;
-    std::string message = e.what();
-    if (message.starts_with(field)) message.replace(0, field.size(), name);
-    throw core::InputError(message);
-  }
-  return std::make_shared<const sim::Simulator>(plant, plant, trajectory, config);
+/// The simulator of `vssga simulate --case N` with these settings (the flags of `vssga
+/// simulate`, which simulate and evaluate share); errors name the Python argument.
+std::shared_ptr<const sim::Simulator> make_simulator(int case_number,
+                                                     app::SingleSimulationSettings settings) {
+  settings.case_number = case_number;
+  return app::make_single_simulator(
+      settings, {"case", "integrator", "friction", "error", "servo_period_s", "substeps"});
 }
 
 template <typename Matrix>
@@ -185,7 +158,7 @@ py::array_t<double> to_numpy(const Matrix& m) {
 // ---- simulate, evaluate, dynamics ------------------------------------------------------------
 
 py::dict simulate(int case_number, const py::object& kp, const py::object& kv,
-                  const SimulationSettings& settings, bool trace) {
+                  const app::SingleSimulationSettings& settings, bool trace) {
   sim::Gains gains;
   gains.kp = per_axis_gains(kp, "kp");
   gains.kv = per_axis_gains(kv, "kv");
@@ -235,7 +208,7 @@ py::dict simulate(int case_number, const py::object& kp, const py::object& kv,
 }
 
 py::tuple evaluate(const py::object& gains_obj, int case_number, std::int64_t threads, int lanes,
-                   const SimulationSettings& settings) {
+                   const app::SingleSimulationSettings& settings) {
   const auto gains = real_array(gains_obj, "gains");
   if (gains.ndim() != 2 || gains.shape(1) != static_cast<py::ssize_t>(kGainCount)) {
     throw core::InputError("gains", "an array of shape (N, 12): Kv_1..Kv_6, Kp_1..Kp_6 per row",
@@ -481,13 +454,10 @@ std::vector<std::pair<int, ga::GaState>> tune_in_memory(const app::TuneConfig& c
                                                         const app::StopToken& stop, bool& stopped) {
   std::vector<std::pair<int, ga::GaState>> results;
   const sim::SimulationConfig sim_config = app::make_simulation_config(config);
-  const sim::RobotModel controller_model =
-      sim::puma560().with_model_error(config.mass_scale, config.inertia_scale, config.payload_kg);
+  const sim::RobotModel robot = app::tuning_robot(config);
   app::ProgressDisplay display(stderr, quiet);
   for (const int case_number : config.cases) {
-    auto simulator = std::make_shared<const sim::Simulator>(
-        sim::puma560(), controller_model, app::make_trajectory_config(config, case_number),
-        sim_config);
+    const auto simulator = app::make_case_simulator(config, robot, case_number);
     const app::GainTuningProblem simulation_problem(simulator, lanes);
     const core::ContainedProblem problem(simulation_problem, sim_config.penalty,
                                          app::log_first_failure(case_number));
@@ -632,7 +602,6 @@ py::object tune(const py::object& config_obj, const std::optional<std::vector<st
 
 PYBIND11_MODULE(_vssga, m) {
   using namespace vssga;
-  using python::SimulationSettings;
   namespace py = pybind11;
   m.doc() = "vssga's simulator, batch evaluator and tuner (see the package vssga).";
   // Log lines on stderr, like the tool's, after ending tune()'s live status line (also on
@@ -648,14 +617,14 @@ PYBIND11_MODULE(_vssga, m) {
   const auto settings = [](std::string friction, std::string integrator, double servo_period_s,
                            int substeps, std::string error, bool enforce_limits,
                            std::optional<std::string> robot) {
-    SimulationSettings s;
+    app::SingleSimulationSettings s;
     s.friction = std::move(friction);
     s.integrator = std::move(integrator);
     s.servo_period_s = servo_period_s;
     s.substeps = substeps;
     s.error = std::move(error);
-    s.enforce_limits = enforce_limits;
-    s.robot = std::move(robot);
+    s.enforce_joint_limits = enforce_limits;
+    s.robot_file = robot.value_or("");
     return s;
   };
   m.def(

@@ -12,10 +12,10 @@
 #include "vssga/app/io/fnv1a.hpp"
 #include "vssga/app/io/toml_schema.hpp"
 #include "vssga/app/tune/algorithm_choice.hpp"
+#include "vssga/app/tune/case_simulator.hpp"
 #include "vssga/app/tune/simulation_setup.hpp"
 #include "vssga/core/error.hpp"
 #include "vssga/sim/inverse_kinematics.hpp"
-#include "vssga/sim/puma560.hpp"
 
 namespace vssga::app {
 namespace {
@@ -301,12 +301,11 @@ void TuneConfig::validate() const {
   // Finally what only a simulator knows: the controller's model (model_error) and, for every
   // case, a path the arm can follow (inverse kinematics along it). Checked here, before a
   // run creates a single file, rather than half-way through a run.
-  const sim::RobotModel controller_model =
-      sim::puma560().with_model_error(mass_scale, inertia_scale, payload_kg);
+  const sim::RobotModel robot = tuning_robot(*this);
+  (void)controller_model(*this, robot);  // a model_error field, named without a case
   for (const int c : cases) {
     try {
-      (void)sim::Simulator(sim::puma560(), controller_model, make_trajectory_config(*this, c),
-                           simulation);
+      (void)make_case_simulator(*this, robot, c);
     } catch (const InputError& e) {
       if (cases.size() == 1) throw;
       throw e.with_context(fmt::format("case {}", c));

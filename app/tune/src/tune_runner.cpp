@@ -15,6 +15,7 @@
 #include "vssga/app/io/text_file.hpp"
 #include "vssga/app/plot/tracking_report.hpp"
 #include "vssga/app/tune/algorithm_choice.hpp"
+#include "vssga/app/tune/case_simulator.hpp"
 #include "vssga/app/tune/checkpoint.hpp"
 #include "vssga/app/tune/gain_tuning_problem.hpp"
 #include "vssga/app/tune/progress_display.hpp"
@@ -25,7 +26,6 @@
 #include "vssga/core/contained_problem.hpp"
 #include "vssga/core/error.hpp"
 #include "vssga/ga/genetic_algorithm.hpp"
-#include "vssga/sim/puma560.hpp"
 
 namespace vssga::app {
 namespace {
@@ -102,8 +102,7 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
   core::write_file_atomically(run_dir / layout::kConfig, to_toml(config));
   const std::size_t threads = options.threads == 0 ? core::default_thread_count() : options.threads;
   const sim::SimulationConfig sim_config = make_simulation_config(config);
-  const sim::RobotModel controller_model =
-      sim::puma560().with_model_error(config.mass_scale, config.inertia_scale, config.payload_kg);
+  const sim::RobotModel robot = tuning_robot(config);
 
   ProgressDisplay display(stderr, options.quiet);
   for (std::size_t case_index = 0; case_index < config.cases.size(); ++case_index) {
@@ -119,8 +118,7 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
       display.message(fmt::format("case {}: already finished, skipped", case_number));
       continue;
     }
-    auto simulator = std::make_shared<const sim::Simulator>(
-        sim::puma560(), controller_model, make_trajectory_config(config, case_number), sim_config);
+    const auto simulator = make_case_simulator(config, robot, case_number);
     const GainTuningProblem simulation_problem(simulator, lanes);
     // An evaluation that throws or returns a non-finite Ev gets the penalty (and counts as
     // diverged) instead of ending the run; the first one is logged with its gains.

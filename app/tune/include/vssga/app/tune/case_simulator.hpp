@@ -1,0 +1,31 @@
+#pragma once
+/// The simulator of one case of a tuning configuration: the one place that puts a case
+/// together (plant, controller model, trajectory, simulation settings), for the validation of
+/// a configuration, `vssga tune` and Python's tune.
+
+#include <memory>
+
+#include "vssga/app/tune/tune_config.hpp"
+#include "vssga/sim/robot_model.hpp"
+#include "vssga/sim/simulator.hpp"
+
+namespace vssga::app {
+
+/// The arm that a configuration's cases are tuned on: the built-in PUMA 560, since a tuning
+/// configuration names no robot file (`vssga simulate --robot` and `vssga dynamics --robot` are
+/// the commands that take one; robot_source.hpp).
+[[nodiscard]] sim::RobotModel tuning_robot(const TuneConfig& config);
+
+/// The controller's own model of `robot`: the configuration's [model_error] applied to it.
+/// Throws core::InputError naming the model_error field that the perturbed model refuses.
+[[nodiscard]] sim::RobotModel controller_model(const TuneConfig& config,
+                                               const sim::RobotModel& robot);
+
+/// Case `case_number` of `config`: `robot` as the plant, controller_model(config, robot) in
+/// the controller, make_trajectory_config(config, case_number) and
+/// make_simulation_config(config). Throws core::InputError as sim::Simulator does (a path the
+/// arm cannot follow, a settings field) and as controller_model.
+[[nodiscard]] std::shared_ptr<const sim::Simulator> make_case_simulator(
+    const TuneConfig& config, const sim::RobotModel& robot, int case_number);
+
+}  // namespace vssga::app

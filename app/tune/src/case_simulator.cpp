@@ -1,0 +1,23 @@
+#include "vssga/app/tune/case_simulator.hpp"
+
+#include "vssga/sim/puma560.hpp"
+
+namespace vssga::app {
+
+sim::RobotModel tuning_robot(const TuneConfig& /*config*/) {
+  return sim::puma560();
+}
+
+sim::RobotModel controller_model(const TuneConfig& config, const sim::RobotModel& robot) {
+  return robot.with_model_error(config.mass_scale, config.inertia_scale, config.payload_kg);
+}
+
+std::shared_ptr<const sim::Simulator> make_case_simulator(const TuneConfig& config,
+                                                          const sim::RobotModel& robot,
+                                                          int case_number) {
+  return std::make_shared<const sim::Simulator>(robot, controller_model(config, robot),
+                                                make_trajectory_config(config, case_number),
+                                                make_simulation_config(config));
+}
+
+}  // namespace vssga::app
