@@ -29,7 +29,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using namespace pagmo_adapter;
 
-/// One case of a pagmo algorithm (BaselineCase). Generation 0 is the VSS-GA's initial
+/// One case of a pagmo algorithm (TuningCase). Generation 0 is the VSS-GA's initial
 /// population; then pagmo evolves it one generation per step() while a whole generation fits
 /// the budget.
 ///
@@ -45,7 +45,7 @@ using namespace pagmo_adapter;
 /// public interface, in the time of pagmo's bookkeeping alone. A hash of every point pagmo
 /// asked for checks that the replay retraced the run, so a checkpoint that pagmo does not
 /// retrace (another pagmo, edited costs) is refused, never continued from a wrong state.
-class PagmoCase final : public BaselineCase {
+class PagmoCase final : public TuningCase {
  public:
   PagmoCase(const TuneConfig& config, const core::EvaluationProblem& problem,
             core::BatchEvaluator& evaluator, const CheckpointContents* resume,
@@ -238,11 +238,11 @@ void register_pagmo_baselines() noexcept {
   set_baseline_starter(&start_pagmo_baseline);
 }
 
-std::unique_ptr<BaselineCase> start_pagmo_baseline(const TuneConfig& config,
-                                                   const core::EvaluationProblem& problem,
-                                                   core::BatchEvaluator& evaluator,
-                                                   const CheckpointContents* resume,
-                                                   const BaselineCase::Observer& observer) {
+std::unique_ptr<TuningCase> start_pagmo_baseline(const TuneConfig& config,
+                                                 const core::EvaluationProblem& problem,
+                                                 core::BatchEvaluator& evaluator,
+                                                 const CheckpointContents* resume,
+                                                 const TuningCase::Observer& observer) {
   return std::make_unique<PagmoCase>(config, problem, evaluator, resume, observer);
 }
 

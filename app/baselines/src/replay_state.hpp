@@ -1,5 +1,5 @@
 #pragma once
-// What a pagmo case saves in its checkpoint besides the GA state (BaselineCase::saved_state),
+// What a pagmo case saves in its checkpoint besides the GA state (TuningCase::saved_state),
 // and its parsing: the algorithm, pagmo's version, the evolve calls, a hash of the points and
 // every cost handed to pagmo (private to the baselines room; PagmoCase says why a replay).
 
@@ -11,7 +11,7 @@
 
 namespace vssga::app::pagmo_adapter {
 
-/// What a checkpoint holds of a case besides its GA state (BaselineCase::saved_state): a JSON
+/// What a checkpoint holds of a case besides its GA state (TuningCase::saved_state): a JSON
 /// object, the costs as one string of 16-hex-digit bit patterns.
 inline constexpr const char* kSavedFormat = "vssga-pagmo-replay-1";
 

@@ -13,7 +13,6 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
-#include <spdlog/spdlog.h>
 #include <toml++/toml.h>
 
 #include <cmath>
@@ -32,18 +31,15 @@
 #include "vssga/app/io/stop_token.hpp"
 #include "vssga/app/io/text_file.hpp"
 #include "vssga/app/plot/tracking_report.hpp"
-#include "vssga/app/tune/case_simulator.hpp"
 #include "vssga/app/tune/gain_tuning_problem.hpp"
-#include "vssga/app/tune/progress_display.hpp"
 #include "vssga/app/tune/robot_source.hpp"
 #include "vssga/app/tune/single_simulation.hpp"
 #include "vssga/app/tune/status_line.hpp"
 #include "vssga/app/tune/tune_config.hpp"
 #include "vssga/app/tune/tune_runner.hpp"
 #include "vssga/core/batch_evaluator.hpp"
-#include "vssga/core/contained_problem.hpp"
 #include "vssga/core/error.hpp"
-#include "vssga/ga/genetic_algorithm.hpp"
+#include "vssga/ga/ga_state.hpp"
 #include "vssga/sim/dynamics.hpp"
 #include "vssga/sim/kinematics.hpp"
 #include "vssga/sim/puma560.hpp"
@@ -447,55 +443,6 @@ py::dict case_result(int case_number, const ga::GaState& state) {
   return d;
 }
 
-/// The GA of every case without files (tune(out=None)): the loop of app::run_tuning, its
-/// checkpoints and outputs left out. Stops between generations when `stop` is requested.
-std::vector<std::pair<int, ga::GaState>> tune_in_memory(const app::TuneConfig& config,
-                                                        std::size_t threads, int lanes, bool quiet,
-                                                        const app::StopToken& stop, bool& stopped) {
-  std::vector<std::pair<int, ga::GaState>> results;
-  const sim::SimulationConfig sim_config = app::make_simulation_config(config);
-  const sim::RobotModel robot = app::tuning_robot(config);
-  app::ProgressDisplay display(stderr, quiet);
-  for (const int case_number : config.cases) {
-    const auto simulator = app::make_case_simulator(config, robot, case_number);
-    const app::GainTuningProblem simulation_problem(simulator, lanes);
-    const core::ContainedProblem problem(simulation_problem, sim_config.penalty,
-                                         app::log_first_failure(case_number));
-    core::BatchEvaluator evaluator(problem, threads);
-    const ga::GeneticAlgorithm algorithm(app::make_ga_config(config), problem, evaluator);
-    ga::GaState state = algorithm.initialize();
-    const auto report = [&](const ga::GenerationRecord& r) {
-      app::ProgressSample sample;
-      sample.case_number = case_number;
-      sample.generation = r.generation;
-      sample.generations = static_cast<int>(config.generations);
-      sample.best_ev = r.best_cost;
-      sample.vss_state = r.vss_state;
-      sample.evaluations_per_s =
-          r.wall_time_s > 0 ? static_cast<double>(r.evaluations) / r.wall_time_s : 0;
-      display.update(sample);
-    };
-    while (!algorithm.finished(state)) {
-      if (stop.stop_requested()) {
-        display.close_line();
-        stopped = true;
-        return results;
-      }
-      algorithm.step(state, report);
-    }
-    if (problem.failures() > 0) {
-      spdlog::warn(
-          "case {}: {} evaluations failed (exception or non-finite Ev) and were given the "
-          "penalty {}",
-          case_number, problem.failures(), sim_config.penalty);
-    }
-    display.finish_case(fmt::format("case {}: best Ev {:.6f} after {} evaluations", case_number,
-                                    state.best.result.cost, state.evaluations));
-    results.emplace_back(case_number, std::move(state));
-  }
-  return results;
-}
-
 /// tune(): returns the list of case results for out=None, or None after a run into a directory
 /// (vssga/__init__.py reads the directory).
 py::object tune(const py::object& config_obj, const std::optional<std::vector<std::int64_t>>& cases,
@@ -567,15 +514,13 @@ py::object tune(const py::object& config_obj, const std::optional<std::vector<st
       }
     }
   }
-  const std::size_t thread_count =
-      threads == 0 ? core::default_thread_count() : static_cast<std::size_t>(threads);
   app::StopSource stop;
+  app::TuneRunOptions options;
+  options.threads = threads == 0 ? core::default_thread_count() : static_cast<std::size_t>(threads);
+  options.lanes = lanes;
+  options.stop = app::StopToken(stop);
+  options.quiet = !progress;
   if (!dir.empty()) {
-    app::TuneRunOptions options;
-    options.threads = thread_count;
-    options.lanes = lanes;
-    options.stop = app::StopToken(stop);
-    options.quiet = !progress;
     options.stop_after_generation = stop_after_generation;
     int status = 0;
     const bool pending =
@@ -583,17 +528,12 @@ py::object tune(const py::object& config_obj, const std::optional<std::vector<st
     if (pending || status == 130) raise_interrupt(pending);
     return py::none();
   }
-  bool stopped = false;
-  std::vector<std::pair<int, ga::GaState>> states;
-  const bool pending = run_interruptible(
-      [&] {
-        states = tune_in_memory(config, thread_count, app::run_lanes(config, lanes, "lanes"),
-                                !progress, app::StopToken(stop), stopped);
-      },
-      stop);
-  if (pending || stopped) raise_interrupt(pending);
+  app::InMemoryTuning tuned;
+  const bool pending =
+      run_interruptible([&] { tuned = app::run_tuning_in_memory(config, options); }, stop);
+  if (pending || tuned.stopped) raise_interrupt(pending);
   py::list results;
-  for (const auto& [case_number, state] : states) results.append(case_result(case_number, state));
+  for (const app::TunedCase& c : tuned.cases) results.append(case_result(c.case_number, c.state));
   return results;
 }
 

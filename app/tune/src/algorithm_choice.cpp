@@ -8,8 +8,10 @@
 #include <atomic>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
+#include "vssga/app/tune/ga_case.hpp"
 #include "vssga/core/error.hpp"
 
 namespace vssga::app {
@@ -89,6 +91,38 @@ void check_algorithm_settings(const TuneConfig& config) {
 std::size_t evaluation_budget(const TuneConfig& config) {
   return static_cast<std::size_t>(config.population) *
          static_cast<std::size_t>(config.generations + 1);
+}
+
+WorkUnit work_unit(const TuneConfig& config) {
+  return is_baseline(config) ? WorkUnit::Evaluation : WorkUnit::Generation;
+}
+
+std::unique_ptr<TuningCase> start_tuning_case(const TuneConfig& config,
+                                              const core::EvaluationProblem& problem,
+                                              core::BatchEvaluator& evaluator,
+                                              CheckpointContents* resume,
+                                              const std::string& resume_name,
+                                              const TuningCase::Observer& observer) {
+  if (is_baseline(config)) {
+    const BaselineStarter start = require_baseline_starter();
+    if (resume == nullptr) return start(config, problem, evaluator, nullptr, observer);
+    try {
+      return start(config, problem, evaluator, resume, observer);
+    } catch (const std::invalid_argument& e) {
+      throw core::InputError(
+          resume_name,
+          fmt::format("a state of this {} run that can be continued", config.algorithm), e.what());
+    }
+  }
+  if (resume == nullptr) {
+    return std::make_unique<GaCase>(make_ga_config(config), problem, evaluator, std::nullopt);
+  }
+  try {
+    return std::make_unique<GaCase>(make_ga_config(config), problem, evaluator,
+                                    std::move(resume->state));
+  } catch (const std::invalid_argument& e) {
+    throw core::InputError(resume_name, "a GA state of this configuration", e.what());
+  }
 }
 
 void set_baseline_starter(BaselineStarter starter) noexcept {

@@ -2,30 +2,27 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
-#include <algorithm>
 #include <chrono>
-#include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <utility>
 
-#include "vssga/app/io/duration.hpp"
 #include "vssga/app/io/output_directory.hpp"
 #include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/io/text_file.hpp"
 #include "vssga/app/plot/tracking_report.hpp"
 #include "vssga/app/tune/algorithm_choice.hpp"
+#include "vssga/app/tune/case_loop.hpp"
 #include "vssga/app/tune/case_simulator.hpp"
 #include "vssga/app/tune/checkpoint.hpp"
 #include "vssga/app/tune/gain_tuning_problem.hpp"
 #include "vssga/app/tune/progress_display.hpp"
-#include "vssga/app/tune/robot_source.hpp"
 #include "vssga/app/tune/tune_outputs.hpp"
 #include "vssga/core/atomic_file.hpp"
 #include "vssga/core/batch_evaluator.hpp"
-#include "vssga/core/contained_problem.hpp"
 #include "vssga/core/error.hpp"
-#include "vssga/ga/genetic_algorithm.hpp"
+#include "vssga/sim/simulator.hpp"
 
 namespace vssga::app {
 namespace {
@@ -66,6 +63,166 @@ void check_checkpoint_kind(const CheckpointContents& contents, const TuneConfig&
   }
 }
 
+/// The files of one case in a run directory: its checkpoint, kept current while the case runs,
+/// and its outputs once it finished (best.json last: its presence marks the case finished).
+class CaseDirectory final : public CaseRecorder {
+ public:
+  CaseDirectory(const TuneConfig& config, const std::filesystem::path& run_dir, int case_number,
+                const std::string& hash, const TuneRunOptions& options, ProgressDisplay& display)
+      : config_(config),
+        run_dir_(run_dir),
+        case_dir_(layout::case_dir(run_dir, case_number)),
+        checkpoint_(case_dir_ / layout::kCheckpoint),
+        owner_{hash, case_number},
+        options_(options),
+        display_(display),
+        original_(make_ga_config(config).space),
+        unit_(work_unit(config)) {}
+
+  std::optional<ResumePoint> resume_point() override {
+    if (!std::filesystem::exists(checkpoint_)) return std::nullopt;
+    ResumePoint point{read_checkpoint_contents(checkpoint_, owner_),
+                      fmt::format("checkpoint {}", checkpoint_.string())};
+    check_checkpoint_kind(point.contents, config_, point.name);
+    return point;
+  }
+
+  void started(const TuningCase& tuning_case, bool resumed) override {
+    if (!resumed) {
+      save(tuning_case);
+      return;
+    }
+    // What the checkpoint on disk holds: the state before generation `saved_generation_`.
+    saved_generation_ = tuning_case.state().next_generation;
+    saved_evaluations_ = tuning_case.state().evaluations;
+    saved_at_ = std::chrono::steady_clock::now();
+    display_.message(fmt::format("case {}: resuming after generation {}", owner_.case_number,
+                                 saved_generation_ - 1));
+  }
+
+  // A checkpoint after the generation that finishes the case (so that a stop in the plots
+  // resumes there), and otherwise once options.checkpoint_interval (by default
+  // kCheckpointInterval) has passed since the last one: a checkpoint holds the whole state, so
+  // one per generation would cost about 5 % of a default run. A case that counts evaluations
+  // (WorkUnit) waits besides for a population's worth of them since its last checkpoint: sea
+  // makes one offspring a generation, about 20 000 in a default run. A stop writes one too.
+  void stepped(const TuningCase& tuning_case) override {
+    const bool due = [&] {
+      if (tuning_case.finished()) return true;
+      if (std::chrono::steady_clock::now() - saved_at_ < options_.checkpoint_interval) return false;
+      return unit_ == WorkUnit::Generation ||
+             tuning_case.state().evaluations - saved_evaluations_ >=
+                 static_cast<std::size_t>(config_.population);
+    }();
+    if (due) save(tuning_case);
+  }
+
+  void stopped(const TuningCase& tuning_case, std::size_t failures) override {
+    const ga::GaState& state = tuning_case.state();
+    if (state.next_generation != saved_generation_) save(tuning_case);
+    write_history_files(case_dir_, state, original_);
+    if (failures > 0) {
+      spdlog::warn("case {}: {} evaluations failed in this session and were given the penalty",
+                   owner_.case_number, failures);
+    }
+    if (!options_.quiet)
+      spdlog::warn("stopped after generation {} of case {}; resume with: vssga tune --resume {}",
+                   state.next_generation - 1, owner_.case_number, run_dir_.string());
+  }
+
+  bool finished(const TuningCase& tuning_case, const sim::Simulator& simulator) override {
+    const ga::GaState& state = tuning_case.state();
+    write_history_files(case_dir_, state, original_);
+    // gnuplot is killed on a stop request (and past its time limit), so a signal during the
+    // plots is honoured at once.
+    const PlotOptions plot_options{options_.stop, {}};
+    write_tune_plots(case_dir_, state, original_, owner_.case_number, plot_options);
+    // Tracking of the best gains, for the plots (and the CSV behind them).
+    TraceRecorder recorder;
+    sim::SimulationWorkspace ws;
+    (void)simulator.run(gains_from_point(state.best.x), ws, &recorder);
+    (void)write_tracking_report(
+        case_dir_, "best_", recorder.samples(), simulator.trajectory().config().plane,
+        fmt::format("case {} best gains", owner_.case_number), plot_options);
+    if (options_.stop.stop_requested()) {
+      // Stopped in the plots: the checkpoint (of the finished case) stays and best.json is not
+      // written, so a resume renders the plots and finishes the case.
+      if (!options_.quiet)
+        spdlog::warn("stopped while plotting case {}; resume with: vssga tune --resume {}",
+                     owner_.case_number, run_dir_.string());
+      return false;
+    }
+    // best.json last: its presence marks the case finished.
+    write_best_json(case_dir_, state, config_, owner_.case_number, owner_.config_hash,
+                    tuning_case.info());
+    std::filesystem::remove(checkpoint_);
+    return true;
+  }
+
+ private:
+  void save(const TuningCase& tuning_case) {
+    const ga::GaState& s = tuning_case.state();
+    write_checkpoint(checkpoint_, s, owner_, tuning_case.saved_state());
+    saved_generation_ = s.next_generation;
+    saved_evaluations_ = s.evaluations;
+    saved_at_ = std::chrono::steady_clock::now();
+  }
+
+  const TuneConfig& config_;
+  const std::filesystem::path& run_dir_;
+  const std::filesystem::path case_dir_, checkpoint_;
+  const CheckpointOwner owner_;
+  const TuneRunOptions& options_;
+  ProgressDisplay& display_;
+  const ga::SearchSpace original_;
+  const WorkUnit unit_;
+  int saved_generation_ = 0;
+  std::size_t saved_evaluations_ = 0;
+  std::chrono::steady_clock::time_point saved_at_;
+};
+
+/// An in-memory run's cases: the final state of each, nothing written.
+class CaseStates final : public CaseRecorder {
+ public:
+  CaseStates(int case_number, std::vector<TunedCase>& cases)
+      : case_number_(case_number), cases_(cases) {}
+  std::optional<ResumePoint> resume_point() override { return std::nullopt; }
+  void started(const TuningCase&, bool) override {}
+  void stepped(const TuningCase&) override {}
+  void stopped(const TuningCase&, std::size_t) override {}
+  bool finished(const TuningCase& tuning_case, const sim::Simulator&) override {
+    cases_.push_back({case_number_, tuning_case.state()});
+    return true;
+  }
+
+ private:
+  int case_number_;
+  std::vector<TunedCase>& cases_;
+};
+
+/// What every run checks before it writes anything: a lane width this CPU cannot run, and a
+/// build or installation without the baselines, are refused. Returns the lane width.
+int check_run_can_start(const TuneConfig& config, const TuneRunOptions& options) {
+  const int lanes = run_lanes(config, options.lanes, "lanes");
+  if (is_baseline(config)) (void)require_baseline_starter();
+  return lanes;
+}
+
+/// Case `config.cases[case_index]` of a run with `options`.
+CaseRun case_run(const TuneConfig& config, const sim::RobotModel& robot,
+                 const TuneRunOptions& options, int lanes, std::size_t case_index,
+                 ProgressDisplay& display) {
+  return {config,
+          robot,
+          config.cases[case_index],
+          config.cases.size() - case_index - 1,
+          options.threads == 0 ? core::default_thread_count() : options.threads,
+          lanes,
+          options.stop,
+          options.stop_after_generation,
+          display};
+}
+
 }  // namespace
 
 int run_lanes(const TuneConfig& config, std::optional<int> lanes, std::string_view option) {
@@ -77,10 +234,7 @@ int run_lanes(const TuneConfig& config, std::optional<int> lanes, std::string_vi
 int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
                const TuneRunOptions& options) {
   const std::string hash = config_hash(config);
-  // Before anything is written: a lane width this CPU cannot run, and a build or installation
-  // without the baselines, are refused.
-  const int lanes = run_lanes(config, options.lanes, "lanes");
-  const BaselineStarter baseline = is_baseline(config) ? require_baseline_starter() : nullptr;
+  const int lanes = check_run_can_start(config, options);
   std::filesystem::create_directories(run_dir);
   // One process per run directory; under the lock, any temporary file is a leftover of a
   // killed run (never read: only complete files are renamed into place) and is removed.
@@ -100,14 +254,10 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
     }
   }
   core::write_file_atomically(run_dir / layout::kConfig, to_toml(config));
-  const std::size_t threads = options.threads == 0 ? core::default_thread_count() : options.threads;
-  const sim::SimulationConfig sim_config = make_simulation_config(config);
   const sim::RobotModel robot = tuning_robot(config);
-
   ProgressDisplay display(stderr, options.quiet);
   for (std::size_t case_index = 0; case_index < config.cases.size(); ++case_index) {
     const int case_number = config.cases[case_index];
-    const std::size_t cases_after = config.cases.size() - case_index - 1;
     const std::filesystem::path case_dir = layout::case_dir(run_dir, case_number);
     std::filesystem::create_directories(case_dir);
     core::remove_temporary_files(case_dir);
@@ -118,179 +268,29 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
       display.message(fmt::format("case {}: already finished, skipped", case_number));
       continue;
     }
-    const auto simulator = make_case_simulator(config, robot, case_number);
-    const GainTuningProblem simulation_problem(simulator, lanes);
-    // An evaluation that throws or returns a non-finite Ev gets the penalty (and counts as
-    // diverged) instead of ending the run; the first one is logged with its gains.
-    const core::ContainedProblem problem(simulation_problem, sim_config.penalty,
-                                         log_first_failure(case_number));
-    core::BatchEvaluator evaluator(problem, threads);
-    const ga::GaConfig ga_config = make_ga_config(config);
-    double elapsed_s = 0;
-    int generations_timed = 0;
-    // A baseline's progress counts evaluations: so far in the case, and in this session.
-    std::size_t evaluations_done = 0, session_evaluations = 0;
-    const auto report = [&](const ga::GenerationRecord& r) {
-      elapsed_s += r.wall_time_s;
-      ++generations_timed;
-      ProgressSample sample;
-      sample.case_number = case_number;
-      sample.generation = r.generation;
-      sample.generations = config.generations;
-      sample.best_ev = r.best_cost;
-      sample.vss_state = r.vss_state;
-      sample.gains_outside = static_cast<int>(ga_config.space.count_outside(r.best_x));
-      if (baseline) {
-        evaluations_done += r.evaluations;
-        session_evaluations += r.evaluations;
-        sample.evaluations = evaluations_done;
-        sample.evaluation_budget = evaluation_budget(config);
-        estimate_from_evaluations(sample, session_evaluations, elapsed_s, cases_after);
-        display.update(sample);
-        return;
-      }
-      sample.evaluations_per_s =
-          r.wall_time_s > 0 ? static_cast<double>(r.evaluations) / r.wall_time_s : 0;
-      // Estimates from this session's generations (a resumed case has no earlier timings).
-      const double per_generation = elapsed_s / generations_timed;
-      sample.case_eta_s = std::max(0.0, (config.generations - r.generation) * per_generation);
-      sample.job_eta_s = sample.case_eta_s + static_cast<double>(cases_after) *
-                                                 (config.generations + 1) * per_generation;
-      display.update(sample);
-    };
-    const auto checkpoint = case_dir / layout::kCheckpoint;
-    const CheckpointOwner owner{hash, case_number};
-    const ga::GeneticAlgorithm algorithm(ga_config, problem, evaluator);
-    // The VSS-GA's state is `ga_state`; a baseline keeps its own in `baseline_case`.
-    ga::GaState ga_state;
-    std::unique_ptr<BaselineCase> baseline_case;
-    const auto current_state = [&]() -> const ga::GaState& {
-      return baseline_case ? baseline_case->state() : ga_state;
-    };
-    // What the checkpoint on disk holds: the state before generation `saved_generation`.
-    int saved_generation = 0;
-    std::size_t saved_evaluations = 0;
-    std::chrono::steady_clock::time_point saved_at;
-    const auto save = [&] {
-      const ga::GaState& s = current_state();
-      write_checkpoint(checkpoint, s, owner,
-                       baseline_case ? baseline_case->saved_state() : std::string());
-      saved_generation = s.next_generation;
-      saved_evaluations = s.evaluations;
-      saved_at = std::chrono::steady_clock::now();
-    };
-    if (std::filesystem::exists(checkpoint)) {
-      CheckpointContents saved = read_checkpoint_contents(checkpoint, owner);
-      const std::string file = fmt::format("checkpoint {}", checkpoint.string());
-      check_checkpoint_kind(saved, config, file);
-      if (baseline) {
-        try {
-          baseline_case = baseline(config, problem, evaluator, &saved, report);
-        } catch (const std::invalid_argument& e) {
-          throw core::InputError(
-              file, fmt::format("a state of this {} run that can be continued", config.algorithm),
-              e.what());
-        }
-      } else {
-        ga_state = std::move(saved.state);
-        try {
-          algorithm.check_compatible(ga_state);
-        } catch (const std::invalid_argument& e) {
-          throw core::InputError(file, "a GA state of this configuration", e.what());
-        }
-      }
-      saved_generation = current_state().next_generation;
-      saved_evaluations = current_state().evaluations;
-      saved_at = std::chrono::steady_clock::now();
-      evaluations_done = saved_evaluations;
-      display.message(
-          fmt::format("case {}: resuming after generation {}", case_number, saved_generation - 1));
-    } else {
-      if (baseline) {
-        baseline_case = baseline(config, problem, evaluator, nullptr, report);
-      } else {
-        ga_state = algorithm.initialize();
-      }
-      save();
-    }
-    // A checkpoint after the generation that finishes the case (so that a stop in the plots
-    // resumes there), and otherwise once options.checkpoint_interval (by default
-    // kCheckpointInterval) has passed since the last one:
-    // a checkpoint holds the whole state, so one per generation would cost about 5 % of a
-    // default run. A baseline waits besides for a population's worth of evaluations since its
-    // last checkpoint: sea makes one offspring a generation, about 20 000 in a default run.
-    // A stop writes one too (below).
-    const auto checkpoint_due = [&] {
-      if (baseline_case ? baseline_case->finished() : algorithm.finished(ga_state)) return true;
-      if (std::chrono::steady_clock::now() - saved_at < options.checkpoint_interval) return false;
-      return !baseline_case ||
-             current_state().evaluations - saved_evaluations >= ga_config.population;
-    };
-    while (true) {
-      const bool hook = options.stop_after_generation &&
-                        current_state().next_generation - 1 >= *options.stop_after_generation;
-      if (options.stop.stop_requested() || hook) {
-        if (current_state().next_generation != saved_generation) save();
-        display.close_line();
-        write_history_files(case_dir, current_state(), ga_config.space);
-        if (problem.failures() > 0) {
-          spdlog::warn("case {}: {} evaluations failed in this session and were given the penalty",
-                       case_number, problem.failures());
-        }
-        if (!options.quiet)
-          spdlog::warn(
-              "stopped after generation {} of case {}; resume with: vssga tune --resume {}",
-              current_state().next_generation - 1, case_number, run_dir.string());
-        return 130;
-      }
-      if (baseline_case ? baseline_case->finished() : algorithm.finished(ga_state)) break;
-      if (baseline_case) {
-        baseline_case->step(report);
-      } else {
-        algorithm.step(ga_state, report);
-      }
-      if (checkpoint_due()) save();
-    }
-    const ga::GaState& state = current_state();
-    const std::vector<std::pair<std::string, std::string>> baseline_info =
-        baseline_case ? baseline_case->info() : std::vector<std::pair<std::string, std::string>>{};
-    // The live line stays open through the plots: finish_case replaces it with the case's
-    // final line, and anything logged meanwhile ends it first (status_line.hpp).
-    write_history_files(case_dir, state, ga_config.space);
-    // gnuplot is killed on a stop request (and past its time limit), so a signal during the
-    // plots is honoured at once.
-    const PlotOptions plot_options{options.stop, {}};
-    write_tune_plots(case_dir, state, ga_config.space, case_number, plot_options);
-    // Tracking of the best gains, for the plots (and the CSV behind them).
-    TraceRecorder recorder;
-    sim::SimulationWorkspace ws;
-    (void)simulator->run(gains_from_point(state.best.x), ws, &recorder);
-    (void)write_tracking_report(case_dir, "best_", recorder.samples(),
-                                simulator->trajectory().config().plane,
-                                fmt::format("case {} best gains", case_number), plot_options);
-    if (options.stop.stop_requested()) {
-      // Stopped in the plots: the checkpoint (of the finished GA) stays and best.json is not
-      // written, so a resume renders the plots and finishes the case.
-      if (!options.quiet)
-        spdlog::warn("stopped while plotting case {}; resume with: vssga tune --resume {}",
-                     case_number, run_dir.string());
+    CaseDirectory files(config, run_dir, case_number, hash, options, display);
+    if (run_case(case_run(config, robot, options, lanes, case_index, display), files) ==
+        CaseEnd::Stopped)
       return 130;
-    }
-    // best.json last: its presence marks the case finished.
-    write_best_json(case_dir, state, config, case_number, hash, baseline_info);
-    std::filesystem::remove(checkpoint);
-    if (problem.failures() > 0) {
-      spdlog::warn(
-          "case {}: {} evaluations failed (exception or non-finite Ev) and were given "
-          "the penalty {}",
-          case_number, problem.failures(), sim_config.penalty);
-    }
-    display.finish_case(fmt::format("case {}: best Ev {:.6f} after {} evaluations ({} cache hits)",
-                                    case_number, state.best.result.cost, state.evaluations,
-                                    state.cache_hits));
   }
   write_summary(run_dir, config);
   return 0;
+}
+
+InMemoryTuning run_tuning_in_memory(const TuneConfig& config, const TuneRunOptions& options) {
+  const int lanes = check_run_can_start(config, options);
+  const sim::RobotModel robot = tuning_robot(config);
+  ProgressDisplay display(stderr, options.quiet);
+  InMemoryTuning result;
+  for (std::size_t case_index = 0; case_index < config.cases.size(); ++case_index) {
+    CaseStates states(config.cases[case_index], result.cases);
+    if (run_case(case_run(config, robot, options, lanes, case_index, display), states) ==
+        CaseEnd::Stopped) {
+      result.stopped = true;
+      return result;
+    }
+  }
+  return result;
 }
 
 }  // namespace vssga::app

@@ -20,10 +20,10 @@ void register_pagmo_baselines() noexcept;
 /// evaluation_budget(config); never more evaluations than that. The algorithm's seed comes
 /// from the run's master seed. With `resume`, continues the checkpointed case exactly (by
 /// replaying pagmo's calls with the saved costs: pagmo_baselines.cpp says why).
-[[nodiscard]] std::unique_ptr<BaselineCase> start_pagmo_baseline(
+[[nodiscard]] std::unique_ptr<TuningCase> start_pagmo_baseline(
     const TuneConfig& config, const core::EvaluationProblem& problem,
     core::BatchEvaluator& evaluator, const CheckpointContents* resume,
-    const BaselineCase::Observer& observer);
+    const TuningCase::Observer& observer);
 
 /// Test hook: the adapter's fitness of `points` (row-major, problem.dimension() each) within
 /// the box `lower`..`upper`, through pagmo::problem::fitness one point at a time (`batch`

@@ -8,17 +8,15 @@
 /// loads the plugin vssga_baselines.so on first use, so a VSS-GA run never maps libpagmo.
 
 #include <cstddef>
-#include <functional>
 #include <memory>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "vssga/app/tune/checkpoint.hpp"
 #include "vssga/app/tune/tune_config.hpp"
+#include "vssga/app/tune/tuning_case.hpp"
 #include "vssga/core/batch_evaluator.hpp"
 #include "vssga/core/evaluation_problem.hpp"
-#include "vssga/ga/ga_state.hpp"
 
 namespace vssga::app {
 
@@ -42,39 +40,24 @@ void check_algorithm_settings(const TuneConfig& config);
 /// BASELINES.md); the VSS-GA never spends more (elites and cache hits are not evaluated).
 [[nodiscard]] std::size_t evaluation_budget(const TuneConfig& config);
 
-/// One case of a baseline in progress. The tune runner drives it as it drives the VSS-GA: one
-/// generation per step(), a stop request honoured between two, a checkpoint of state() and
-/// saved_state(), and a resume from that checkpoint (BaselineStarter) that continues exactly.
-class BaselineCase {
- public:
-  using Observer = std::function<void(const ga::GenerationRecord&)>;
+/// What a case's progress line and its checkpoints count: the VSS-GA's generations, each about
+/// a population of evaluations; a pagmo baseline's evaluations, as its generations may cost
+/// one evaluation each (sea, docs/BASELINES.md).
+enum class WorkUnit { Generation, Evaluation };
 
-  virtual ~BaselineCase() = default;
-  /// The run so far as a GA state, so that the run directory and the checkpoint are written
-  /// by the same code as the GA's: one history record per generation, best-so-far, counts, and
-  /// generation 0's population (the VSS-GA's initial one).
-  [[nodiscard]] virtual const ga::GaState& state() const = 0;
-  /// What a checkpoint needs besides state() to continue this case; opaque to tune.
-  [[nodiscard]] virtual std::string saved_state() const = 0;
-  /// True when no further generation fits the budget, or pagmo stopped evaluating.
-  [[nodiscard]] virtual bool finished() const = 0;
-  /// Runs one generation; `observer` gets its record. Throws std::logic_error when finished().
-  virtual void step(const Observer& observer) = 0;
-  /// (name, value) pairs for best.json "baseline": what pagmo ran (algorithm, pagmo version,
-  /// parameters, generations, evaluations).
-  [[nodiscard]] virtual std::vector<std::pair<std::string, std::string>> info() const = 0;
-};
+/// Generation for the VSS-GA, Evaluation for a pagmo baseline.
+[[nodiscard]] WorkUnit work_unit(const TuneConfig& config);
 
-/// Starts one case of `config.algorithm` on `problem` (the contained tuning problem), evaluated
-/// through `evaluator`: with `resume` null from generation 0 (evaluated, reported to
+/// Starts one case of a pagmo `config.algorithm` on `problem` (the contained tuning problem),
+/// evaluated through `evaluator`: with `resume` null from generation 0 (evaluated, reported to
 /// `observer`), otherwise from that checkpoint, which must hold a state of this algorithm;
 /// one that cannot be continued exactly throws std::invalid_argument saying why. `problem`
 /// and `evaluator` must outlive the case.
-using BaselineStarter = std::unique_ptr<BaselineCase> (*)(const TuneConfig& config,
-                                                          const core::EvaluationProblem& problem,
-                                                          core::BatchEvaluator& evaluator,
-                                                          const CheckpointContents* resume,
-                                                          const BaselineCase::Observer& observer);
+using BaselineStarter = std::unique_ptr<TuningCase> (*)(const TuneConfig& config,
+                                                        const core::EvaluationProblem& problem,
+                                                        core::BatchEvaluator& evaluator,
+                                                        const CheckpointContents* resume,
+                                                        const TuningCase::Observer& observer);
 
 /// The plugin that holds the baselines, next to the executable (app/CMakeLists.txt).
 inline constexpr const char* kBaselinesPlugin = "vssga_baselines.so";
@@ -88,5 +71,18 @@ void set_baseline_starter(BaselineStarter starter) noexcept;
 /// starter. Throws core::InputError ("ga.algorithm") when there is none (no pagmo build, or a
 /// plugin that does not load, with dlerror's reason).
 [[nodiscard]] BaselineStarter require_baseline_starter();
+
+/// The case of `config.algorithm` on `problem` (the contained tuning problem), evaluated
+/// through `evaluator`: a GaCase for the VSS-GA, the installed baseline's case otherwise
+/// (require_baseline_starter). From generation 0 with `resume` null (a baseline's reported to
+/// `observer`), otherwise from that checkpoint, whose state the case may take over; one that
+/// cannot be continued exactly is refused as core::InputError naming `resume_name`.
+/// `problem` and `evaluator` must outlive the case.
+[[nodiscard]] std::unique_ptr<TuningCase> start_tuning_case(const TuneConfig& config,
+                                                            const core::EvaluationProblem& problem,
+                                                            core::BatchEvaluator& evaluator,
+                                                            CheckpointContents* resume,
+                                                            const std::string& resume_name,
+                                                            const TuningCase::Observer& observer);
 
 }  // namespace vssga::app

@@ -6,11 +6,13 @@
 #include <filesystem>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 #include "vssga/app/io/integer_range.hpp"
 #include "vssga/app/io/stop_token.hpp"
 #include "vssga/app/tune/checkpoint.hpp"
 #include "vssga/app/tune/tune_config.hpp"
+#include "vssga/ga/ga_state.hpp"
 
 namespace vssga::app {
 
@@ -51,5 +53,25 @@ struct TuneRunOptions {
 /// test hook) after writing a checkpoint.
 int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
                const TuneRunOptions& options);
+
+/// One case of an in-memory run, finished.
+struct TunedCase {
+  int case_number = 0;
+  ga::GaState state;
+};
+
+struct InMemoryTuning {
+  /// The cases finished, in the configuration's order.
+  std::vector<TunedCase> cases;
+  /// Stopped (options.stop, or the test hook) before every case finished.
+  bool stopped = false;
+};
+
+/// Python's tune(out=None): the cases of `config` run by the loop of run_tuning (case_loop.hpp,
+/// the same states bit for bit) without a file: no checkpoint, no output, options.
+/// checkpoint_interval unused. Refuses what run_tuning refuses before it starts (the lane
+/// width, a missing baselines plugin).
+[[nodiscard]] InMemoryTuning run_tuning_in_memory(const TuneConfig& config,
+                                                  const TuneRunOptions& options);
 
 }  // namespace vssga::app

@@ -1,0 +1,70 @@
+#include "vssga/app/tune/case_loop.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <memory>
+
+#include "vssga/app/tune/algorithm_choice.hpp"
+#include "vssga/app/tune/case_progress.hpp"
+#include "vssga/app/tune/case_simulator.hpp"
+#include "vssga/app/tune/gain_tuning_problem.hpp"
+#include "vssga/core/batch_evaluator.hpp"
+#include "vssga/core/contained_problem.hpp"
+
+namespace vssga::app {
+
+CaseEnd run_case(const CaseRun& run, CaseRecorder& recorder) {
+  const TuneConfig& config = run.config;
+  const std::shared_ptr<const sim::Simulator> simulator =
+      make_case_simulator(config, run.robot, run.case_number);
+  const GainTuningProblem simulation_problem(simulator, run.lanes);
+  // An evaluation that throws or returns a non-finite Ev gets the penalty (and counts as
+  // diverged) instead of ending the run; the first one is logged with its gains.
+  const core::ContainedProblem problem(simulation_problem, config.penalty,
+                                       log_first_failure(run.case_number));
+  core::BatchEvaluator evaluator(problem, run.threads);
+  const ga::SearchSpace original = make_ga_config(config).space;
+  CaseProgress progress(config, original, run.case_number, run.cases_after, run.display);
+  const TuningCase::Observer observer = [&progress](const ga::GenerationRecord& r) {
+    progress.record(r);
+  };
+
+  std::optional<ResumePoint> resume = recorder.resume_point();
+  const std::unique_ptr<TuningCase> tuning_case =
+      resume
+          ? start_tuning_case(config, problem, evaluator, &resume->contents, resume->name, observer)
+          : start_tuning_case(config, problem, evaluator, nullptr, {}, observer);
+  if (resume) progress.resumed(tuning_case->state().evaluations);
+  recorder.started(*tuning_case, resume.has_value());
+  resume.reset();  // a resumed state lives in the case now
+
+  while (true) {
+    const bool hook = run.stop_after_generation &&
+                      tuning_case->state().next_generation - 1 >= *run.stop_after_generation;
+    if (run.stop.stop_requested() || hook) {
+      run.display.close_line();
+      recorder.stopped(*tuning_case, problem.failures());
+      return CaseEnd::Stopped;
+    }
+    if (tuning_case->finished()) break;
+    tuning_case->step(observer);
+    recorder.stepped(*tuning_case);
+  }
+  // The live line stays open through what the recorder does (the plots): finish_case replaces
+  // it with the case's final line, and anything logged meanwhile ends it first.
+  if (!recorder.finished(*tuning_case, *simulator)) return CaseEnd::Stopped;
+  const ga::GaState& state = tuning_case->state();
+  if (problem.failures() > 0) {
+    spdlog::warn(
+        "case {}: {} evaluations failed (exception or non-finite Ev) and were given "
+        "the penalty {}",
+        run.case_number, problem.failures(), config.penalty);
+  }
+  run.display.finish_case(
+      fmt::format("case {}: best Ev {:.6f} after {} evaluations ({} cache hits)", run.case_number,
+                  state.best.result.cost, state.evaluations, state.cache_hits));
+  return CaseEnd::Finished;
+}
+
+}  // namespace vssga::app
