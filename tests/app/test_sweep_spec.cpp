@@ -83,7 +83,7 @@ integrator = ["rk4", "euler"]
   CHECK(plan.runs[0].id == "0000-case2-mass_scale0.9-integrator_rk4");
   CHECK(plan.runs[7].id == "0007-case4-mass_scale1.1-integrator_euler");
   CHECK(plan.runs[7].config.mass_scale == 1.1);
-  CHECK(plan.runs[7].config.integrator == "euler");
+  CHECK(plan.runs[7].config.integrator == sim::Integrator::SemiImplicitEuler);
   CHECK(plan.columns ==
         std::vector<std::string>{"case", "seed", "vss", "mass_scale", "integrator"});
 }

@@ -111,7 +111,7 @@ TEST_CASE("tune config: wrong types and malformed TOML are named") {
 
 TEST_CASE("tune config: vss.space and the hard limits, their defaults and their errors") {
   const app::TuneConfig defaults;
-  CHECK(defaults.vss_space == "recentred");
+  CHECK(defaults.vss_space == ga::NarrowingMode::Recentred);
   CHECK(defaults.kp_limits == std::array<double, 2>{1.0, 1e7});
   CHECK(defaults.kv_limits == std::array<double, 2>{1.0, 1e5});
   const ga::GaConfig ga = app::make_ga_config(defaults);

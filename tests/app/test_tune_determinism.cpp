@@ -152,7 +152,7 @@ TEST_CASE(
   const std::filesystem::path golden = std::filesystem::path(VSSGA_GOLDEN_DIR) / "small_confined";
   const app::TuneConfig config = app::parse_tune_config(test::file_text(golden / "config.toml"),
                                                         (golden / "config.toml").string());
-  REQUIRE(config.vss_space == "confined");
+  REQUIRE(config.vss_space == ga::NarrowingMode::Confined);
   test::ScratchDir scratch("golden-legacy");
   REQUIRE(run(config, scratch.path(), 2) == 0);
   int checked = 0;

@@ -25,6 +25,12 @@ sim::ErrorMeasure parse_error_measure(const std::string& word, const std::string
   throw core::InputError(argument, "position or pose", fmt::format("\"{}\"", word));
 }
 
+sim::PhaseReference parse_phase_reference(const std::string& word, const std::string& argument) {
+  if (word == "start") return sim::PhaseReference::Start;
+  if (word == "origin") return sim::PhaseReference::Origin;
+  throw core::InputError(argument, "start or origin", fmt::format("\"{}\"", word));
+}
+
 const char* to_word(sim::Integrator integrator) noexcept {
   return integrator == sim::Integrator::Rk4 ? "rk4" : "euler";
 }
@@ -43,6 +49,10 @@ const char* to_word(sim::FrictionMode mode) noexcept {
 
 const char* to_word(sim::ErrorMeasure measure) noexcept {
   return measure == sim::ErrorMeasure::Position ? "position" : "pose";
+}
+
+const char* to_word(sim::PhaseReference reference) noexcept {
+  return reference == sim::PhaseReference::Start ? "start" : "origin";
 }
 
 }  // namespace vssga::app

@@ -55,6 +55,24 @@ void put(toml::table& table, const std::string& section, const std::string& key,
   table[section].as_table()->insert_or_assign(key, std::move(value));
 }
 
+/// to_word of an enum of the configuration, as a string (add_word's printer).
+template <typename Enum>
+std::string word_of(const Enum& value) {
+  return to_word(value);
+}
+
+std::string vss_space_word(const ga::NarrowingMode& mode) {
+  return std::string(ga::to_string(mode));
+}
+
+sim::ArmConfiguration parse_arm_code(const std::string& code, const std::string& field) {
+  return sim::parse_arm_configuration(code, field);
+}
+
+std::string arm_code(const sim::ArmConfiguration& configuration) {
+  return sim::to_string(configuration);
+}
+
 std::vector<Field> fields(TuneConfig& c) {
   std::vector<Field> out;
   const auto add_double = [&](const char* section, const char* key, double& field) {
@@ -90,6 +108,20 @@ std::vector<Field> fields(TuneConfig& c) {
                    },
                    [&field] { return fmt::format("\"{}\"", field); },
                    [section, key, &field](toml::table& t) { put(t, section, key, field); }});
+  };
+  // A word of the TOML as its enum: read as a string, then parsed (the error names the key).
+  const auto add_word = [&]<typename T>(const char* section, const char* key, T& field,
+                                        T (*parse)(const std::string&, const std::string&),
+                                        std::string (*word)(const T&)) {
+    out.push_back(
+        {section, key,
+         [&field, parse](const toml::node& n, const std::string& name) {
+           const auto v = n.as_string();
+           if (!v) throw InputError(name, "a string", toml_type_name(n));
+           field = parse(v->get(), name);
+         },
+         [&field, word] { return fmt::format("\"{}\"", word(field)); },
+         [section, key, &field, word](toml::table& t) { put(t, section, key, word(field)); }});
   };
   const auto add_point = [&](const char* section, const char* key, std::array<double, 3>& field) {
     out.push_back({section, key,
@@ -181,19 +213,20 @@ std::vector<Field> fields(TuneConfig& c) {
   add_double("vss", "kv_half_width", c.vss_kv_half_width);
   add_double("vss", "kp_half_width", c.vss_kp_half_width);
   add_double("vss", "relative_tolerance", c.relative_tolerance);
-  add_string("vss", "space", c.vss_space);
+  add_word("vss", "space", c.vss_space, &parse_vss_space, &vss_space_word);
   add_limits("vss", "kp_limits", c.kp_limits);
   add_limits("vss", "kv_limits", c.kv_limits);
   add_double("simulation", "servo_period_s", c.servo_period_s);
   add_integer("simulation", "substeps", c.substeps);
-  add_string("simulation", "integrator", c.integrator);
-  add_string("simulation", "friction", c.friction);
-  add_string("simulation", "error", c.error);
+  add_word("simulation", "integrator", c.integrator, &parse_integrator, &word_of<sim::Integrator>);
+  add_word("simulation", "friction", c.friction, &parse_friction, &word_of<sim::FrictionMode>);
+  add_word("simulation", "error", c.error, &parse_error_measure, &word_of<sim::ErrorMeasure>);
   add_double("simulation", "divergence_bound_m", c.divergence_bound_m);
   add_double("simulation", "max_condition_number", c.max_condition_number);
   add_double("simulation", "penalty", c.penalty);
   add_bool("simulation", "enforce_joint_limits", c.enforce_joint_limits);
-  add_string("simulation", "initial_configuration", c.initial_configuration);
+  add_word("simulation", "initial_configuration", c.initial_configuration, &parse_arm_code,
+           &arm_code);
   add_integer("simulation", "lanes", c.lanes);
   add_point("trajectory", "start_m", c.start_m);
   add_point("trajectory", "end_m", c.end_m);
@@ -201,7 +234,8 @@ std::vector<Field> fields(TuneConfig& c) {
   add_double("trajectory", "ramp_time_s", c.ramp_time_s);
   add_double("trajectory", "sample_period_s", c.sample_period_s);
   add_double("trajectory", "amplitude_m", c.amplitude_m);
-  add_string("trajectory", "phase_reference", c.phase_reference);
+  add_word("trajectory", "phase_reference", c.phase_reference, &parse_phase_reference,
+           &word_of<sim::PhaseReference>);
   add_double("model_error", "mass_scale", c.mass_scale);
   add_double("model_error", "inertia_scale", c.inertia_scale);
   add_double("model_error", "payload_kg", c.payload_kg);
@@ -254,13 +288,12 @@ void TuneConfig::validate() const {
   half_width(vss_kp_half_width, "vss.kp_half_width", false);
   require(relative_tolerance >= 0 && relative_tolerance < 1, "vss.relative_tolerance",
           "a value in [0, 1)", core::format_number(relative_tolerance));
-  const ga::NarrowingMode mode = parse_vss_space(vss_space, "vss.space");
   const auto limits = [&](const std::array<double, 2>& l, const char* field, const char* gain,
                           double lo, double hi) {
     require(std::isfinite(l[0]) && std::isfinite(l[1]) && l[0] > 0 && l[0] < l[1], field,
             "[min, max] with 0 < min < max, both finite", fmt::format("[{}, {}]", l[0], l[1]));
     // Only "recentred" uses the limits; they must then hold the original space.
-    if (mode == ga::NarrowingMode::Recentred) {
+    if (vss_space == ga::NarrowingMode::Recentred) {
       require(l[0] <= lo && l[1] >= hi, field,
               fmt::format("limits containing [{0}_min, {0}_max] = [{1}, {2}]", gain, lo, hi),
               fmt::format("[{}, {}]", l[0], l[1]));
@@ -284,16 +317,10 @@ void TuneConfig::validate() const {
   kVssGenerationsRange.check(window_generations, "vss.window_generations");
   kVssGenerationsRange.check(narrowed_generations, "vss.narrowed_generations");
   kSubstepsRange.check(substeps, "simulation.substeps");
-  (void)parse_integrator(integrator, "simulation.integrator");
-  (void)parse_friction(friction, "simulation.friction");
-  (void)parse_error_measure(error, "simulation.error");
-  (void)sim::parse_arm_configuration(initial_configuration, "simulation.initial_configuration");
   require(lanes == 0 || lanes == 1 || lanes == 2 || lanes == 4 || lanes == 8, "simulation.lanes",
           "0 (automatic), 1 (scalar), 2, 4 or 8", std::to_string(lanes));
   // Whether this CPU runs the width is checked where a run starts (a sweep file is read on
   // machines that do not run it: sweep merge, --print-plan, another node of an MPI job).
-  require(phase_reference == "start" || phase_reference == "origin", "trajectory.phase_reference",
-          "start or origin", fmt::format("\"{}\"", phase_reference));
   // The GA and simulator validate the rest with their own field names.
   make_ga_config(*this).validate("ga.");
   const sim::SimulationConfig simulation = make_simulation_config(*this);
@@ -396,9 +423,7 @@ ga::GaConfig make_ga_config(const TuneConfig& c) {
   g.stagnation.half_widths.assign(6, c.vss_kv_half_width);
   g.stagnation.half_widths.resize(12, c.vss_kp_half_width);
   g.stagnation.relative_tolerance = c.relative_tolerance;
-  // An unknown word is refused by validate(); here it falls back to the library default.
-  g.stagnation.mode =
-      c.vss_space == "recentred" ? ga::NarrowingMode::Recentred : ga::NarrowingMode::Confined;
+  g.stagnation.mode = c.vss_space;
   g.stagnation.hard_limits.assign(6, ga::Interval{c.kv_limits[0], c.kv_limits[1]});
   g.stagnation.hard_limits.resize(12, ga::Interval{c.kp_limits[0], c.kp_limits[1]});
   return g;
@@ -414,15 +439,14 @@ sim::SimulationConfig make_simulation_config(const TuneConfig& c) {
   sim::SimulationConfig s;
   s.servo_period_s = c.servo_period_s;
   s.substeps = static_cast<int>(std::clamp<std::int64_t>(c.substeps, -1, 100000));
-  s.integrator = parse_integrator(c.integrator, "simulation.integrator");
-  s.plant_friction = parse_friction(c.friction, "simulation.friction");
-  s.error_measure = parse_error_measure(c.error, "simulation.error");
+  s.integrator = c.integrator;
+  s.plant_friction = c.friction;
+  s.error_measure = c.error;
   s.divergence_bound_m = c.divergence_bound_m;
   s.max_condition_number = c.max_condition_number;
   s.penalty = c.penalty;
   s.enforce_joint_limits = c.enforce_joint_limits;
-  s.initial_configuration =
-      sim::parse_arm_configuration(c.initial_configuration, "simulation.initial_configuration");
+  s.initial_configuration = c.initial_configuration;
   return s;
 }
 
@@ -434,8 +458,7 @@ sim::TrajectoryConfig make_trajectory_config(const TuneConfig& c, int case_numbe
   t.ramp_time_s = c.ramp_time_s;
   t.sample_period_s = c.sample_period_s;
   t.amplitude_m = c.amplitude_m;
-  t.phase_reference =
-      c.phase_reference == "origin" ? sim::PhaseReference::Origin : sim::PhaseReference::Start;
+  t.phase_reference = c.phase_reference;
   return t;
 }
 

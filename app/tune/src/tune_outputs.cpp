@@ -118,7 +118,7 @@ void write_best_json(const std::filesystem::path& case_dir, const ga::GaState& s
   }
   j["version"] = VSSGA_VERSION_STRING;
   j["config_hash"] = hash;
-  j["vss_space"] = config.vss_space;
+  j["vss_space"] = std::string(ga::to_string(config.vss_space));
   j["outside_original"] = genes_outside(x, make_ga_config(config).space);
   j["underdamped"] = underdamped_axes(x);
   core::write_file_atomically(case_dir / layout::kBest, j.dump(2) + "\n");
@@ -223,7 +223,7 @@ void write_summary(const std::filesystem::path& run_dir, const TuneConfig& confi
                   config.seed, config.population, config.generations, config.vss ? "on" : "off");
   md +=
       fmt::format("Under-damped (Kv_i < 2 sqrt(Kp_i)): {} of the {} best axes; VSS space \"{}\".\n",
-                  underdamped_total, 6 * config.cases.size(), config.vss_space);
+                  underdamped_total, 6 * config.cases.size(), ga::to_string(config.vss_space));
   core::write_file_atomically(run_dir / layout::kSummaryMarkdown, md);
   core::write_file_atomically(run_dir / layout::kSummaryCsv, csv);
 }

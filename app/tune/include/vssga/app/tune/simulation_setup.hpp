@@ -1,9 +1,11 @@
 #pragma once
-/// Turning command-line words into simulator settings, shared by simulate and tune.
+/// Turning the words of the command line and of the configuration into simulator settings and
+/// back, shared by simulate and tune.
 
 #include <string>
 
 #include "vssga/sim/simulator.hpp"
+#include "vssga/sim/trajectory.hpp"
 
 namespace vssga::app {
 
@@ -17,8 +19,13 @@ namespace vssga::app {
 [[nodiscard]] sim::ErrorMeasure parse_error_measure(const std::string& word,
                                                     const std::string& argument);
 
+/// "start" or "origin" (trajectory.phase_reference); throws core::InputError naming `argument`.
+[[nodiscard]] sim::PhaseReference parse_phase_reference(const std::string& word,
+                                                        const std::string& argument);
+
 [[nodiscard]] const char* to_word(sim::Integrator integrator) noexcept;
 [[nodiscard]] const char* to_word(sim::FrictionMode mode) noexcept;
 [[nodiscard]] const char* to_word(sim::ErrorMeasure measure) noexcept;
+[[nodiscard]] const char* to_word(sim::PhaseReference reference) noexcept;
 
 }  // namespace vssga::app

@@ -1,7 +1,8 @@
 #pragma once
 /// The effective configuration of a tuning run: every field of docs/METHOD.md with its
-/// default (Table 1), read from and written to TOML. The thread count is not part of it:
-/// results do not depend on it.
+/// default (Table 1), read from and written to TOML. A word of the TOML (simulation.integrator,
+/// vss.space, ...) becomes its enum when it is read, and the enum its word when it is written. The
+/// thread count is not part of it: results do not depend on it.
 
 #include <array>
 #include <cstdint>
@@ -11,7 +12,10 @@
 #include "vssga/app/io/integer_range.hpp"
 #include "vssga/app/io/toml_schema.hpp"
 #include "vssga/ga/ga_config.hpp"
+#include "vssga/ga/stagnation_monitor.hpp"
+#include "vssga/sim/inverse_kinematics.hpp"
 #include "vssga/sim/simulator.hpp"
+#include "vssga/sim/trajectory.hpp"
 
 namespace vssga::app {
 
@@ -58,7 +62,7 @@ struct TuneConfig {
   double relative_tolerance = 0;
   /// "recentred" (the publication's Kp_best +/- h, limited only by the hard limits below) or
   /// "confined" (intersected with the original space); docs/METHOD.md section 6.
-  std::string vss_space = "recentred";
+  ga::NarrowingMode vss_space = ga::NarrowingMode::Recentred;
   /// Hard limits [min, max] of every Kp and Kv gene under "recentred": they keep gains
   /// positive and finite; instability inside them is the divergence penalty's job.
   std::array<double, 2> kp_limits{1.0, 1e7};
@@ -66,14 +70,15 @@ struct TuneConfig {
   // [simulation]
   double servo_period_s = 1e-3;
   std::int64_t substeps = 1;
-  std::string integrator = "rk4";
-  std::string friction = "full";
-  std::string error = "position";
+  sim::Integrator integrator = sim::Integrator::Rk4;
+  sim::FrictionMode friction = sim::FrictionMode::Full;
+  sim::ErrorMeasure error = sim::ErrorMeasure::Position;
   double divergence_bound_m = 0.1;
   double max_condition_number = 1e8;
   double penalty = 1e3;
   bool enforce_joint_limits = false;
-  std::string initial_configuration = "run";
+  /// The arm's configuration on the path ("run": right arm, elbow up, wrist not flipped).
+  sim::ArmConfiguration initial_configuration;
   /// Gain sets simulated at once in SIMD lanes: 0 the widest this CPU runs, 1 the scalar path,
   /// 2, 4 or 8 (`--lanes` and Python's lanes= win over it). A run option like the thread count:
   /// every value gives the same bits, so to_toml leaves it out, and with it config_hash and the
@@ -86,7 +91,7 @@ struct TuneConfig {
   double ramp_time_s = 1.0;
   double sample_period_s = 0.01;
   double amplitude_m = 0.1;
-  std::string phase_reference = "start";
+  sim::PhaseReference phase_reference = sim::PhaseReference::Start;
   // [model_error] of the controller's model
   double mass_scale = 1.0, inertia_scale = 1.0, payload_kg = 0.0;
 
