@@ -21,8 +21,7 @@ bool any_positive(const std::array<double, 6>& values) {
 void check_per_joint(const std::array<double, 6>& values, const char* field, const char* what) {
   for (std::size_t j = 0; j < values.size(); ++j) {
     if (!(values[j] >= 0) || !std::isfinite(values[j])) {
-      throw InputError(fmt::format("{}[{}]", field, j + 1), what,
-                       core::format_number(values[j]));
+      throw InputError(fmt::format("{}[{}]", field, j + 1), what, core::format_number(values[j]));
     }
   }
 }
@@ -43,8 +42,8 @@ bool ServoLoopConfig::has_torque_limits() const noexcept {
 }
 
 bool ServoLoopConfig::ideal() const noexcept {
-  return !measures_angles() && velocity_estimate == VelocityEstimate::Exact &&
-         delay_periods == 0 && !has_torque_limits();
+  return !measures_angles() && velocity_estimate == VelocityEstimate::Exact && delay_periods == 0 &&
+         !has_torque_limits();
 }
 
 void ServoLoopConfig::validate(double servo_period_s, std::size_t servo_steps) const {
@@ -66,8 +65,8 @@ void ServoLoopConfig::validate(double servo_period_s, std::size_t servo_steps) c
                      "0 unless simulation.velocity_estimate is \"filtered\"",
                      core::format_number(velocity_cutoff_hz));
   }
-  const std::size_t longest = std::min<std::size_t>(
-      kMaxDelayPeriods, servo_steps > 0 ? servo_steps - 1 : 0);
+  const std::size_t longest =
+      std::min<std::size_t>(kMaxDelayPeriods, servo_steps > 0 ? servo_steps - 1 : 0);
   if (delay_periods < 0 || static_cast<std::size_t>(delay_periods) > longest) {
     throw InputError("simulation.delay_periods",
                      fmt::format("an integer in 0..{} (at most {}, and shorter than the run's {} "
@@ -94,6 +93,10 @@ ServoLoopConfig puma560_servo_loop() {
   loop.delay_periods = 1;
   loop.torque_limit_nm = kPuma560MaxTorqueNm;
   return loop;
+}
+
+ServoLoopConfig servo_loop_of(ServoPlant plant) {
+  return plant == ServoPlant::Puma ? puma560_servo_loop() : ServoLoopConfig{};
 }
 
 }  // namespace vssga::sim

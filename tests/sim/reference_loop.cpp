@@ -73,8 +73,10 @@ bool same_kinematics(const sim::RobotModel& a, const sim::RobotModel& b) {
     if (std::bit_cast<std::uint64_t>(x.a_m) != std::bit_cast<std::uint64_t>(y.a_m) ||
         std::bit_cast<std::uint64_t>(x.d_m) != std::bit_cast<std::uint64_t>(y.d_m) ||
         std::bit_cast<std::uint64_t>(x.offset_rad) != std::bit_cast<std::uint64_t>(y.offset_rad) ||
-        std::bit_cast<std::uint64_t>(a.cos_alpha(j)) != std::bit_cast<std::uint64_t>(b.cos_alpha(j)) ||
-        std::bit_cast<std::uint64_t>(a.sin_alpha(j)) != std::bit_cast<std::uint64_t>(b.sin_alpha(j))) {
+        std::bit_cast<std::uint64_t>(a.cos_alpha(j)) !=
+            std::bit_cast<std::uint64_t>(b.cos_alpha(j)) ||
+        std::bit_cast<std::uint64_t>(a.sin_alpha(j)) !=
+            std::bit_cast<std::uint64_t>(b.sin_alpha(j))) {
       return false;
     }
   }
@@ -158,8 +160,8 @@ sim::SimulationOutcome reference_run(const sim::Simulator& simulator,
     out.max_error_m = std::max(out.max_error_m, position_norm);
     ++out.samples;
     if (trace != nullptr) {
-      trace->record({t_next, desired.position_m, dyn.frames.ee_position, q, qd, control.tau, q,
-                     qd, control.tau});
+      trace->record({t_next, desired.position_m, dyn.frames.ee_position, q, qd, control.tau, q, qd,
+                     control.tau});
     }
   }
   if (out.samples > 0) out.rms_error_m = std::sqrt(square_sum / out.samples);

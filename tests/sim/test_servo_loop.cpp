@@ -45,8 +45,8 @@ sim::Simulator short_simulator(const sim::ServoLoopConfig& servo) {
   trajectory.end_m.x() = 0.38;
   sim::SimulationConfig config;
   config.servo = servo;
-  return sim::Simulator(sim::puma560(), sim::puma560().with_model_error(1.1, 0.9, 0.5),
-                        trajectory, config);
+  return sim::Simulator(sim::puma560(), sim::puma560().with_model_error(1.1, 0.9, 0.5), trajectory,
+                        config);
 }
 
 sim::ServoLoopConfig noisy_puma() {
@@ -70,9 +70,9 @@ TEST_CASE("servo stages: an encoder count is the floor, noise comes first, 0 cou
   CHECK(measured[0] == 0.001);   // floor(1.2345) = 1
   CHECK(measured[1] == -0.002);  // floor(-1.2345) = -2: one count below, not towards zero
   CHECK(measured[2] == 0.0);
-  CHECK(measured[3] == 0.0);     // 0.5 counts: not yet a line
-  CHECK(measured[4] == 2.0);     // 2000.9999 counts
-  CHECK(measured[5] == q[5]);    // not quantised
+  CHECK(measured[3] == 0.0);   // 0.5 counts: not yet a line
+  CHECK(measured[4] == 2.0);   // 2000.9999 counts
+  CHECK(measured[5] == q[5]);  // not quantised
   kern::measure_angles(servo, noise, q, measured);
   CHECK(measured[2] == -0.001);  // the noise is counted by the encoder
   CHECK(measured[3] == 0.001);   // 0.0011 rad: 1 count
@@ -313,8 +313,8 @@ TEST_CASE("servo loop: out-of-range settings are refused, naming the field") {
         "angles), found -1");
   s = {};
   s.noise_sigma_rad[0] = std::numeric_limits<double>::quiet_NaN();
-  CHECK(refused(s).rfind("simulation.noise_sigma_rad[1]: expected a finite standard deviation", 0) ==
-        0);
+  CHECK(refused(s).rfind("simulation.noise_sigma_rad[1]: expected a finite standard deviation",
+                         0) == 0);
   s = {};
   s.delay_periods = 1000;  // as long as the run
   CHECK(refused(s) ==

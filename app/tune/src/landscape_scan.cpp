@@ -203,8 +203,8 @@ void write_landscape(const std::filesystem::path& dir, const Landscape& landscap
   const auto label = [](const ScanAxis& axis) {
     const int joint =
         axis.kind == ScanAxis::Kind::Kp || axis.kind == ScanAxis::Kind::Kv ? axis.joint + 1 : 1;
-    const std::string gain = axis.moves_kp() ? fmt::format("Kp_{} [1/s^2]", joint)
-                                             : fmt::format("Kv_{} [1/s]", joint);
+    const std::string gain =
+        axis.moves_kp() ? fmt::format("Kp_{} [1/s^2]", joint) : fmt::format("Kv_{} [1/s]", joint);
     return axis.log ? "log10 " + gain : gain;
   };
   const ScanPoint& best = landscape.optimum();
@@ -214,11 +214,10 @@ void write_landscape(const std::filesystem::path& dir, const Landscape& landscap
     extras = fmt::format(
         "set object 1 rectangle from {},{} to {},{} front fillstyle empty border lc rgb "
         "'white' lw 2\n",
-        coordinate(x, 1000.0), coordinate(y, 50.0), coordinate(x, 35000.0),
-        coordinate(y, 220.0));
+        coordinate(x, 1000.0), coordinate(y, 50.0), coordinate(x, 35000.0), coordinate(y, 220.0));
     const std::string kp = x.log ? "10**x" : "x";
-    extras += fmt::format("critical(x) = {}\n",
-                          y.log ? fmt::format("log10(2*sqrt({}))", kp) : fmt::format("2*sqrt({})", kp));
+    extras += fmt::format("critical(x) = {}\n", y.log ? fmt::format("log10(2*sqrt({}))", kp)
+                                                      : fmt::format("2*sqrt({})", kp));
   }
   const double x0 = coordinate(x, gain_of(x, landscape.points.front().gains));
   const double x1 = coordinate(x, gain_of(x, landscape.points.back().gains));
@@ -230,9 +229,10 @@ void write_landscape(const std::filesystem::path& dir, const Landscape& landscap
       "set xrange [{}:{}]\nset yrange [{}:{}]\nset palette rgbformulae 33,13,10\n{}"
       "plot {} using 1:2:3 with image notitle{}, '-' using 1:2 with points pt 7 ps 2 "
       "lc rgb 'black' title {}\n{} {}\ne",
-      gnuplot_text(title), gnuplot_text(label(x)), gnuplot_text(label(y)), x0, x1, y0, y1,
-      extras, gnuplot_file("scan_grid.dat"),
-      extras.empty() ? "" : ", critical(x) with lines lc rgb 'cyan' dt 2 lw 2 title 'Kv = 2 sqrt(Kp)'",
+      gnuplot_text(title), gnuplot_text(label(x)), gnuplot_text(label(y)), x0, x1, y0, y1, extras,
+      gnuplot_file("scan_grid.dat"),
+      extras.empty() ? ""
+                     : ", critical(x) with lines lc rgb 'cyan' dt 2 lw 2 title 'Kv = 2 sqrt(Kp)'",
       gnuplot_text(fmt::format("optimum, Ev {:.4f}", best.ev)),
       coordinate(x, gain_of(x, best.gains)), coordinate(y, gain_of(y, best.gains)));
   (void)render_plot(dir, "scan", commands, plot_options);

@@ -19,6 +19,36 @@ sim::FrictionMode parse_friction(const std::string& word, const std::string& arg
   throw core::InputError(argument, "full, viscous or none", fmt::format("\"{}\"", word));
 }
 
+sim::ServoPlant parse_plant(const std::string& word, const std::string& argument) {
+  if (word == "ideal") return sim::ServoPlant::Ideal;
+  if (word == "puma") return sim::ServoPlant::Puma;
+  throw core::InputError(argument, "ideal or puma", fmt::format("\"{}\"", word));
+}
+
+sim::VelocityEstimate parse_velocity_estimate(const std::string& word,
+                                              const std::string& argument) {
+  if (word == "exact") return sim::VelocityEstimate::Exact;
+  if (word == "difference") return sim::VelocityEstimate::Difference;
+  if (word == "filtered") return sim::VelocityEstimate::Filtered;
+  throw core::InputError(argument, "exact, difference or filtered", fmt::format("\"{}\"", word));
+}
+
+const char* to_word(sim::ServoPlant plant) noexcept {
+  return plant == sim::ServoPlant::Puma ? "puma" : "ideal";
+}
+
+const char* to_word(sim::VelocityEstimate estimate) noexcept {
+  switch (estimate) {
+    case sim::VelocityEstimate::Exact:
+      return "exact";
+    case sim::VelocityEstimate::Difference:
+      return "difference";
+    case sim::VelocityEstimate::Filtered:
+      return "filtered";
+  }
+  return "exact";
+}
+
 sim::ErrorMeasure parse_error_measure(const std::string& word, const std::string& argument) {
   if (word == "position") return sim::ErrorMeasure::Position;
   if (word == "pose") return sim::ErrorMeasure::Pose;

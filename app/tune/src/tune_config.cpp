@@ -29,6 +29,8 @@ struct Field {
   std::function<std::string()> write;
   /// The value as a TOML node (to_toml_table).
   std::function<void(toml::table&)> put;
+  /// For a key written only when set (the servo loop's): whether it was. Empty: always written.
+  std::function<bool()> is_set = {};
 };
 
 double read_double(const toml::node& node, const std::string& name) {
@@ -71,6 +73,122 @@ sim::ArmConfiguration parse_arm_code(const std::string& code, const std::string&
 
 std::string arm_code(const sim::ArmConfiguration& configuration) {
   return sim::to_string(configuration);
+}
+
+/// Six per-joint numbers: an array of 6, or one number for every joint.
+std::array<double, 6> read_per_joint(const toml::node& n, const std::string& name) {
+  std::array<double, 6> values{};
+  if (n.is_number()) {
+    values.fill(read_double(n, name));
+    return values;
+  }
+  const auto* array = n.as_array();
+  if (!array || array->size() != 6) {
+    throw InputError(name, "one number, or an array of 6 (joints 1-6)",
+                     array ? fmt::format("{} items", array->size()) : toml_type_name(n));
+  }
+  for (std::size_t i = 0; i < 6; ++i) values[i] = read_double(*array->get(i), name);
+  return values;
+}
+
+std::string per_joint_text(const std::array<double, 6>& values) {
+  return fmt::format("[{}, {}, {}, {}, {}, {}]", number_text(values[0]), number_text(values[1]),
+                     number_text(values[2]), number_text(values[3]), number_text(values[4]),
+                     number_text(values[5]));
+}
+
+toml::array per_joint_array(const std::array<double, 6>& values) {
+  toml::array array;
+  for (const double v : values) array.push_back(v);
+  return array;
+}
+
+bool unlimited(const std::array<double, 6>& limits) {
+  return std::all_of(limits.begin(), limits.end(),
+                     [](double l) { return l == sim::ServoLoopConfig::kNoLimit; });
+}
+
+/// The servo loop's keys of [simulation], each written only when set; to_toml_table puts the
+/// effective value (the plant's where the key is not set), so that sweep columns have one.
+void add_servo_fields(ServoSettings& servo, std::vector<Field>& out) {
+  const auto effective = [&servo] { return servo.loop(); };
+  out.push_back({"simulation", "plant",
+                 [&servo](const toml::node& n, const std::string& name) {
+                   const auto v = n.as_string();
+                   if (!v) throw InputError(name, "a string", toml_type_name(n));
+                   servo.plant = parse_plant(v->get(), name);
+                 },
+                 [&servo] { return fmt::format("\"{}\"", to_word(servo.plant)); },
+                 [&servo](toml::table& t) {
+                   put(t, "simulation", "plant", std::string(to_word(servo.plant)));
+                 },
+                 [&servo] { return servo.plant != sim::ServoPlant::Ideal; }});
+  const auto add_per_joint = [&](const char* key, std::optional<std::array<double, 6>>& field,
+                                 auto effective_value, bool empty_is_unlimited) {
+    out.push_back({"simulation", key,
+                   [&field, empty_is_unlimited](const toml::node& n, const std::string& name) {
+                     const auto* array = n.as_array();
+                     if (empty_is_unlimited && array && array->empty()) {
+                       field = std::array<double, 6>{};
+                       field->fill(sim::ServoLoopConfig::kNoLimit);
+                       return;
+                     }
+                     field = read_per_joint(n, name);
+                   },
+                   [&field, empty_is_unlimited] {
+                     return empty_is_unlimited && unlimited(*field) ? std::string("[]")
+                                                                    : per_joint_text(*field);
+                   },
+                   [key, effective_value, empty_is_unlimited](toml::table& t) {
+                     const std::array<double, 6> v = effective_value();
+                     put(t, "simulation", key,
+                         empty_is_unlimited && unlimited(v) ? toml::array{} : per_joint_array(v));
+                   },
+                   [&field] { return field.has_value(); }});
+  };
+  add_per_joint(
+      "counts_per_rad", servo.counts_per_rad, [effective] { return effective().counts_per_rad; },
+      false);
+  out.push_back({"simulation", "velocity_estimate",
+                 [&servo](const toml::node& n, const std::string& name) {
+                   const auto v = n.as_string();
+                   if (!v) throw InputError(name, "a string", toml_type_name(n));
+                   servo.velocity_estimate = parse_velocity_estimate(v->get(), name);
+                 },
+                 [&servo] { return fmt::format("\"{}\"", to_word(*servo.velocity_estimate)); },
+                 [effective](toml::table& t) {
+                   put(t, "simulation", "velocity_estimate",
+                       std::string(to_word(effective().velocity_estimate)));
+                 },
+                 [&servo] { return servo.velocity_estimate.has_value(); }});
+  out.push_back({"simulation", "velocity_cutoff_hz",
+                 [&servo](const toml::node& n, const std::string& name) {
+                   servo.velocity_cutoff_hz = read_double(n, name);
+                 },
+                 [&servo] { return number_text(*servo.velocity_cutoff_hz); },
+                 [effective](toml::table& t) {
+                   put(t, "simulation", "velocity_cutoff_hz", effective().velocity_cutoff_hz);
+                 },
+                 [&servo] { return servo.velocity_cutoff_hz.has_value(); }});
+  add_per_joint(
+      "noise_sigma_rad", servo.noise_sigma_rad, [effective] { return effective().noise_sigma_rad; },
+      false);
+  const auto add_integer_setting = [&](const char* key, std::optional<std::int64_t>& field,
+                                       auto effective_value) {
+    out.push_back(
+        {"simulation", key,
+         [&field](const toml::node& n, const std::string& name) { field = read_integer(n, name); },
+         [&field] { return std::to_string(*field); },
+         [key, effective_value](toml::table& t) { put(t, "simulation", key, effective_value()); },
+         [&field] { return field.has_value(); }});
+  };
+  add_integer_setting("noise_seed", servo.noise_seed,
+                      [effective] { return static_cast<std::int64_t>(effective().noise_seed); });
+  add_integer_setting("delay_periods", servo.delay_periods,
+                      [effective] { return static_cast<std::int64_t>(effective().delay_periods); });
+  add_per_joint(
+      "torque_limit_nm", servo.torque_limit_nm, [effective] { return effective().torque_limit_nm; },
+      true);
 }
 
 std::vector<Field> fields(TuneConfig& c) {
@@ -227,6 +345,7 @@ std::vector<Field> fields(TuneConfig& c) {
   add_bool("simulation", "enforce_joint_limits", c.enforce_joint_limits);
   add_word("simulation", "initial_configuration", c.initial_configuration, &parse_arm_code,
            &arm_code);
+  add_servo_fields(c.servo, out);
   add_integer("simulation", "lanes", c.lanes);
   add_point("trajectory", "start_m", c.start_m);
   add_point("trajectory", "end_m", c.end_m);
@@ -317,6 +436,17 @@ void TuneConfig::validate() const {
   kVssGenerationsRange.check(window_generations, "vss.window_generations");
   kVssGenerationsRange.check(narrowed_generations, "vss.narrowed_generations");
   kSubstepsRange.check(substeps, "simulation.substeps");
+  if (servo.noise_seed) {
+    require(*servo.noise_seed >= 0, "simulation.noise_seed", "a seed >= 0",
+            std::to_string(*servo.noise_seed));
+  }
+  if (servo.delay_periods) {
+    require(
+        *servo.delay_periods >= 0 && *servo.delay_periods <= sim::ServoLoopConfig::kMaxDelayPeriods,
+        "simulation.delay_periods",
+        fmt::format("an integer in 0..{}", sim::ServoLoopConfig::kMaxDelayPeriods),
+        std::to_string(*servo.delay_periods));
+  }
   require(lanes == 0 || lanes == 1 || lanes == 2 || lanes == 4 || lanes == 8, "simulation.lanes",
           "0 (automatic), 1 (scalar), 2, 4 or 8", std::to_string(lanes));
   // Whether this CPU runs the width is checked where a run starts (a sweep file is read on
@@ -379,6 +509,7 @@ std::string to_toml(const TuneConfig& config) {
     if (f.section == "ga" && f.key == "algorithm" && !is_baseline(config)) continue;
     // A run option, not part of the configuration (TuneConfig::lanes).
     if (f.section == "simulation" && f.key == "lanes") continue;
+    if (f.is_set && !f.is_set()) continue;  // a servo-loop key the configuration did not set
     if (f.section != current) {
       out += fmt::format("{}[{}]\n", current.empty() ? "" : "\n", f.section);
       current = f.section;
@@ -435,8 +566,27 @@ ga::NarrowingMode parse_vss_space(const std::string& text, const std::string& fi
   throw InputError(field, "recentred or confined", fmt::format("\"{}\"", text));
 }
 
+sim::ServoLoopConfig ServoSettings::loop() const {
+  sim::ServoLoopConfig loop = sim::servo_loop_of(plant);
+  if (counts_per_rad) loop.counts_per_rad = *counts_per_rad;
+  if (velocity_estimate) loop.velocity_estimate = *velocity_estimate;
+  if (velocity_cutoff_hz) loop.velocity_cutoff_hz = *velocity_cutoff_hz;
+  if (noise_sigma_rad) loop.noise_sigma_rad = *noise_sigma_rad;
+  // Range-checked by TuneConfig::validate before a simulator sees them; clamped so that an
+  // unchecked configuration cannot wrap around.
+  if (noise_seed)
+    loop.noise_seed = static_cast<std::uint64_t>(std::max<std::int64_t>(*noise_seed, 0));
+  if (delay_periods) {
+    loop.delay_periods = static_cast<int>(
+        std::clamp<std::int64_t>(*delay_periods, -1, sim::ServoLoopConfig::kMaxDelayPeriods + 1));
+  }
+  if (torque_limit_nm) loop.torque_limit_nm = *torque_limit_nm;
+  return loop;
+}
+
 sim::SimulationConfig make_simulation_config(const TuneConfig& c) {
   sim::SimulationConfig s;
+  s.servo = c.servo.loop();
   s.servo_period_s = c.servo_period_s;
   s.substeps = static_cast<int>(std::clamp<std::int64_t>(c.substeps, -1, 100000));
   s.integrator = c.integrator;

@@ -34,8 +34,7 @@ struct ServoLoopConfig {
   int delay_periods = 0;
   /// Amplifier limit per joint [N m]: the commanded torque is clipped to +-limit; kNoLimit
   /// (the default) for none.
-  std::array<double, 6> torque_limit_nm{kNoLimit, kNoLimit, kNoLimit,
-                                        kNoLimit, kNoLimit, kNoLimit};
+  std::array<double, 6> torque_limit_nm{kNoLimit, kNoLimit, kNoLimit, kNoLimit, kNoLimit, kNoLimit};
 
   /// Whether any angle reaches the controller other than exact (counts or noise).
   [[nodiscard]] bool measures_angles() const noexcept;
@@ -62,5 +61,14 @@ inline constexpr std::array<double, 6> kPuma560CountsPerDegree{173.92, 239.59, 1
 
 /// The servo loop of the named plant "puma" (docs/METHOD.md section 4.1).
 [[nodiscard]] ServoLoopConfig puma560_servo_loop();
+
+/// The named servo loops of `simulation.plant`.
+enum class ServoPlant {
+  Ideal,  ///< exact sensing, no delay, no limits: the publication's loop (ServoLoopConfig{})
+  Puma,   ///< the PUMA 560's encoders, difference velocity, one period of delay, torque limits
+};
+
+/// The loop a plant name stands for.
+[[nodiscard]] ServoLoopConfig servo_loop_of(ServoPlant plant);
 
 }  // namespace vssga::sim

@@ -61,9 +61,8 @@ struct Landscape {
 /// Evaluates the grid on `threads` threads (0: all cores) in `lanes` (the tune option's
 /// meaning). Polls `stop` between rows of the grid: a stopped scan has no points.
 [[nodiscard]] Landscape scan_landscape(std::shared_ptr<const sim::Simulator> simulator,
-                                       const sim::Gains& base, const ScanAxis& x,
-                                       const ScanAxis& y, std::size_t threads, int lanes,
-                                       StopToken stop = {});
+                                       const sim::Gains& base, const ScanAxis& x, const ScanAxis& y,
+                                       std::size_t threads, int lanes, StopToken stop = {});
 
 /// Writes `dir/scan.csv` (ix, iy, kv1..kv6, kp1..kp6, Ev, diverged; one row per grid point)
 /// and the heat map `dir/scan.{png,svg}` from `dir/scan_grid.dat` (log10 Ev; the optimum

@@ -23,7 +23,15 @@ namespace vssga::app {
 [[nodiscard]] sim::PhaseReference parse_phase_reference(const std::string& word,
                                                         const std::string& argument);
 
+/// "ideal" or "puma" (simulation.plant, --plant); throws core::InputError naming `argument`.
+[[nodiscard]] sim::ServoPlant parse_plant(const std::string& word, const std::string& argument);
+/// "exact", "difference" or "filtered"; throws core::InputError naming `argument`.
+[[nodiscard]] sim::VelocityEstimate parse_velocity_estimate(const std::string& word,
+                                                            const std::string& argument);
+
 [[nodiscard]] const char* to_word(sim::Integrator integrator) noexcept;
+[[nodiscard]] const char* to_word(sim::ServoPlant plant) noexcept;
+[[nodiscard]] const char* to_word(sim::VelocityEstimate estimate) noexcept;
 [[nodiscard]] const char* to_word(sim::FrictionMode mode) noexcept;
 [[nodiscard]] const char* to_word(sim::ErrorMeasure measure) noexcept;
 [[nodiscard]] const char* to_word(sim::PhaseReference reference) noexcept;

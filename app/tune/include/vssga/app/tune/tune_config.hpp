@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,25 @@ inline constexpr IntegerRange kCaseRange{1, 4};
 /// The configuration is stored as TOML, whose integers are signed 64-bit.
 inline constexpr IntegerRange kSeedRange{0, INT64_MAX};
 inline constexpr IntegerRange kSubstepsRange{1, sim::SimulationConfig::kMaxSubsteps};
+
+/// The servo loop of a configuration (docs/METHOD.md section 4.1): a named plant
+/// (`simulation.plant`) and the fields set on their own, each overriding the plant's value.
+/// Only what was set is written by to_toml, so a configuration without it keeps its text and
+/// its hash.
+struct ServoSettings {
+  sim::ServoPlant plant = sim::ServoPlant::Ideal;
+  std::optional<std::array<double, 6>> counts_per_rad;
+  std::optional<sim::VelocityEstimate> velocity_estimate;
+  std::optional<double> velocity_cutoff_hz;
+  std::optional<std::array<double, 6>> noise_sigma_rad;
+  std::optional<std::int64_t> noise_seed;
+  std::optional<std::int64_t> delay_periods;
+  /// +inf entries (written as an empty array when all are): no limit.
+  std::optional<std::array<double, 6>> torque_limit_nm;
+
+  /// The plant's loop with the fields set here.
+  [[nodiscard]] sim::ServoLoopConfig loop() const;
+};
 
 struct TuneConfig {
   /// Upper bound on population * (generations + 1), the evaluations of one case: what the
@@ -79,6 +99,9 @@ struct TuneConfig {
   bool enforce_joint_limits = false;
   /// The arm's configuration on the path ("run": right arm, elbow up, wrist not flipped).
   sim::ArmConfiguration initial_configuration;
+  /// plant, counts_per_rad, velocity_estimate, velocity_cutoff_hz, noise_sigma_rad, noise_seed,
+  /// delay_periods, torque_limit_nm: the servo loop between plant and controller.
+  ServoSettings servo;
   /// Gain sets simulated at once in SIMD lanes: 0 the widest this CPU runs, 1 the scalar path,
   /// 2, 4 or 8 (`--lanes` and Python's lanes= win over it). A run option like the thread count:
   /// every value gives the same bits, so to_toml leaves it out, and with it config_hash and the
