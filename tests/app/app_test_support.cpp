@@ -23,11 +23,11 @@ ScratchDir::~ScratchDir() {
 
 app::TuneConfig small_config() {
   app::TuneConfig config;
-  config.cases = {1};
-  config.population = 20;
-  config.generations = 15;
-  config.total_time_s = 1.0;
-  config.ramp_time_s = 0.25;
+  config.run.cases = {1};
+  config.ga.population = 20;
+  config.ga.generations = 15;
+  config.trajectory.total_time_s = 1.0;
+  config.trajectory.ramp_time_s = 0.25;
   return config;
 }
 

@@ -210,14 +210,14 @@ TEST_CASE("report: under-damped axes and gains outside the original space, on ha
 TEST_CASE("report: a run's original search space from its config.toml, defaults as tune's") {
   const app::TuneConfig tune_defaults;
   const app::GainBounds defaults;
-  CHECK(defaults.kv_min == tune_defaults.kv_min);
-  CHECK(defaults.kv_max == tune_defaults.kv_max);
-  CHECK(defaults.kp_min == tune_defaults.kp_min);
-  CHECK(defaults.kp_max == tune_defaults.kp_max);
+  CHECK(defaults.kv_min == tune_defaults.gains.kv_min);
+  CHECK(defaults.kv_max == tune_defaults.gains.kv_max);
+  CHECK(defaults.kp_min == tune_defaults.gains.kp_min);
+  CHECK(defaults.kp_max == tune_defaults.gains.kp_max);
   // The file vssga tune writes holds every key; each missing key keeps its default.
   const app::GainBounds written =
       app::parse_gain_bounds(app::to_toml(tune_defaults), "runs/x/config.toml");
-  CHECK(written.kp_max == tune_defaults.kp_max);
+  CHECK(written.kp_max == tune_defaults.gains.kp_max);
   const app::GainBounds partial =
       app::parse_gain_bounds("[gains]\nkp_max = 70000\nkv_min = 10.5\n", "c.toml");
   CHECK(partial.kp_max == 70000);

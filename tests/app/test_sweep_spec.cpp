@@ -48,14 +48,14 @@ vss = [true, false]
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
     const app::SweepRun& r = plan.runs[i];
     CHECK(r.index == i);
-    CHECK(r.config.cases.size() == 1);
-    CHECK(r.config.generations == 7);
+    CHECK(r.config.run.cases.size() == 1);
+    CHECK(r.config.ga.generations == 7);
     CHECK(r.config_hash == app::config_hash(r.config));
   }
   const app::SweepRun& r = plan.runs[9];  // case 3, population 40, vss off
-  CHECK(r.config.cases == std::vector<int>{3});
-  CHECK(r.config.population == 40);
-  CHECK_FALSE(r.config.vss);
+  CHECK(r.config.run.cases == std::vector<int>{3});
+  CHECK(r.config.ga.population == 40);
+  CHECK_FALSE(r.config.vss.enabled);
   // The seed was not an axis: the column shows the effective (default) value.
   CHECK(r.values == std::vector<std::string>{"3", "1", "false", "40"});
   std::set<std::string> hashes;
@@ -70,7 +70,7 @@ TEST_CASE(
   const app::SweepPlan defaults = parse("[axes]\nseed = [5]\n");
   REQUIRE(defaults.runs.size() == 4);  // cases 1-4 by default
   CHECK(defaults.runs[3].id == "0003-case4-seed5");
-  CHECK(defaults.runs[3].config.seed == 5);
+  CHECK(defaults.runs[3].config.run.seed == 5);
 
   const app::SweepPlan plan = parse(R"(
 [base.run]
@@ -82,8 +82,8 @@ integrator = ["rk4", "euler"]
   REQUIRE(plan.runs.size() == 8);
   CHECK(plan.runs[0].id == "0000-case2-mass_scale0.9-integrator_rk4");
   CHECK(plan.runs[7].id == "0007-case4-mass_scale1.1-integrator_euler");
-  CHECK(plan.runs[7].config.mass_scale == 1.1);
-  CHECK(plan.runs[7].config.integrator == sim::Integrator::SemiImplicitEuler);
+  CHECK(plan.runs[7].config.model_error.mass_scale == 1.1);
+  CHECK(plan.runs[7].config.simulation.integrator == sim::Integrator::SemiImplicitEuler);
   CHECK(plan.columns ==
         std::vector<std::string>{"case", "seed", "vss", "mass_scale", "integrator"});
 }
@@ -105,9 +105,9 @@ seed = [1, 2]
   CHECK(plan.runs[0].id == "0000-case1-window_generations5-seed1");
   CHECK(plan.runs[1].id == "0001-case1-window_generations5-seed2");
   CHECK(plan.runs[2].id == "0002-long_window-seed1");
-  CHECK(plan.runs[3].config.window_generations == 20);
-  CHECK(plan.runs[3].config.vss_kp_half_width == 5000.0);
-  CHECK(plan.runs[0].config.vss_kp_half_width ==
+  CHECK(plan.runs[3].config.vss.window_generations == 20);
+  CHECK(plan.runs[3].config.vss.kp_half_width == 5000.0);
+  CHECK(plan.runs[0].config.vss.kp_half_width ==
         10000.0);  // the default where a run does not set it
   CHECK(plan.columns ==
         std::vector<std::string>{"case", "seed", "vss", "window_generations", "vss_kp_half_width"});
@@ -140,7 +140,7 @@ TEST_CASE("sweep lanes: a run option, set in [base.simulation], never an axis or
   const app::SweepPlan plan =
       parse("[base.simulation]\nlanes = 2\n[axes]\ncase = [1]\nseed = [1, 2]\n");
   REQUIRE(plan.runs.size() == 2);
-  for (const auto& run : plan.runs) CHECK(run.config.lanes == 2);
+  for (const auto& run : plan.runs) CHECK(run.config.simulation.lanes == 2);
   // Neither the ids nor the columns nor the hashes say anything of it.
   const app::SweepPlan automatic = parse("[axes]\ncase = [1]\nseed = [1, 2]\n");
   CHECK(plan.columns == automatic.columns);

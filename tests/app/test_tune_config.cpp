@@ -21,11 +21,11 @@ std::string error_of(const std::string& toml) {
 
 TEST_CASE("tune config: the defaults are the method's and survive a TOML round trip") {
   const app::TuneConfig defaults;
-  CHECK(defaults.population == 100);
-  CHECK(defaults.generations == 200);
-  CHECK(defaults.elites == 6);
-  CHECK(defaults.crossover_probability == 0.875);
-  CHECK(defaults.mutation_probability == 0.01);
+  CHECK(defaults.ga.population == 100);
+  CHECK(defaults.ga.generations == 200);
+  CHECK(defaults.ga.elites == 6);
+  CHECK(defaults.ga.crossover_probability == 0.875);
+  CHECK(defaults.ga.mutation_probability == 0.01);
   const std::string text = app::to_toml(defaults);
   const app::TuneConfig parsed = app::parse_tune_config(text, "round-trip");
   CHECK(app::to_toml(parsed) == text);
@@ -35,21 +35,21 @@ TEST_CASE("tune config: the defaults are the method's and survive a TOML round t
 TEST_CASE("tune config: a changed field changes the hash") {
   app::TuneConfig config;
   const std::string before = app::config_hash(config);
-  config.seed = 2;
+  config.run.seed = 2;
   CHECK(app::config_hash(config) != before);
 }
 
 TEST_CASE("tune config: simulation.lanes is read and checked but, like threads, not hashed") {
   const app::TuneConfig defaults;
-  CHECK(defaults.lanes == 0);
+  CHECK(defaults.simulation.lanes == 0);
   const app::TuneConfig scalar = app::parse_tune_config("[simulation]\nlanes = 1\n", "t.toml");
-  CHECK(scalar.lanes == 1);
+  CHECK(scalar.simulation.lanes == 1);
   // Every width gives the same bits: no part of the configuration's text or hash.
   CHECK(app::to_toml(scalar) == app::to_toml(defaults));
   CHECK(app::to_toml(scalar).find("lanes") == std::string::npos);
   CHECK(app::config_hash(scalar) == app::config_hash(defaults));
   // 2 is SSE2's register width, on every x86-64.
-  CHECK(app::parse_tune_config("[simulation]\nlanes = 2\n", "t.toml").lanes == 2);
+  CHECK(app::parse_tune_config("[simulation]\nlanes = 2\n", "t.toml").simulation.lanes == 2);
   CHECK(error_of("[simulation]\nlanes = 3\n") ==
         "simulation.lanes: expected 0 (automatic), 1 (scalar), 2, 4 or 8, found 3");
   CHECK(error_of("[simulation]\nlanes = -1\n") ==
@@ -111,9 +111,9 @@ TEST_CASE("tune config: wrong types and malformed TOML are named") {
 
 TEST_CASE("tune config: vss.space and the hard limits, their defaults and their errors") {
   const app::TuneConfig defaults;
-  CHECK(defaults.vss_space == ga::NarrowingMode::Recentred);
-  CHECK(defaults.kp_limits == std::array<double, 2>{1.0, 1e7});
-  CHECK(defaults.kv_limits == std::array<double, 2>{1.0, 1e5});
+  CHECK(defaults.vss.space == ga::NarrowingMode::Recentred);
+  CHECK(defaults.vss.kp_limits == std::array<double, 2>{1.0, 1e7});
+  CHECK(defaults.vss.kv_limits == std::array<double, 2>{1.0, 1e5});
   const ga::GaConfig ga = app::make_ga_config(defaults);
   CHECK(ga.stagnation.mode == ga::NarrowingMode::Recentred);
   REQUIRE(ga.stagnation.hard_limits.size() == 12);
@@ -122,7 +122,7 @@ TEST_CASE("tune config: vss.space and the hard limits, their defaults and their 
   const app::TuneConfig confined =
       app::parse_tune_config("[vss]\nspace = \"confined\"\nkp_limits = [2, 5e7]\n", "t.toml");
   CHECK(app::make_ga_config(confined).stagnation.mode == ga::NarrowingMode::Confined);
-  CHECK(confined.kp_limits == std::array<double, 2>{2.0, 5e7});
+  CHECK(confined.vss.kp_limits == std::array<double, 2>{2.0, 5e7});
   CHECK(app::to_toml(defaults).find("space = \"recentred\"\nkp_limits = [1.0, 10000000.0]\n"
                                     "kv_limits = [1.0, 100000.0]\n") != std::string::npos);
   CHECK(error_of("[vss]\nspace = \"inside\"\n") ==

@@ -68,13 +68,13 @@ TEST_CASE(
   }
   // The width from the configuration (simulation.lanes) when the run options leave it unset.
   app::TuneConfig from_config = config;
-  from_config.lanes = 2;
+  from_config.simulation.lanes = 2;
   const auto dir = scratch.path() / "t2-config-lanes2";
   REQUIRE(run(from_config, dir, 2) == 0);
   check_same_outputs(one, dir);
   // That the run reads it shows with a width that is none (validate() would refuse it): named
   // as the configuration's, refused before anything is written; the run options' width wins.
-  from_config.lanes = 3;
+  from_config.simulation.lanes = 3;
   const auto refused = scratch.path() / "config-lanes3";
   CHECK_THROWS_WITH_AS(run(from_config, refused, 1),
                        "simulation.lanes: expected 0 (automatic), 1 (scalar), 2, 4 or 8, found 3",
@@ -152,7 +152,7 @@ TEST_CASE(
   const std::filesystem::path golden = std::filesystem::path(VSSGA_GOLDEN_DIR) / "small_confined";
   const app::TuneConfig config = app::parse_tune_config(test::file_text(golden / "config.toml"),
                                                         (golden / "config.toml").string());
-  REQUIRE(config.vss_space == ga::NarrowingMode::Confined);
+  REQUIRE(config.vss.space == ga::NarrowingMode::Confined);
   test::ScratchDir scratch("golden-legacy");
   REQUIRE(run(config, scratch.path(), 2) == 0);
   int checked = 0;

@@ -67,13 +67,13 @@ std::vector<std::string> files_under(const fs::path& dir) {
 /// Two cases, population 8, 2 generations (budget 24), a 0.5 s trajectory.
 app::TuneConfig tiny_config(const std::string& algorithm) {
   app::TuneConfig config;
-  config.cases = {1, 3};
-  config.seed = 7;
-  config.population = 8;
-  config.generations = 2;
-  config.total_time_s = 0.5;
-  config.ramp_time_s = 0.125;
-  config.algorithm = algorithm;
+  config.run.cases = {1, 3};
+  config.run.seed = 7;
+  config.ga.population = 8;
+  config.ga.generations = 2;
+  config.trajectory.total_time_s = 0.5;
+  config.trajectory.ramp_time_s = 0.125;
+  config.ga.algorithm = algorithm;
   return config;
 }
 
@@ -143,7 +143,7 @@ TEST_CASE(
       CHECK(fs::is_regular_file(a / file));
     CHECK(text_of(a / "config.toml").find(fmt::format("algorithm = \"{}\"", algorithm)) !=
           std::string::npos);
-    for (const int c : config.cases) {
+    for (const int c : config.run.cases) {
       const fs::path case_dir = a / fmt::format("case{}", c);
       for (const char* file : {"best.json", "history.csv", "transitions.csv", "timing.csv"})
         CHECK(fs::is_regular_file(case_dir / file));
@@ -173,9 +173,9 @@ TEST_CASE(
 TEST_CASE("baselines: generation 0 is the VSS-GA's initial population (same Ev, same points)") {
   Scratch scratch("generation0");
   app::TuneConfig ga_config = tiny_config("vss-ga");
-  ga_config.cases = {1};
+  ga_config.run.cases = {1};
   app::TuneConfig de_config = tiny_config("de");
-  de_config.cases = {1};
+  de_config.run.cases = {1};
   REQUIRE(run(ga_config, scratch.path() / "ga", 2) == 0);
   REQUIRE(run(de_config, scratch.path() / "de", 2) == 0);
   const auto row1 = [](const fs::path& history) {
@@ -197,9 +197,9 @@ TEST_CASE("baselines: the adapter's fitness is GainTuningProblem::evaluate; batc
   const app::GainTuningProblem tuning(simulator);
   const core::ContainedProblem problem(tuning, sim_config.penalty, {});
   core::BatchEvaluator evaluator(problem, 3);
-  std::vector<double> lower(6, config.kv_min), upper(6, config.kv_max);
-  lower.resize(12, config.kp_min);
-  upper.resize(12, config.kp_max);
+  std::vector<double> lower(6, config.gains.kv_min), upper(6, config.gains.kv_max);
+  lower.resize(12, config.gains.kp_min);
+  upper.resize(12, config.gains.kp_max);
   // Ten points across the box, one of them a corner (low gains: likely penalized).
   std::vector<double> points;
   core::Rng rng(42);
@@ -234,30 +234,30 @@ TEST_CASE("baselines: bad input is refused before anything is written") {
     CHECK(what.find("vss-ga") != std::string::npos);
   }
   config = tiny_config("cmaes");
-  config.vss = false;
+  config.vss.enabled = false;
   CHECK_THROWS_WITH_AS(config.validate(), doctest::Contains("vss.enabled"), core::InputError);
   config = tiny_config("de");
-  config.window_generations = 3;
+  config.vss.window_generations = 3;
   CHECK_THROWS_WITH_AS(config.validate(), doctest::Contains("vss.window_generations"),
                        core::InputError);
   config = tiny_config("sga");
-  config.mutation_probability = 0.2;
+  config.ga.mutation_probability = 0.2;
   CHECK_THROWS_WITH_AS(config.validate(), doctest::Contains("ga.mutation_probability"),
                        core::InputError);
   config = tiny_config("sade");
-  config.population = 5;
+  config.ga.population = 5;
   CHECK_THROWS_WITH_AS(config.validate(), doctest::Contains("ga.population"), core::InputError);
   // The VSS-GA keeps every setting.
   config = tiny_config("vss-ga");
-  config.vss = false;
-  config.window_generations = 3;
+  config.vss.enabled = false;
+  config.vss.window_generations = 3;
   CHECK_NOTHROW(config.validate());
 }
 
 TEST_CASE("baselines: a VSS-GA configuration's TOML (and hash) has no algorithm line") {
   const app::TuneConfig ga = tiny_config("vss-ga");
   CHECK(app::to_toml(ga).find("algorithm") == std::string::npos);
-  CHECK(app::parse_tune_config(app::to_toml(tiny_config("gaco")), "test").algorithm == "gaco");
+  CHECK(app::parse_tune_config(app::to_toml(tiny_config("gaco")), "test").ga.algorithm == "gaco");
 }
 
 namespace {
@@ -266,9 +266,9 @@ namespace {
 /// after generation 0).
 app::TuneConfig resume_config(const std::string& algorithm) {
   app::TuneConfig config = tiny_config(algorithm);
-  config.cases = {1};
-  config.population = 10;
-  config.generations = 6;
+  config.run.cases = {1};
+  config.ga.population = 10;
+  config.ga.generations = 6;
   return config;
 }
 

@@ -50,11 +50,11 @@ class PagmoCase final : public TuningCase {
   PagmoCase(const TuneConfig& config, const core::EvaluationProblem& problem,
             core::BatchEvaluator& evaluator, const CheckpointContents* resume,
             const Observer& observer)
-      : algorithm_name_(config.algorithm),
+      : algorithm_name_(config.ga.algorithm),
         ga_config_(make_ga_config(config)),
         budget_(evaluation_budget(config)),
-        algorithm_seed_(pagmo_seed(config.seed, 0)),
-        generation_cost_(expected_generation_cost(config.algorithm, ga_config_.population)) {
+        algorithm_seed_(pagmo_seed(config.run.seed, 0)),
+        generation_cost_(expected_generation_cost(config.ga.algorithm, ga_config_.population)) {
     const ga::GeneticAlgorithm initial(ga_config_, problem, evaluator);
     if (resume == nullptr) {
       // Generation 0: the VSS-GA's own initial population and its evaluation.
@@ -72,10 +72,11 @@ class PagmoCase final : public TuningCase {
     context_ = make_context(problem, evaluator, lower, upper);
     context_->evaluations = state_.history.at(0).evaluations;
     context_->limit = budget_;
-    pop_ = pagmo::population{pagmo::problem{TuningUdp{context_}}, 0u, pagmo_seed(config.seed, 1)};
+    pop_ =
+        pagmo::population{pagmo::problem{TuningUdp{context_}}, 0u, pagmo_seed(config.run.seed, 1)};
     for (const ga::Individual& individual : state_.population)
       pop_.push_back(individual.x, pagmo::vector_double{individual.result.cost});
-    algorithm_ = make_algorithm(config.algorithm, algorithm_seed_,
+    algorithm_ = make_algorithm(config.ga.algorithm, algorithm_seed_,
                                 static_cast<unsigned>(ga_config_.population));
     if (resume != nullptr) replay(parse_saved_run(resume->baseline_state));
     context_->evaluations = state_.evaluations;

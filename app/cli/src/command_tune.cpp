@@ -82,21 +82,22 @@ int run_tune(const TuneArguments& args) {
     config = parse_tune_config(read_text_file(args.config_file, "--config", kMaxInputFileBytes),
                                args.config_file);
   }
-  if (!args.cases.empty()) config.cases = args.cases;
-  if (args.seed) config.seed = *args.seed;
-  if (args.generations) config.generations = *args.generations;
-  if (args.population) config.population = *args.population;
-  if (args.no_vss) config.vss = false;
-  if (args.algorithm) config.algorithm = *args.algorithm;
+  if (!args.cases.empty()) config.run.cases = args.cases;
+  if (args.seed) config.run.seed = *args.seed;
+  if (args.generations) config.ga.generations = *args.generations;
+  if (args.population) config.ga.population = *args.population;
+  if (args.no_vss) config.vss.enabled = false;
+  if (args.algorithm) config.ga.algorithm = *args.algorithm;
   config.validate();
   if (is_baseline(config)) (void)require_baseline_starter();  // before the output directory
   if (args.print_config) {
     std::cout << to_toml(config);
-    if (config.lanes != 0) {  // read, but a run option: not part of the configuration's text
+    if (config.simulation.lanes !=
+        0) {  // read, but a run option: not part of the configuration's text
       std::cout << fmt::format(
           "\n# simulation.lanes = {} was read: a run option like --threads, left out of the "
           "configuration above and of its hash\n",
-          config.lanes);
+          config.simulation.lanes);
     }
     return 0;
   }
@@ -108,9 +109,10 @@ int run_tune(const TuneArguments& args) {
                   "the same command again)",
                   dir.string(), (dir / layout::kConfig).string()));
   spdlog::info("vssga tune: cases {}, seed {}, population {}, generations {}, {}, output {}",
-               fmt::join(config.cases, ","), config.seed, config.population, config.generations,
-               is_baseline(config) ? "pagmo " + config.algorithm
-                                   : std::string(config.vss ? "VSS on" : "VSS off"),
+               fmt::join(config.run.cases, ","), config.run.seed, config.ga.population,
+               config.ga.generations,
+               is_baseline(config) ? "pagmo " + config.ga.algorithm
+                                   : std::string(config.vss.enabled ? "VSS on" : "VSS off"),
                dir.string());
   const int status = run_tuning(config, dir, options);
   if (status == 0 && !args.quiet) {

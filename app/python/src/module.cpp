@@ -487,19 +487,19 @@ py::object tune(const py::object& config_obj, const std::optional<std::vector<st
     }
     if (cases) {
       if (cases->empty()) throw core::InputError("cases", "one or more case numbers 1-4", "[]");
-      config.cases.clear();
+      config.run.cases.clear();
       for (const std::int64_t c : *cases) {
         app::kCaseRange.check(c, "cases");
-        config.cases.push_back(static_cast<int>(c));
+        config.run.cases.push_back(static_cast<int>(c));
       }
     }
     if (seed) {
       app::kSeedRange.check(*seed, "seed");
-      config.seed = static_cast<std::uint64_t>(*seed);
+      config.run.seed = static_cast<std::uint64_t>(*seed);
     }
     if (generations) {
       app::kGenerationsRange.check(*generations, "generations");
-      config.generations = *generations;
+      config.ga.generations = *generations;
     }
     config.validate();
     (void)app::run_lanes(config, lanes, "lanes");  // before anything is written

@@ -57,7 +57,7 @@ bool killed_before_its_plan(const fs::path& dir) {
 }
 
 fs::path case_dir_of(const fs::path& run_dir, const SweepRun& run) {
-  return layout::case_dir(run_dir, run.config.cases.front());
+  return layout::case_dir(run_dir, run.config.run.cases.front());
 }
 
 /// Runs `f`, turning a std::filesystem::filesystem_error (a full disk, a permission, a path of
@@ -528,7 +528,7 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, con
   // file, whose parsing does not depend on the machine).
   for (const SweepRun& run : plan.runs) {
     if (options.shard.contains(run.index)) {
-      (void)sim::lane_kernel_for(static_cast<int>(run.config.lanes),
+      (void)sim::lane_kernel_for(static_cast<int>(run.config.simulation.lanes),
                                  fmt::format("run {}: simulation.lanes", run.id));
     }
   }
@@ -603,8 +603,8 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, con
         ++outcome.finished;
         busy_s += seconds;
         const nlohmann::json best = nlohmann::json::parse(read_text_file(
-            (layout::case_dir(run_dir, run.config.cases.front()) / layout::kBest).string(), "sweep",
-            kMaxRunFileBytes));
+            (layout::case_dir(run_dir, run.config.run.cases.front()) / layout::kBest).string(),
+            "sweep", kMaxRunFileBytes));
         outcome.evaluations += best.at("evaluations").get<std::size_t>();
         if (!options.quiet) {
           const double per_run = busy_s / static_cast<double>(done) / static_cast<double>(jobs);

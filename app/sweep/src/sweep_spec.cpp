@@ -293,7 +293,7 @@ SweepPlan parse_sweep(const std::string& toml_text, const std::string& source) {
       }
       base["run"].as_table()->erase("cases");
     } else {
-      for (const int c : TuneConfig{}.cases) implicit_cases.push_back(c);
+      for (const int c : TuneConfig{}.run.cases) implicit_cases.push_back(c);
     }
     std::vector<const toml::node*> items;
     for (std::size_t i = 0; i < implicit_cases.size(); ++i) items.push_back(implicit_cases.get(i));

@@ -47,14 +47,14 @@ const std::vector<std::string>& algorithm_names() {
 }
 
 bool is_baseline(const TuneConfig& config) {
-  return config.algorithm != kVssGaAlgorithm;
+  return config.ga.algorithm != kVssGaAlgorithm;
 }
 
 void check_algorithm_settings(const TuneConfig& config) {
   const auto& names = algorithm_names();
-  if (std::find(names.begin(), names.end(), config.algorithm) == names.end()) {
+  if (std::find(names.begin(), names.end(), config.ga.algorithm) == names.end()) {
     throw core::InputError("ga.algorithm", fmt::format("one of {}", fmt::join(names, ", ")),
-                           fmt::format("\"{}\"", config.algorithm));
+                           fmt::format("\"{}\"", config.ga.algorithm));
   }
   if (!is_baseline(config)) return;
   // Generic over the schema: a [vss] key added later is covered without a change here.
@@ -71,7 +71,7 @@ void check_algorithm_settings(const TuneConfig& config) {
       throw core::InputError(
           fmt::format("{}.{}", section, key),
           fmt::format("its default with ga.algorithm = \"{}\" (a setting of the VSS-GA only)",
-                      config.algorithm),
+                      config.ga.algorithm),
           value);
     }
   };
@@ -80,17 +80,17 @@ void check_algorithm_settings(const TuneConfig& config) {
   }
   for (const char* key : kGaOnlyKeys) check("ga", key);
   for (const Baseline& b : kBaselines) {
-    if (config.algorithm == b.name && config.population < b.min_population) {
+    if (config.ga.algorithm == b.name && config.ga.population < b.min_population) {
       throw core::InputError("ga.population",
                              fmt::format("at least {} for {}", b.min_population, b.name),
-                             std::to_string(config.population));
+                             std::to_string(config.ga.population));
     }
   }
 }
 
 std::size_t evaluation_budget(const TuneConfig& config) {
-  return static_cast<std::size_t>(config.population) *
-         static_cast<std::size_t>(config.generations + 1);
+  return static_cast<std::size_t>(config.ga.population) *
+         static_cast<std::size_t>(config.ga.generations + 1);
 }
 
 WorkUnit work_unit(const TuneConfig& config) {
@@ -111,7 +111,8 @@ std::unique_ptr<TuningCase> start_tuning_case(const TuneConfig& config,
     } catch (const std::invalid_argument& e) {
       throw core::InputError(
           resume_name,
-          fmt::format("a state of this {} run that can be continued", config.algorithm), e.what());
+          fmt::format("a state of this {} run that can be continued", config.ga.algorithm),
+          e.what());
     }
   }
   if (resume == nullptr) {

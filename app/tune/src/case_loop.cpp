@@ -21,7 +21,7 @@ CaseEnd run_case(const CaseRun& run, CaseRecorder& recorder) {
   const GainTuningProblem simulation_problem(simulator, run.lanes);
   // An evaluation that throws or returns a non-finite Ev gets the penalty (and counts as
   // diverged) instead of ending the run; the first one is logged with its gains.
-  const core::ContainedProblem problem(simulation_problem, config.penalty,
+  const core::ContainedProblem problem(simulation_problem, config.simulation.penalty,
                                        log_first_failure(run.case_number));
   core::BatchEvaluator evaluator(problem, run.threads);
   const ga::SearchSpace original = make_ga_config(config).space;
@@ -59,7 +59,7 @@ CaseEnd run_case(const CaseRun& run, CaseRecorder& recorder) {
     spdlog::warn(
         "case {}: {} evaluations failed (exception or non-finite Ev) and were given "
         "the penalty {}",
-        run.case_number, problem.failures(), config.penalty);
+        run.case_number, problem.failures(), config.simulation.penalty);
   }
   run.display.finish_case(
       fmt::format("case {}: best Ev {:.6f} after {} evaluations ({} cache hits)", run.case_number,

@@ -19,7 +19,7 @@ void CaseProgress::record(const ga::GenerationRecord& r) {
   ProgressSample sample;
   sample.case_number = case_number_;
   sample.generation = r.generation;
-  sample.generations = static_cast<int>(config_.generations);
+  sample.generations = static_cast<int>(config_.ga.generations);
   sample.best_ev = r.best_cost;
   sample.vss_state = r.vss_state;
   sample.gains_outside = static_cast<int>(original_.count_outside(r.best_x));
@@ -35,9 +35,9 @@ void CaseProgress::record(const ga::GenerationRecord& r) {
   sample.evaluations_per_s =
       r.wall_time_s > 0 ? static_cast<double>(r.evaluations) / r.wall_time_s : 0;
   const double per_generation = elapsed_s_ / generations_timed_;
-  sample.case_eta_s = std::max(0.0, (config_.generations - r.generation) * per_generation);
-  sample.job_eta_s = sample.case_eta_s +
-                     static_cast<double>(cases_after_) * (config_.generations + 1) * per_generation;
+  sample.case_eta_s = std::max(0.0, (config_.ga.generations - r.generation) * per_generation);
+  sample.job_eta_s = sample.case_eta_s + static_cast<double>(cases_after_) *
+                                             (config_.ga.generations + 1) * per_generation;
   display_.update(sample);
 }
 

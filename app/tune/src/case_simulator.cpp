@@ -9,7 +9,8 @@ sim::RobotModel tuning_robot(const TuneConfig& /*config*/) {
 }
 
 sim::RobotModel controller_model(const TuneConfig& config, const sim::RobotModel& robot) {
-  return robot.with_model_error(config.mass_scale, config.inertia_scale, config.payload_kg);
+  return robot.with_model_error(config.model_error.mass_scale, config.model_error.inertia_scale,
+                                config.model_error.payload_kg);
 }
 
 std::shared_ptr<const sim::Simulator> make_case_simulator(const TuneConfig& config,

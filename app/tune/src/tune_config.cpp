@@ -164,20 +164,20 @@ std::vector<Field> fields(TuneConfig& c) {
                    const auto* array = n.as_array();
                    if (!array)
                      throw InputError(name, "an array of case numbers", toml_type_name(n));
-                   c.cases.clear();
+                   c.run.cases.clear();
                    for (const toml::node& item : *array) {
                      // Range-check before narrowing: 4294967297 must not become case 1.
                      const std::int64_t v = read_integer(item, name);
                      if (v < 1 || v > 4) {
                        throw InputError(name, "case numbers 1, 2, 3 or 4", std::to_string(v));
                      }
-                     c.cases.push_back(static_cast<int>(v));
+                     c.run.cases.push_back(static_cast<int>(v));
                    }
                  },
-                 [&c] { return fmt::format("[{}]", fmt::join(c.cases, ", ")); },
+                 [&c] { return fmt::format("[{}]", fmt::join(c.run.cases, ", ")); },
                  [&c](toml::table& t) {
                    toml::array cases;
-                   for (const int k : c.cases) cases.push_back(k);
+                   for (const int k : c.run.cases) cases.push_back(k);
                    put(t, "run", "cases", std::move(cases));
                  }});
   out.push_back(
@@ -185,60 +185,63 @@ std::vector<Field> fields(TuneConfig& c) {
        [&c](const toml::node& n, const std::string& name) {
          const std::int64_t v = read_integer(n, name);
          if (v < 0) throw InputError(name, "a seed >= 0", std::to_string(v));
-         c.seed = static_cast<std::uint64_t>(v);
+         c.run.seed = static_cast<std::uint64_t>(v);
        },
-       [&c] { return std::to_string(c.seed); },
-       [&c](toml::table& t) { put(t, "run", "seed", static_cast<std::int64_t>(c.seed)); }});
-  add_integer("ga", "population", c.population);
-  add_integer("ga", "generations", c.generations);
-  add_integer("ga", "elites", c.elites);
-  add_integer("ga", "tournament_size", c.tournament_size);
-  add_double("ga", "crossover_probability", c.crossover_probability);
-  add_double("ga", "swap_probability", c.swap_probability);
-  add_double("ga", "mutation_probability", c.mutation_probability);
-  add_string("ga", "algorithm", c.algorithm);
-  add_double("gains", "kv_min", c.kv_min);
-  add_double("gains", "kv_max", c.kv_max);
-  add_double("gains", "kp_min", c.kp_min);
-  add_double("gains", "kp_max", c.kp_max);
-  add_integer("gains", "kv_bits", c.kv_bits);
-  add_integer("gains", "kp_bits", c.kp_bits);
-  add_double("gains", "manual_kv", c.manual_kv);
-  add_double("gains", "manual_kp", c.manual_kp);
-  add_double("gains", "initial_kv_half_width", c.initial_kv_half_width);
-  add_double("gains", "initial_kp_half_width", c.initial_kp_half_width);
-  add_bool("vss", "enabled", c.vss);
-  add_integer("vss", "window_generations", c.window_generations);
-  add_integer("vss", "narrowed_generations", c.narrowed_generations);
-  add_double("vss", "kv_half_width", c.vss_kv_half_width);
-  add_double("vss", "kp_half_width", c.vss_kp_half_width);
-  add_double("vss", "relative_tolerance", c.relative_tolerance);
-  add_word("vss", "space", c.vss_space, &parse_vss_space, &vss_space_word);
-  add_limits("vss", "kp_limits", c.kp_limits);
-  add_limits("vss", "kv_limits", c.kv_limits);
-  add_double("simulation", "servo_period_s", c.servo_period_s);
-  add_integer("simulation", "substeps", c.substeps);
-  add_word("simulation", "integrator", c.integrator, &parse_integrator, &word_of<sim::Integrator>);
-  add_word("simulation", "friction", c.friction, &parse_friction, &word_of<sim::FrictionMode>);
-  add_word("simulation", "error", c.error, &parse_error_measure, &word_of<sim::ErrorMeasure>);
-  add_double("simulation", "divergence_bound_m", c.divergence_bound_m);
-  add_double("simulation", "max_condition_number", c.max_condition_number);
-  add_double("simulation", "penalty", c.penalty);
-  add_bool("simulation", "enforce_joint_limits", c.enforce_joint_limits);
-  add_word("simulation", "initial_configuration", c.initial_configuration, &parse_arm_code,
-           &arm_code);
-  add_integer("simulation", "lanes", c.lanes);
-  add_point("trajectory", "start_m", c.start_m);
-  add_point("trajectory", "end_m", c.end_m);
-  add_double("trajectory", "total_time_s", c.total_time_s);
-  add_double("trajectory", "ramp_time_s", c.ramp_time_s);
-  add_double("trajectory", "sample_period_s", c.sample_period_s);
-  add_double("trajectory", "amplitude_m", c.amplitude_m);
-  add_word("trajectory", "phase_reference", c.phase_reference, &parse_phase_reference,
+       [&c] { return std::to_string(c.run.seed); },
+       [&c](toml::table& t) { put(t, "run", "seed", static_cast<std::int64_t>(c.run.seed)); }});
+  add_integer("ga", "population", c.ga.population);
+  add_integer("ga", "generations", c.ga.generations);
+  add_integer("ga", "elites", c.ga.elites);
+  add_integer("ga", "tournament_size", c.ga.tournament_size);
+  add_double("ga", "crossover_probability", c.ga.crossover_probability);
+  add_double("ga", "swap_probability", c.ga.swap_probability);
+  add_double("ga", "mutation_probability", c.ga.mutation_probability);
+  add_string("ga", "algorithm", c.ga.algorithm);
+  add_double("gains", "kv_min", c.gains.kv_min);
+  add_double("gains", "kv_max", c.gains.kv_max);
+  add_double("gains", "kp_min", c.gains.kp_min);
+  add_double("gains", "kp_max", c.gains.kp_max);
+  add_integer("gains", "kv_bits", c.gains.kv_bits);
+  add_integer("gains", "kp_bits", c.gains.kp_bits);
+  add_double("gains", "manual_kv", c.gains.manual_kv);
+  add_double("gains", "manual_kp", c.gains.manual_kp);
+  add_double("gains", "initial_kv_half_width", c.gains.initial_kv_half_width);
+  add_double("gains", "initial_kp_half_width", c.gains.initial_kp_half_width);
+  add_bool("vss", "enabled", c.vss.enabled);
+  add_integer("vss", "window_generations", c.vss.window_generations);
+  add_integer("vss", "narrowed_generations", c.vss.narrowed_generations);
+  add_double("vss", "kv_half_width", c.vss.kv_half_width);
+  add_double("vss", "kp_half_width", c.vss.kp_half_width);
+  add_double("vss", "relative_tolerance", c.vss.relative_tolerance);
+  add_word("vss", "space", c.vss.space, &parse_vss_space, &vss_space_word);
+  add_limits("vss", "kp_limits", c.vss.kp_limits);
+  add_limits("vss", "kv_limits", c.vss.kv_limits);
+  add_double("simulation", "servo_period_s", c.simulation.servo_period_s);
+  add_integer("simulation", "substeps", c.simulation.substeps);
+  add_word("simulation", "integrator", c.simulation.integrator, &parse_integrator,
+           &word_of<sim::Integrator>);
+  add_word("simulation", "friction", c.simulation.friction, &parse_friction,
+           &word_of<sim::FrictionMode>);
+  add_word("simulation", "error", c.simulation.error, &parse_error_measure,
+           &word_of<sim::ErrorMeasure>);
+  add_double("simulation", "divergence_bound_m", c.simulation.divergence_bound_m);
+  add_double("simulation", "max_condition_number", c.simulation.max_condition_number);
+  add_double("simulation", "penalty", c.simulation.penalty);
+  add_bool("simulation", "enforce_joint_limits", c.simulation.enforce_joint_limits);
+  add_word("simulation", "initial_configuration", c.simulation.initial_configuration,
+           &parse_arm_code, &arm_code);
+  add_integer("simulation", "lanes", c.simulation.lanes);
+  add_point("trajectory", "start_m", c.trajectory.start_m);
+  add_point("trajectory", "end_m", c.trajectory.end_m);
+  add_double("trajectory", "total_time_s", c.trajectory.total_time_s);
+  add_double("trajectory", "ramp_time_s", c.trajectory.ramp_time_s);
+  add_double("trajectory", "sample_period_s", c.trajectory.sample_period_s);
+  add_double("trajectory", "amplitude_m", c.trajectory.amplitude_m);
+  add_word("trajectory", "phase_reference", c.trajectory.phase_reference, &parse_phase_reference,
            &word_of<sim::PhaseReference>);
-  add_double("model_error", "mass_scale", c.mass_scale);
-  add_double("model_error", "inertia_scale", c.inertia_scale);
-  add_double("model_error", "payload_kg", c.payload_kg);
+  add_double("model_error", "mass_scale", c.model_error.mass_scale);
+  add_double("model_error", "inertia_scale", c.model_error.inertia_scale);
+  add_double("model_error", "payload_kg", c.model_error.payload_kg);
   return out;
 }
 
@@ -250,91 +253,98 @@ void require(bool ok, const std::string& field, const std::string& expected,
 }  // namespace
 
 void TuneConfig::validate() const {
-  require(!cases.empty(), "run.cases", "at least one case", "an empty list");
-  for (std::size_t i = 0; i < cases.size(); ++i) {
-    const int c = cases[i];
+  require(!run.cases.empty(), "run.cases", "at least one case", "an empty list");
+  for (std::size_t i = 0; i < run.cases.size(); ++i) {
+    const int c = run.cases[i];
     require(c >= 1 && c <= 4, "run.cases", "case numbers 1, 2, 3 or 4", std::to_string(c));
-    require(std::find(cases.begin(), cases.begin() + static_cast<std::ptrdiff_t>(i), c) ==
-                cases.begin() + static_cast<std::ptrdiff_t>(i),
+    require(std::find(run.cases.begin(), run.cases.begin() + static_cast<std::ptrdiff_t>(i), c) ==
+                run.cases.begin() + static_cast<std::ptrdiff_t>(i),
             "run.cases", "distinct case numbers", fmt::format("case {} twice", c));
   }
   // The configuration is stored as TOML, whose integers are signed 64-bit.
-  require(seed <= static_cast<std::uint64_t>(INT64_MAX), "run.seed",
-          fmt::format("a seed in 0..{}", INT64_MAX), std::to_string(seed));
-  kGeneBitsRange.check(kv_bits, "gains.kv_bits");
-  kGeneBitsRange.check(kp_bits, "gains.kp_bits");
-  require(kv_min > 0 && std::isfinite(kv_min), "gains.kv_min", "a finite gain > 0",
-          core::format_number(kv_min));
-  require(kv_max > kv_min && std::isfinite(kv_max), "gains.kv_max",
-          fmt::format("a finite gain > kv_min = {}", kv_min), core::format_number(kv_max));
-  require(kp_min > 0 && std::isfinite(kp_min), "gains.kp_min", "a finite gain > 0",
-          core::format_number(kp_min));
-  require(kp_max > kp_min && std::isfinite(kp_max), "gains.kp_max",
-          fmt::format("a finite gain > kp_min = {}", kp_min), core::format_number(kp_max));
-  require(manual_kv >= kv_min && manual_kv <= kv_max, "gains.manual_kv",
-          fmt::format("a gain in [kv_min, kv_max] = [{}, {}]", kv_min, kv_max),
-          core::format_number(manual_kv));
-  require(manual_kp >= kp_min && manual_kp <= kp_max, "gains.manual_kp",
-          fmt::format("a gain in [kp_min, kp_max] = [{}, {}]", kp_min, kp_max),
-          core::format_number(manual_kp));
+  require(run.seed <= static_cast<std::uint64_t>(INT64_MAX), "run.seed",
+          fmt::format("a seed in 0..{}", INT64_MAX), std::to_string(run.seed));
+  kGeneBitsRange.check(gains.kv_bits, "gains.kv_bits");
+  kGeneBitsRange.check(gains.kp_bits, "gains.kp_bits");
+  require(gains.kv_min > 0 && std::isfinite(gains.kv_min), "gains.kv_min", "a finite gain > 0",
+          core::format_number(gains.kv_min));
+  require(gains.kv_max > gains.kv_min && std::isfinite(gains.kv_max), "gains.kv_max",
+          fmt::format("a finite gain > kv_min = {}", gains.kv_min),
+          core::format_number(gains.kv_max));
+  require(gains.kp_min > 0 && std::isfinite(gains.kp_min), "gains.kp_min", "a finite gain > 0",
+          core::format_number(gains.kp_min));
+  require(gains.kp_max > gains.kp_min && std::isfinite(gains.kp_max), "gains.kp_max",
+          fmt::format("a finite gain > kp_min = {}", gains.kp_min),
+          core::format_number(gains.kp_max));
+  require(gains.manual_kv >= gains.kv_min && gains.manual_kv <= gains.kv_max, "gains.manual_kv",
+          fmt::format("a gain in [kv_min, kv_max] = [{}, {}]", gains.kv_min, gains.kv_max),
+          core::format_number(gains.manual_kv));
+  require(gains.manual_kp >= gains.kp_min && gains.manual_kp <= gains.kp_max, "gains.manual_kp",
+          fmt::format("a gain in [kp_min, kp_max] = [{}, {}]", gains.kp_min, gains.kp_max),
+          core::format_number(gains.manual_kp));
   const auto half_width = [](double h, const char* field, bool zero_allowed) {
     require(std::isfinite(h) && (zero_allowed ? h >= 0 : h > 0), field,
             zero_allowed ? "a finite half-width >= 0" : "a finite half-width > 0",
             core::format_number(h));
   };
-  half_width(initial_kv_half_width, "gains.initial_kv_half_width", true);
-  half_width(initial_kp_half_width, "gains.initial_kp_half_width", true);
-  half_width(vss_kv_half_width, "vss.kv_half_width", false);
-  half_width(vss_kp_half_width, "vss.kp_half_width", false);
-  require(relative_tolerance >= 0 && relative_tolerance < 1, "vss.relative_tolerance",
-          "a value in [0, 1)", core::format_number(relative_tolerance));
+  half_width(gains.initial_kv_half_width, "gains.initial_kv_half_width", true);
+  half_width(gains.initial_kp_half_width, "gains.initial_kp_half_width", true);
+  half_width(vss.kv_half_width, "vss.kv_half_width", false);
+  half_width(vss.kp_half_width, "vss.kp_half_width", false);
+  require(vss.relative_tolerance >= 0 && vss.relative_tolerance < 1, "vss.relative_tolerance",
+          "a value in [0, 1)", core::format_number(vss.relative_tolerance));
   const auto limits = [&](const std::array<double, 2>& l, const char* field, const char* gain,
                           double lo, double hi) {
     require(std::isfinite(l[0]) && std::isfinite(l[1]) && l[0] > 0 && l[0] < l[1], field,
             "[min, max] with 0 < min < max, both finite", fmt::format("[{}, {}]", l[0], l[1]));
     // Only "recentred" uses the limits; they must then hold the original space.
-    if (vss_space == ga::NarrowingMode::Recentred) {
+    // (In this member function `ga` is the [ga] member, hence the namespace's full name.)
+    if (vss.space == vssga::ga::NarrowingMode::Recentred) {
       require(l[0] <= lo && l[1] >= hi, field,
               fmt::format("limits containing [{0}_min, {0}_max] = [{1}, {2}]", gain, lo, hi),
               fmt::format("[{}, {}]", l[0], l[1]));
     }
   };
-  limits(kp_limits, "vss.kp_limits", "kp", kp_min, kp_max);
-  limits(kv_limits, "vss.kv_limits", "kv", kv_min, kv_max);
-  kPopulationRange.check(population, "ga.population");
+  limits(vss.kp_limits, "vss.kp_limits", "kp", gains.kp_min, gains.kp_max);
+  limits(vss.kv_limits, "vss.kv_limits", "kv", gains.kv_min, gains.kv_max);
+  kPopulationRange.check(ga.population, "ga.population");
   check_algorithm_settings(*this);
-  kGenerationsRange.check(generations, "ga.generations");
+  kGenerationsRange.check(ga.generations, "ga.generations");
   // Bounded memory: the evaluation cache and the checkpoint grow with the evaluations of a
   // case (at most about 1.5 KiB each at the peak of a checkpoint write, docs/RELIABILITY.md).
   require(
-      population * (generations + 1) <= kMaxEvaluations, "ga.population * (ga.generations + 1)",
+      ga.population * (ga.generations + 1) <= kMaxEvaluations,
+      "ga.population * (ga.generations + 1)",
       fmt::format("at most {} evaluations per case (memory: up to 1.5 KiB each)", kMaxEvaluations),
-      fmt::format("{} * {} = {}", population, generations + 1, population * (generations + 1)));
-  require(elites >= 0 && elites + 1 < population, "ga.elites",
-          fmt::format("0 <= elites < population - 1 = {}", population - 1), std::to_string(elites));
-  require(tournament_size >= 1 && tournament_size <= population, "ga.tournament_size",
-          fmt::format("1..population = 1..{}", population), std::to_string(tournament_size));
-  kVssGenerationsRange.check(window_generations, "vss.window_generations");
-  kVssGenerationsRange.check(narrowed_generations, "vss.narrowed_generations");
-  kSubstepsRange.check(substeps, "simulation.substeps");
+      fmt::format("{} * {} = {}", ga.population, ga.generations + 1,
+                  ga.population * (ga.generations + 1)));
+  require(ga.elites >= 0 && ga.elites + 1 < ga.population, "ga.elites",
+          fmt::format("0 <= elites < population - 1 = {}", ga.population - 1),
+          std::to_string(ga.elites));
+  require(ga.tournament_size >= 1 && ga.tournament_size <= ga.population, "ga.tournament_size",
+          fmt::format("1..population = 1..{}", ga.population), std::to_string(ga.tournament_size));
+  kVssGenerationsRange.check(vss.window_generations, "vss.window_generations");
+  kVssGenerationsRange.check(vss.narrowed_generations, "vss.narrowed_generations");
+  kSubstepsRange.check(simulation.substeps, "simulation.substeps");
+  const std::int64_t lanes = simulation.lanes;
   require(lanes == 0 || lanes == 1 || lanes == 2 || lanes == 4 || lanes == 8, "simulation.lanes",
           "0 (automatic), 1 (scalar), 2, 4 or 8", std::to_string(lanes));
   // Whether this CPU runs the width is checked where a run starts (a sweep file is read on
   // machines that do not run it: sweep merge, --print-plan, another node of an MPI job).
   // The GA and simulator validate the rest with their own field names.
   make_ga_config(*this).validate("ga.");
-  const sim::SimulationConfig simulation = make_simulation_config(*this);
-  for (const int c : cases) simulation.validate(make_trajectory_config(*this, c));
+  const sim::SimulationConfig simulator_settings = make_simulation_config(*this);
+  for (const int c : run.cases) simulator_settings.validate(make_trajectory_config(*this, c));
   // Finally what only a simulator knows: the controller's model (model_error) and, for every
   // case, a path the arm can follow (inverse kinematics along it). Checked here, before a
   // run creates a single file, rather than half-way through a run.
   const sim::RobotModel robot = tuning_robot(*this);
   (void)controller_model(*this, robot);  // a model_error field, named without a case
-  for (const int c : cases) {
+  for (const int c : run.cases) {
     try {
       (void)make_case_simulator(*this, robot, c);
     } catch (const InputError& e) {
-      if (cases.size() == 1) throw;
+      if (run.cases.size() == 1) throw;
       throw e.with_context(fmt::format("case {}", c));
     }
   }
@@ -377,7 +387,7 @@ std::string to_toml(const TuneConfig& config) {
   std::string current;
   for (const Field& f : fields(copy)) {
     if (f.section == "ga" && f.key == "algorithm" && !is_baseline(config)) continue;
-    // A run option, not part of the configuration (TuneConfig::lanes).
+    // A run option, not part of the configuration (SimulationSettings::lanes).
     if (f.section == "simulation" && f.key == "lanes") continue;
     if (f.section != current) {
       out += fmt::format("{}[{}]\n", current.empty() ? "" : "\n", f.section);
@@ -394,38 +404,38 @@ std::string config_hash(const TuneConfig& config) {
 
 ga::GaConfig make_ga_config(const TuneConfig& c) {
   ga::GaConfig g;
-  g.population = static_cast<std::size_t>(std::max<std::int64_t>(c.population, 0));
-  g.elites = static_cast<std::size_t>(std::max<std::int64_t>(c.elites, 0));
-  g.tournament_size = static_cast<std::size_t>(std::max<std::int64_t>(c.tournament_size, 0));
-  g.crossover_probability = c.crossover_probability;
-  g.swap_probability = c.swap_probability;
-  g.mutation_probability = c.mutation_probability;
-  g.generations = static_cast<int>(std::clamp<std::int64_t>(c.generations, -1, INT32_MAX));
-  g.seed = c.seed;
+  g.population = static_cast<std::size_t>(std::max<std::int64_t>(c.ga.population, 0));
+  g.elites = static_cast<std::size_t>(std::max<std::int64_t>(c.ga.elites, 0));
+  g.tournament_size = static_cast<std::size_t>(std::max<std::int64_t>(c.ga.tournament_size, 0));
+  g.crossover_probability = c.ga.crossover_probability;
+  g.swap_probability = c.ga.swap_probability;
+  g.mutation_probability = c.ga.mutation_probability;
+  g.generations = static_cast<int>(std::clamp<std::int64_t>(c.ga.generations, -1, INT32_MAX));
+  g.seed = c.run.seed;
   std::vector<ga::Interval> intervals;
   std::vector<int> bits;
   for (int i = 0; i < 6; ++i) {
-    intervals.push_back({c.kv_min, c.kv_max});
-    bits.push_back(static_cast<int>(c.kv_bits));
+    intervals.push_back({c.gains.kv_min, c.gains.kv_max});
+    bits.push_back(static_cast<int>(c.gains.kv_bits));
   }
   for (int i = 0; i < 6; ++i) {
-    intervals.push_back({c.kp_min, c.kp_max});
-    bits.push_back(static_cast<int>(c.kp_bits));
+    intervals.push_back({c.gains.kp_min, c.gains.kp_max});
+    bits.push_back(static_cast<int>(c.gains.kp_bits));
   }
   g.space = ga::SearchSpace(intervals, bits);
-  g.initial_center.assign(6, c.manual_kv);
-  g.initial_center.resize(12, c.manual_kp);
-  g.initial_half_widths.assign(6, c.initial_kv_half_width);
-  g.initial_half_widths.resize(12, c.initial_kp_half_width);
-  g.stagnation.enabled = c.vss;
-  g.stagnation.window_generations = static_cast<int>(c.window_generations);
-  g.stagnation.narrowed_generations = static_cast<int>(c.narrowed_generations);
-  g.stagnation.half_widths.assign(6, c.vss_kv_half_width);
-  g.stagnation.half_widths.resize(12, c.vss_kp_half_width);
-  g.stagnation.relative_tolerance = c.relative_tolerance;
-  g.stagnation.mode = c.vss_space;
-  g.stagnation.hard_limits.assign(6, ga::Interval{c.kv_limits[0], c.kv_limits[1]});
-  g.stagnation.hard_limits.resize(12, ga::Interval{c.kp_limits[0], c.kp_limits[1]});
+  g.initial_center.assign(6, c.gains.manual_kv);
+  g.initial_center.resize(12, c.gains.manual_kp);
+  g.initial_half_widths.assign(6, c.gains.initial_kv_half_width);
+  g.initial_half_widths.resize(12, c.gains.initial_kp_half_width);
+  g.stagnation.enabled = c.vss.enabled;
+  g.stagnation.window_generations = static_cast<int>(c.vss.window_generations);
+  g.stagnation.narrowed_generations = static_cast<int>(c.vss.narrowed_generations);
+  g.stagnation.half_widths.assign(6, c.vss.kv_half_width);
+  g.stagnation.half_widths.resize(12, c.vss.kp_half_width);
+  g.stagnation.relative_tolerance = c.vss.relative_tolerance;
+  g.stagnation.mode = c.vss.space;
+  g.stagnation.hard_limits.assign(6, ga::Interval{c.vss.kv_limits[0], c.vss.kv_limits[1]});
+  g.stagnation.hard_limits.resize(12, ga::Interval{c.vss.kp_limits[0], c.vss.kp_limits[1]});
   return g;
 }
 
@@ -437,28 +447,29 @@ ga::NarrowingMode parse_vss_space(const std::string& text, const std::string& fi
 
 sim::SimulationConfig make_simulation_config(const TuneConfig& c) {
   sim::SimulationConfig s;
-  s.servo_period_s = c.servo_period_s;
-  s.substeps = static_cast<int>(std::clamp<std::int64_t>(c.substeps, -1, 100000));
-  s.integrator = c.integrator;
-  s.plant_friction = c.friction;
-  s.error_measure = c.error;
-  s.divergence_bound_m = c.divergence_bound_m;
-  s.max_condition_number = c.max_condition_number;
-  s.penalty = c.penalty;
-  s.enforce_joint_limits = c.enforce_joint_limits;
-  s.initial_configuration = c.initial_configuration;
+  s.servo_period_s = c.simulation.servo_period_s;
+  s.substeps = static_cast<int>(std::clamp<std::int64_t>(c.simulation.substeps, -1, 100000));
+  s.integrator = c.simulation.integrator;
+  s.plant_friction = c.simulation.friction;
+  s.error_measure = c.simulation.error;
+  s.divergence_bound_m = c.simulation.divergence_bound_m;
+  s.max_condition_number = c.simulation.max_condition_number;
+  s.penalty = c.simulation.penalty;
+  s.enforce_joint_limits = c.simulation.enforce_joint_limits;
+  s.initial_configuration = c.simulation.initial_configuration;
   return s;
 }
 
 sim::TrajectoryConfig make_trajectory_config(const TuneConfig& c, int case_number) {
   sim::TrajectoryConfig t = sim::case_trajectory(case_number);
-  t.start_m = sim::Vector3(c.start_m[0], c.start_m[1], c.start_m[2]);
-  t.end_m = sim::Vector3(c.end_m[0], c.end_m[1], c.end_m[2]);
-  t.total_time_s = c.total_time_s;
-  t.ramp_time_s = c.ramp_time_s;
-  t.sample_period_s = c.sample_period_s;
-  t.amplitude_m = c.amplitude_m;
-  t.phase_reference = c.phase_reference;
+  t.start_m =
+      sim::Vector3(c.trajectory.start_m[0], c.trajectory.start_m[1], c.trajectory.start_m[2]);
+  t.end_m = sim::Vector3(c.trajectory.end_m[0], c.trajectory.end_m[1], c.trajectory.end_m[2]);
+  t.total_time_s = c.trajectory.total_time_s;
+  t.ramp_time_s = c.trajectory.ramp_time_s;
+  t.sample_period_s = c.trajectory.sample_period_s;
+  t.amplitude_m = c.trajectory.amplitude_m;
+  t.phase_reference = c.trajectory.phase_reference;
   return t;
 }
 

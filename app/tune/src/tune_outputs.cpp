@@ -104,21 +104,21 @@ void write_best_json(const std::filesystem::path& case_dir, const ga::GaState& s
   j["kv"] = std::vector<double>(x.begin(), x.begin() + 6);
   j["diverged"] = state.best.result.penalized;
   j["found_in_generation"] = state.best.generation;
-  j["seed"] = config.seed;
+  j["seed"] = config.run.seed;
   j["generations"] = state.next_generation - 1;
   j["evaluations"] = state.evaluations;
   j["cache_hits"] = state.cache_hits;
-  if (config.algorithm != "vss-ga") {
-    j["algorithm"] = config.algorithm;
+  if (config.ga.algorithm != "vss-ga") {
+    j["algorithm"] = config.ga.algorithm;
     nlohmann::ordered_json info = nlohmann::ordered_json::object();
     for (const auto& [name, value] : baseline_info) info[name] = value;
     j["baseline"] = std::move(info);
   } else {
-    j["vss"] = config.vss;
+    j["vss"] = config.vss.enabled;
   }
   j["version"] = VSSGA_VERSION_STRING;
   j["config_hash"] = hash;
-  j["vss_space"] = std::string(ga::to_string(config.vss_space));
+  j["vss_space"] = std::string(ga::to_string(config.vss.space));
   j["outside_original"] = genes_outside(x, make_ga_config(config).space);
   j["underdamped"] = underdamped_axes(x);
   core::write_file_atomically(case_dir / layout::kBest, j.dump(2) + "\n");
@@ -194,7 +194,7 @@ void write_summary(const std::filesystem::path& run_dir, const TuneConfig& confi
   csv += ",underdamped,gains_outside\n";
   const ga::SearchSpace original = make_ga_config(config).space;
   int underdamped_total = 0;
-  for (const int c : config.cases) {
+  for (const int c : config.run.cases) {
     const auto path = layout::case_dir(run_dir, c) / layout::kBest;
     const nlohmann::json best =
         nlohmann::json::parse(read_text_file(path.string(), "summary", kMaxRunFileBytes));
@@ -220,10 +220,11 @@ void write_summary(const std::filesystem::path& run_dir, const TuneConfig& confi
   }
   md +=
       fmt::format("\nSeed {}, population {}, generations {}, VSS {}. Configuration: config.toml.\n",
-                  config.seed, config.population, config.generations, config.vss ? "on" : "off");
+                  config.run.seed, config.ga.population, config.ga.generations,
+                  config.vss.enabled ? "on" : "off");
   md +=
       fmt::format("Under-damped (Kv_i < 2 sqrt(Kp_i)): {} of the {} best axes; VSS space \"{}\".\n",
-                  underdamped_total, 6 * config.cases.size(), ga::to_string(config.vss_space));
+                  underdamped_total, 6 * config.run.cases.size(), ga::to_string(config.vss.space));
   core::write_file_atomically(run_dir / layout::kSummaryMarkdown, md);
   core::write_file_atomically(run_dir / layout::kSummaryCsv, csv);
 }

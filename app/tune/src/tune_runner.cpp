@@ -54,7 +54,7 @@ void check_checkpoint_kind(const CheckpointContents& contents, const TuneConfig&
                            const std::string& file) {
   if (is_baseline(config) && contents.baseline_state.empty()) {
     throw core::InputError(
-        file, fmt::format("the state of a {} run (a \"baseline\" field)", config.algorithm),
+        file, fmt::format("the state of a {} run (a \"baseline\" field)", config.ga.algorithm),
         "a VSS-GA checkpoint (no \"baseline\" field)");
   }
   if (!is_baseline(config) && !contents.baseline_state.empty()) {
@@ -112,7 +112,7 @@ class CaseDirectory final : public CaseRecorder {
       if (std::chrono::steady_clock::now() - saved_at_ < options_.checkpoint_interval) return false;
       return unit_ == WorkUnit::Generation ||
              tuning_case.state().evaluations - saved_evaluations_ >=
-                 static_cast<std::size_t>(config_.population);
+                 static_cast<std::size_t>(config_.ga.population);
     }();
     if (due) save(tuning_case);
   }
@@ -208,14 +208,14 @@ int check_run_can_start(const TuneConfig& config, const TuneRunOptions& options)
   return lanes;
 }
 
-/// Case `config.cases[case_index]` of a run with `options`.
+/// Case `config.run.cases[case_index]` of a run with `options`.
 CaseRun case_run(const TuneConfig& config, const sim::RobotModel& robot,
                  const TuneRunOptions& options, int lanes, std::size_t case_index,
                  ProgressDisplay& display) {
   return {config,
           robot,
-          config.cases[case_index],
-          config.cases.size() - case_index - 1,
+          config.run.cases[case_index],
+          config.run.cases.size() - case_index - 1,
           options.threads == 0 ? core::default_thread_count() : options.threads,
           lanes,
           options.stop,
@@ -226,7 +226,7 @@ CaseRun case_run(const TuneConfig& config, const sim::RobotModel& robot,
 }  // namespace
 
 int run_lanes(const TuneConfig& config, std::optional<int> lanes, std::string_view option) {
-  const int width = lanes.value_or(static_cast<int>(config.lanes));
+  const int width = lanes.value_or(static_cast<int>(config.simulation.lanes));
   (void)sim::lane_kernel_for(width, lanes ? option : "simulation.lanes");
   return width;
 }
@@ -243,7 +243,7 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
   // Everything is checked before anything is written: a run directory that holds another
   // configuration's results or checkpoints is refused as it is (--force, an edited
   // config.toml on --resume), so the stopped run stays resumable.
-  for (const int case_number : config.cases) {
+  for (const int case_number : config.run.cases) {
     const std::filesystem::path case_dir = layout::case_dir(run_dir, case_number);
     if (std::filesystem::exists(case_dir / layout::kBest)) {
       check_finished_case(case_dir / layout::kBest, hash);
@@ -256,8 +256,8 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
   core::write_file_atomically(run_dir / layout::kConfig, to_toml(config));
   const sim::RobotModel robot = tuning_robot(config);
   ProgressDisplay display(stderr, options.quiet);
-  for (std::size_t case_index = 0; case_index < config.cases.size(); ++case_index) {
-    const int case_number = config.cases[case_index];
+  for (std::size_t case_index = 0; case_index < config.run.cases.size(); ++case_index) {
+    const int case_number = config.run.cases[case_index];
     const std::filesystem::path case_dir = layout::case_dir(run_dir, case_number);
     std::filesystem::create_directories(case_dir);
     core::remove_temporary_files(case_dir);
@@ -282,8 +282,8 @@ InMemoryTuning run_tuning_in_memory(const TuneConfig& config, const TuneRunOptio
   const sim::RobotModel robot = tuning_robot(config);
   ProgressDisplay display(stderr, options.quiet);
   InMemoryTuning result;
-  for (std::size_t case_index = 0; case_index < config.cases.size(); ++case_index) {
-    CaseStates states(config.cases[case_index], result.cases);
+  for (std::size_t case_index = 0; case_index < config.run.cases.size(); ++case_index) {
+    CaseStates states(config.run.cases[case_index], result.cases);
     if (run_case(case_run(config, robot, options, lanes, case_index, display), states) ==
         CaseEnd::Stopped) {
       result.stopped = true;

@@ -13,7 +13,7 @@ namespace vssga::app {
 /// Installs start_pagmo_baseline as tune's baseline starter (set_baseline_starter).
 void register_pagmo_baselines() noexcept;
 
-/// One case of `config.algorithm` (a pagmo name), a BaselineStarter: generation 0 is the
+/// One case of `config.ga.algorithm` (a pagmo name), a BaselineStarter: generation 0 is the
 /// VSS-GA's initial population (ga::GeneticAlgorithm::initialize: individual 0 the manual
 /// gains, the others drawn in the initial box from the run's streams), then each step() has
 /// pagmo evolve it one generation while a whole generation fits the budget

@@ -48,7 +48,7 @@ enum class WorkUnit { Generation, Evaluation };
 /// Generation for the VSS-GA, Evaluation for a pagmo baseline.
 [[nodiscard]] WorkUnit work_unit(const TuneConfig& config);
 
-/// Starts one case of a pagmo `config.algorithm` on `problem` (the contained tuning problem),
+/// Starts one case of a pagmo `config.ga.algorithm` on `problem` (the contained tuning problem),
 /// evaluated through `evaluator`: with `resume` null from generation 0 (evaluated, reported to
 /// `observer`), otherwise from that checkpoint, which must hold a state of this algorithm;
 /// one that cannot be continued exactly throws std::invalid_argument saying why. `problem`
@@ -72,7 +72,7 @@ void set_baseline_starter(BaselineStarter starter) noexcept;
 /// plugin that does not load, with dlerror's reason).
 [[nodiscard]] BaselineStarter require_baseline_starter();
 
-/// The case of `config.algorithm` on `problem` (the contained tuning problem), evaluated
+/// The case of `config.ga.algorithm` on `problem` (the contained tuning problem), evaluated
 /// through `evaluator`: a GaCase for the VSS-GA, the installed baseline's case otherwise
 /// (require_baseline_starter). From generation 0 with `resume` null (a baseline's reported to
 /// `observer`), otherwise from that checkpoint, whose state the case may take over; one that

@@ -30,15 +30,14 @@ inline constexpr IntegerRange kCaseRange{1, 4};
 inline constexpr IntegerRange kSeedRange{0, INT64_MAX};
 inline constexpr IntegerRange kSubstepsRange{1, sim::SimulationConfig::kMaxSubsteps};
 
-struct TuneConfig {
-  /// Upper bound on population * (generations + 1), the evaluations of one case: what the
-  /// evaluation cache and the checkpoint hold, so it bounds the memory of a run.
-  static constexpr std::int64_t kMaxEvaluations = 1'000'000;
-
-  // [run]
+/// [run]
+struct RunSettings {
   std::vector<int> cases{1, 2, 3, 4};
   std::uint64_t seed = 1;
-  // [ga]
+};
+
+/// [ga]
+struct GaSettings {
   std::int64_t population = 100;
   std::int64_t generations = 200;
   std::int64_t elites = 6;
@@ -49,25 +48,34 @@ struct TuneConfig {
   /// "vss-ga" or a pagmo baseline (algorithm_choice.hpp); written to TOML only when not
   /// "vss-ga", so the configurations (and hashes) of VSS-GA runs are those of before.
   std::string algorithm = "vss-ga";
-  // [gains]: Kv and Kp search spaces, gene widths, manual gains and the initial box
+};
+
+/// [gains]: Kv and Kp search spaces, gene widths, manual gains and the initial box.
+struct GainSettings {
   double kv_min = 50, kv_max = 220, kp_min = 1000, kp_max = 35000;
   std::int64_t kv_bits = 8, kp_bits = 16;
   double manual_kv = 200, manual_kp = 10000;
   double initial_kv_half_width = 20, initial_kp_half_width = 5000;
-  // [vss]
-  bool vss = true;
+};
+
+/// [vss]
+struct VssSettings {
+  bool enabled = true;
   std::int64_t window_generations = 10;
   std::int64_t narrowed_generations = 10;
-  double vss_kv_half_width = 50, vss_kp_half_width = 10000;
+  double kv_half_width = 50, kp_half_width = 10000;
   double relative_tolerance = 0;
   /// "recentred" (the publication's Kp_best +/- h, limited only by the hard limits below) or
   /// "confined" (intersected with the original space); docs/METHOD.md section 6.
-  ga::NarrowingMode vss_space = ga::NarrowingMode::Recentred;
+  ga::NarrowingMode space = ga::NarrowingMode::Recentred;
   /// Hard limits [min, max] of every Kp and Kv gene under "recentred": they keep gains
   /// positive and finite; instability inside them is the divergence penalty's job.
   std::array<double, 2> kp_limits{1.0, 1e7};
   std::array<double, 2> kv_limits{1.0, 1e5};
-  // [simulation]
+};
+
+/// [simulation]
+struct SimulationSettings {
   double servo_period_s = 1e-3;
   std::int64_t substeps = 1;
   sim::Integrator integrator = sim::Integrator::Rk4;
@@ -84,7 +92,10 @@ struct TuneConfig {
   /// every value gives the same bits, so to_toml leaves it out, and with it config_hash and the
   /// run's config.toml (a resumed run is automatic unless told otherwise).
   std::int64_t lanes = 0;
-  // [trajectory] (the case sets plane and wave number)
+};
+
+/// [trajectory] (the case sets plane and wave number)
+struct TrajectorySettings {
   std::array<double, 3> start_m{0.28, -0.15, 0.0};
   std::array<double, 3> end_m{0.78, -0.15, 0.0};
   double total_time_s = 5.0;
@@ -92,8 +103,27 @@ struct TuneConfig {
   double sample_period_s = 0.01;
   double amplitude_m = 0.1;
   sim::PhaseReference phase_reference = sim::PhaseReference::Start;
-  // [model_error] of the controller's model
+};
+
+/// [model_error] of the controller's model
+struct ModelErrorSettings {
   double mass_scale = 1.0, inertia_scale = 1.0, payload_kg = 0.0;
+};
+
+/// The configuration, one member per TOML table (`config.ga.population` is `[ga]
+/// population`).
+struct TuneConfig {
+  /// Upper bound on population * (generations + 1), the evaluations of one case: what the
+  /// evaluation cache and the checkpoint hold, so it bounds the memory of a run.
+  static constexpr std::int64_t kMaxEvaluations = 1'000'000;
+
+  RunSettings run;
+  GaSettings ga;
+  GainSettings gains;
+  VssSettings vss;
+  SimulationSettings simulation;
+  TrajectorySettings trajectory;
+  ModelErrorSettings model_error;
 
   /// Range-checks every field (core::InputError naming "section.key"), then checks that the
   /// run can start: the controller model with its model error, and for every case a path
