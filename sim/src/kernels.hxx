@@ -1069,7 +1069,7 @@ struct TracePoint {
 /// The run's observer when nobody records: every call compiles away.
 struct NoTrace {
   static constexpr bool kEnabled = false;
-  [[nodiscard]] bool every_step() const { return false; }
+  [[nodiscard]] std::size_t stride() const { return 0; }
   template <class T>
   void record(const TracePoint<T>&) {}
 };
@@ -1086,7 +1086,7 @@ inline DesiredPoint desired_point(const RunInputs& in, std::size_t step) {
 /// Simulator::run for LaneTraits<T>::kLanes gain sets at once (gains[k * 12 ..] for lane k):
 /// the closed loop, written once. With T = double it is Simulator::run itself; `trace` (one
 /// lane only) receives t = 0 and every error sample, or every servo step when
-/// trace.every_step().
+/// every trace.stride() servo steps when that is not 0.
 /// A lane that stops is frozen: its outcome is kept, and its state is reset to the initial
 /// state so that it computes ordinary numbers (no NaN or subnormal slow paths) until all stop.
 template <class T, class Trace = NoTrace>
@@ -1221,13 +1221,18 @@ inline void run(const RunInputs& in, const double* gains, RunScratch<T>& ws, Lan
     }
     if (!any_of(active)) break;
     const bool sample = (step + 1) % in.steps_per_sample == 0;
-    if (!sample && !(kTrace && trace.every_step())) continue;
+    bool traced = false;
+    if constexpr (kTrace) {
+      const std::size_t stride = trace.stride();
+      traced = stride == 0 ? sample : (step + 1) % stride == 0;
+    }
+    if (!sample && !traced) continue;
 
     const DesiredPoint desired = desired_point(in, step + 1);
     DynamicsScratch<T>& dyn = ws.controller.dynamics;
     joint_trig(plant, q, dyn.trig);
     forward_kinematics(plant, dyn.trig, dyn.frames);
-    record(t_next, desired.position, dyn.frames.ee_position);
+    if (traced) record(t_next, desired.position, dyn.frames.ee_position);
     if (!sample) continue;
     const V3<T> position_error = broadcast<T>(desired.position) - dyn.frames.ee_position;
     const T squared = dot(position_error, position_error);

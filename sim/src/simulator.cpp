@@ -329,7 +329,7 @@ namespace {
 struct TraceToSink {
   static constexpr bool kEnabled = true;
   TraceSink& sink;
-  [[nodiscard]] bool every_step() const { return sink.every_servo_step(); }
+  [[nodiscard]] std::size_t stride() const { return sink.record_every_steps(); }
   void record(const detail::scalar_kernels::TracePoint<double>& p) {
     const TraceSample sample{p.t_s,
                              {p.desired[0], p.desired[1], p.desired[2]},

@@ -34,7 +34,7 @@ bool same_bits(double a, double b) {
 struct EveryStep final : sim::TraceSink {
   std::vector<sim::TraceSample> samples;
   void record(const sim::TraceSample& sample) override { samples.push_back(sample); }
-  [[nodiscard]] bool every_servo_step() const override { return true; }
+  [[nodiscard]] std::size_t record_every_steps() const override { return 1; }
 };
 
 /// A 1 s run of case 1 under `servo` (1000 servo steps).

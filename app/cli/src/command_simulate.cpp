@@ -1,7 +1,9 @@
 #include "vssga/app/cli/command_simulate.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -21,6 +23,8 @@ struct SimulateArguments {
   double servo_period_s = 1e-3;
   int substeps = 1;
   std::string integrator = "rk4", friction = "full", error_measure = "position", robot;
+  std::string plant = "ideal";
+  double trace_period_s = 0;  ///< 0: the error sample period
   bool no_friction = false, enforce_limits = false, json = false;
   std::string out;
 };
@@ -43,24 +47,42 @@ void run_simulate(const SimulateArguments& args) {
   settings.servo_period_s = args.servo_period_s;
   settings.substeps = args.substeps;
   settings.enforce_joint_limits = args.enforce_limits;
+  settings.plant = args.plant;
   settings.robot_file = args.robot;
   // Settings errors name the flag the user typed, not the configuration field behind it.
-  const auto simulator = make_single_simulator(
-      settings,
-      {"--case", "--integrator", "--friction", "--error", "--servo-period", "--substeps"});
+  const auto simulator =
+      make_single_simulator(settings, {"--case", "--integrator", "--friction", "--error",
+                                       "--servo-period", "--substeps", "--plant"});
+  // A trace period is a whole number of servo periods (the loop records at servo instants).
+  std::size_t trace_steps = 0;
+  if (args.trace_period_s != 0) {
+    const double ratio = args.trace_period_s / simulator->config().servo_period_s;
+    if (!(ratio >= 1) || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
+      throw core::InputError(
+          "--trace-period",
+          fmt::format("a whole multiple of the servo period {} s (that period: every servo step)",
+                      core::format_number(simulator->config().servo_period_s)),
+          core::format_number(args.trace_period_s));
+    }
+    if (args.out.empty()) {
+      throw core::InputError("--trace-period", "--out DIR as well (it sets trajectory.csv's rows)",
+                             "no --out");
+    }
+    trace_steps = static_cast<std::size_t>(std::lround(ratio));
+  }
   // Created only once everything is known to be valid: a refused run leaves nothing behind.
   std::filesystem::path out_dir;
   if (!args.out.empty()) out_dir = prepare_output_directory(args.out, "--out", true);
   sim::SimulationWorkspace ws;
-  TraceRecorder recorder;
+  TraceRecorder recorder(trace_steps);
   const sim::SimulationOutcome outcome =
       simulator->run(gains, ws, args.out.empty() ? nullptr : &recorder);
 
   bool plotted = false;
   if (!args.out.empty()) {
-    plotted = write_tracking_report(out_dir, "", recorder.samples(),
-                                    simulator->trajectory().config().plane,
-                                    fmt::format("case {}", args.case_number));
+    plotted = write_tracking_report(
+        out_dir, "", recorder.samples(), simulator->trajectory().config().plane,
+        fmt::format("case {}", args.case_number), {}, tracking_servo(simulator->config()));
   }
   if (args.json) {
     nlohmann::json j;
@@ -84,7 +106,15 @@ void run_simulate(const SimulateArguments& args) {
                                              sim::to_string(outcome.reason), outcome.stop_time_s)
                                : "")
             << fmt::format("  servo steps: {}, largest joint-limit excursion: {:.4f} rad\n",
-                           outcome.steps, outcome.max_joint_limit_excursion_rad);
+                           outcome.steps, outcome.max_joint_limit_excursion_rad)
+            << fmt::format("  peak |tau| [N m]: {:.4g}\n", fmt::join(outcome.peak_torque_nm, ", "))
+            << fmt::format("  peak |tau| / limit: {:.3f}{}\n",
+                           fmt::join(outcome.peak_torque_ratio, ", "),
+                           simulator->config().servo.has_torque_limits()
+                               ? ""
+                               : " (against the PUMA 560's maximum torques: no limits set)")
+            << fmt::format("  saturated fraction of servo steps: {:.4f}\n",
+                           fmt::join(outcome.saturated_fraction, ", "));
   if (!args.out.empty())
     std::cout << "  wrote " << out_dir.string() << "/trajectory.csv"
               << (plotted ? " and plots\n" : " (plots not rendered: see the warnings)\n");
@@ -115,6 +145,12 @@ void register_simulate_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--enforce-limits", args->enforce_limits, "stop as diverged beyond a joint limit");
   cmd->add_option("--robot", args->robot, "robot file (JSON) for plant and controller model");
+  cmd->add_option("--plant", args->plant,
+                  "servo loop: ideal (exact sensing) or puma (encoders, delay, torque limits)")
+      ->capture_default_str();
+  cmd->add_option("--trace-period", args->trace_period_s,
+                  "with --out: one trajectory.csv row every this many seconds, a multiple of the "
+                  "servo period (default: the error samples)");
   cmd->add_option("--out", args->out, "write trajectory.csv and plots (PNG, SVG) here");
   cmd->add_flag("--json", args->json, "print one JSON object");
   cmd->callback([args] { run_simulate(*args); });

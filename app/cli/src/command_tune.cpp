@@ -16,6 +16,7 @@
 #include "vssga/app/io/text_file.hpp"
 #include "vssga/app/tune/algorithm_choice.hpp"
 #include "vssga/app/tune/robot_source.hpp"
+#include "vssga/app/tune/simulation_setup.hpp"
 #include "vssga/app/tune/tune_runner.hpp"
 #include "vssga/core/error.hpp"
 #include "vssga/sim/simulator.hpp"
@@ -27,7 +28,7 @@ struct TuneArguments {
   std::string config_file, out, resume;
   std::vector<int> cases;
   std::optional<std::uint64_t> seed;
-  std::optional<std::string> algorithm;
+  std::optional<std::string> algorithm, plant;
   std::optional<std::int64_t> generations, population;
   std::size_t threads = 0;
   std::optional<int> lanes;
@@ -88,6 +89,7 @@ int run_tune(const TuneArguments& args) {
   if (args.population) config.ga.population = *args.population;
   if (args.no_vss) config.vss.enabled = false;
   if (args.algorithm) config.ga.algorithm = *args.algorithm;
+  if (args.plant) config.simulation.servo.plant = parse_plant(*args.plant, "--plant");
   config.validate();
   if (is_baseline(config)) (void)require_baseline_starter();  // before the output directory
   if (args.print_config) {
@@ -154,6 +156,9 @@ void register_tune_command(CLI::App& app) {
   settings.push_back(
       cmd->add_flag("--no-vss", args->no_vss, "the same GA without the variable search space"));
   // Checked by TuneConfig::validate, which names the valid algorithms (ga.algorithm).
+  settings.push_back(cmd->add_option("--plant", args->plant,
+                                     "servo loop: ideal (exact sensing) or puma (encoders, "
+                                     "delay, torque limits; docs/METHOD.md 4.1)"));
   settings.push_back(cmd->add_option("--algorithm", args->algorithm,
                                      "vss-ga (default) or a pagmo baseline: sga, de, sade, "
                                      "de1220, pso, pso_gen, cmaes, xnes, gaco, sea"));

@@ -16,6 +16,7 @@ std::shared_ptr<const sim::Simulator> make_single_simulator(
   config.integrator = parse_integrator(settings.integrator, names.integrator);
   config.plant_friction = parse_friction(settings.friction, names.friction);
   config.error_measure = parse_error_measure(settings.error, names.error);
+  config.servo = sim::servo_loop_of(parse_plant(settings.plant, names.plant));
   config.enforce_joint_limits = settings.enforce_joint_limits;
   if (settings.case_number < 1 || settings.case_number > 4) {
     throw core::InputError(names.case_number, "a case number 1, 2, 3 or 4",

@@ -84,8 +84,9 @@ class TraceSink {
  public:
   virtual ~TraceSink() = default;
   virtual void record(const TraceSample& sample) = 0;
-  /// Whether to record every servo step instead of t = 0 and the error samples.
-  [[nodiscard]] virtual bool every_servo_step() const { return false; }
+  /// Record t = 0 and every n-th servo step (n = 1: every step); 0 (the default): t = 0 and
+  /// the error samples.
+  [[nodiscard]] virtual std::size_t record_every_steps() const { return 0; }
 };
 
 /// Which instruction set runs the lanes of Simulator::run_batch.

@@ -11,16 +11,17 @@
 
 namespace vssga::app {
 
-/// Collects every sample of a run (t = 0 and each error sample), or every servo step.
+/// Collects every sample of a run (t = 0 and each error sample), or t = 0 and every n-th servo
+/// step (sim::TraceSink::record_every_steps).
 class TraceRecorder : public sim::TraceSink {
  public:
-  explicit TraceRecorder(bool every_servo_step = false) : every_servo_step_(every_servo_step) {}
+  explicit TraceRecorder(std::size_t every_steps = 0) : every_steps_(every_steps) {}
   void record(const sim::TraceSample& sample) override { samples_.push_back(sample); }
-  [[nodiscard]] bool every_servo_step() const override { return every_servo_step_; }
+  [[nodiscard]] std::size_t record_every_steps() const override { return every_steps_; }
   [[nodiscard]] const std::vector<sim::TraceSample>& samples() const noexcept { return samples_; }
 
  private:
-  bool every_servo_step_;
+  std::size_t every_steps_;
   std::vector<sim::TraceSample> samples_;
 };
 

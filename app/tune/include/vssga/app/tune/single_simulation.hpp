@@ -15,6 +15,8 @@ namespace vssga::app {
 struct SingleSimulationSettings {
   int case_number = 0;
   std::string integrator = "rk4", friction = "full", error = "position";
+  /// The servo loop by name: "ideal" or "puma" (docs/METHOD.md section 4.1).
+  std::string plant = "ideal";
   double servo_period_s = 1e-3;
   int substeps = 1;
   bool enforce_joint_limits = false;
@@ -25,10 +27,10 @@ struct SingleSimulationSettings {
 /// What the caller calls each setting, for its errors ("--servo-period", "servo_period_s").
 /// The robot file is named as load_robot names it ("--robot").
 struct SingleSimulationNames {
-  std::string case_number, integrator, friction, error, servo_period_s, substeps;
+  std::string case_number, integrator, friction, error, servo_period_s, substeps, plant;
 };
 
-/// The simulator of `settings`. Checks, in this order, the integrator, friction and error
+/// The simulator of `settings`. Checks, in this order, the integrator, friction, error and plant
 /// words, the case number (1-4), the robot file, then the settings against the trajectory;
 /// throws core::InputError naming the setting by `names`.
 [[nodiscard]] std::shared_ptr<const sim::Simulator> make_single_simulator(
