@@ -114,7 +114,7 @@ endif()
 
 vssga_add_app_room(cli
   SOURCES cli_values.cpp option_checks.cpp stop_signals.cpp command_dynamics.cpp command_simulate.cpp
-          command_tune.cpp command_verify.cpp command_sweep.cpp
+          command_tune.cpp command_verify.cpp command_sweep.cpp command_scan.cpp
   PUBLIC vssga::app_report vssga::app_sweep vssga::app_tune vssga::app_plot vssga::app_io
          CLI11::CLI11
   PRIVATE nlohmann_json::nlohmann_json spdlog::spdlog)
