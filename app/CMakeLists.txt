@@ -33,7 +33,7 @@ vssga_add_app_room(plot
 vssga_add_app_room(tune
   SOURCES tune_config.cpp algorithm_choice.cpp simulation_setup.cpp robot_source.cpp
           case_simulator.cpp single_simulation.cpp gain_tuning_problem.cpp checkpoint.cpp
-          tune_outputs.cpp status_line.cpp progress_display.cpp ga_case.cpp case_progress.cpp
+          best_record.cpp tune_outputs.cpp status_line.cpp progress_display.cpp ga_case.cpp case_progress.cpp
           case_loop.cpp tune_runner.cpp
   PUBLIC vssga::app_plot vssga::app_io vssga::sim vssga::ga vssga::core
   PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json spdlog::spdlog ${CMAKE_DL_LIBS})
@@ -41,7 +41,7 @@ vssga_add_app_room(tune
 vssga_add_app_room(sweep
   SOURCES sweep_spec.cpp sweep_runner.cpp
   PUBLIC vssga::app_tune vssga::app_io
-  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json spdlog::spdlog)
+  PRIVATE tomlplusplus::tomlplusplus spdlog::spdlog)
 
 # MPI sweeps (mpirun -np N vssga sweep ...): built when MPI (Debian's OpenMPI) is found. The
 # driver is its own target, the only one that links MPI; its header has no MPI types.

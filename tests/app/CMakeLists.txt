@@ -5,6 +5,7 @@ vssga_add_test_suite(test_app
     test_tune_determinism.cpp
     test_tune_config.cpp
     test_checkpoint.cpp
+    test_best_record.cpp
     test_cli_values.cpp
     test_sweep_spec.cpp
     test_sweep_run.cpp

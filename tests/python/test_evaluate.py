@@ -26,7 +26,7 @@ def test_evaluate_equals_simulate_and_cli():
         assert out["max_error_m"] == cli["max_error_m"]
         assert out["rms_error_m"] == cli["rms_error_m"]
         assert out["steps"] == cli["steps"]
-        assert out["reason"] == cli["divergence_reason"]
+        assert out == cli  # the same keys and values (one mapping: for_each_outcome_field)
     assert diverged[2] and ev[2] == 1000.0
 
 

@@ -64,14 +64,7 @@ void run_simulate(const SimulateArguments& args) {
   }
   if (args.json) {
     nlohmann::json j;
-    j["Ev"] = outcome.ev;
-    j["max_error_m"] = outcome.max_error_m;
-    j["rms_error_m"] = outcome.rms_error_m;
-    j["diverged"] = outcome.diverged;
-    j["steps"] = outcome.steps;
-    j["divergence_reason"] = sim::to_string(outcome.reason);
-    j["stop_time_s"] = outcome.stop_time_s;
-    j["max_joint_limit_excursion_rad"] = outcome.max_joint_limit_excursion_rad;
+    for_each_outcome_field(outcome, [&j](const char* key, const auto& value) { j[key] = value; });
     std::cout << j.dump() << '\n';
     return;
   }

@@ -167,14 +167,8 @@ py::dict simulate(int case_number, const py::object& kp, const py::object& kv,
     outcome = simulator->run(gains, ws, trace ? &recorder : nullptr);
   }
   py::dict d;
-  d["Ev"] = outcome.ev;
-  d["max_error_m"] = outcome.max_error_m;
-  d["rms_error_m"] = outcome.rms_error_m;
-  d["diverged"] = outcome.diverged;
-  d["reason"] = sim::to_string(outcome.reason);
-  d["steps"] = outcome.steps;
-  d["stop_time_s"] = outcome.stop_time_s;
-  d["max_joint_limit_excursion_rad"] = outcome.max_joint_limit_excursion_rad;
+  app::for_each_outcome_field(outcome,
+                              [&d](const char* key, const auto& value) { d[key] = value; });
   if (trace) {
     const auto& samples = recorder.samples();
     const auto k = static_cast<py::ssize_t>(samples.size());
@@ -590,9 +584,10 @@ axes or a sequence of 6, each finite and > 0. friction: the plant's "full", "vis
 period; error: "position" or "pose" (what Ev sums); enforce_limits: stop as diverged beyond a
 joint limit; robot: a robot file (JSON) for plant and controller model, None the PUMA 560.
 
-Returns a dict: "Ev" (the penalty 1000 when diverged), "max_error_m", "rms_error_m" [m],
-"diverged", "reason" ("none", "non-finite state", ...), "steps" (servo steps run),
-"stop_time_s", "max_joint_limit_excursion_rad"; with trace=True also the samples (t = 0, then
+Returns a dict with the keys of `vssga simulate --json`: "Ev" (the penalty 1000 when
+diverged), "max_error_m", "rms_error_m" [m], "diverged", "divergence_reason" ("none",
+"non-finite state", ...), "steps" (servo steps run), "stop_time_s",
+"max_joint_limit_excursion_rad"; with trace=True also the samples (t = 0, then
 every 10 ms) as arrays: "t" (K,) [s], "desired_m" and "actual_m" (K, 3) [m, base frame],
 "q" (K, 6) [rad], "qd" (K, 6) [rad/s], "tau" (K, 6) [N m, held over the period ending at t].
 Raises ValueError naming the argument for a bad value.)doc");

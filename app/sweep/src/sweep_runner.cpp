@@ -16,7 +16,6 @@
 #include <cstring>
 #include <exception>
 #include <new>
-#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -27,7 +26,7 @@
 #include "vssga/app/io/output_directory.hpp"
 #include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/io/text_file.hpp"
-#include "vssga/app/tune/robot_source.hpp"
+#include "vssga/app/tune/best_record.hpp"
 #include "vssga/app/tune/tune_runner.hpp"
 #include "vssga/core/atomic_file.hpp"
 #include "vssga/core/batch_evaluator.hpp"
@@ -256,16 +255,15 @@ std::string results_header(const SweepPlan& plan, bool with_wall_time) {
 }
 
 SweepRow read_run_row(const SweepPlan& plan, const SweepRun& run, const fs::path& run_dir) {
+  return read_run_row(plan, run, run_dir,
+                      read_best_record(case_dir_of(run_dir, run) / layout::kBest, "sweep"));
+}
+
+SweepRow read_run_row(const SweepPlan& plan, const SweepRun& run, const fs::path& run_dir,
+                      const BestRecord& best) {
   if (run.values.size() != plan.columns.size())
     throw std::logic_error("read_run_row: run of another plan");
   const fs::path case_dir = case_dir_of(run_dir, run);
-  const fs::path best_path = case_dir / layout::kBest;
-  nlohmann::json best;
-  try {
-    best = nlohmann::json::parse(read_text_file(best_path.string(), "sweep", kMaxRunFileBytes));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(best_path.string(), "a best.json written by vssga tune", e.what());
-  }
   // history.csv: best Ev per generation and the diverged evaluations.
   const fs::path history_path = case_dir / layout::kHistory;
   const std::vector<std::string> history =
@@ -302,27 +300,17 @@ SweepRow read_run_row(const SweepPlan& plan, const SweepRun& run, const fs::path
     if (f.size() >= 2) wall += parse_number(f[1], timing_path.string());
   }
 
-  try {
-    SweepRow row;
-    row.index = run.index;
-    row.deterministic = fmt::format("{},{}", run.index, run.id);
-    for (const std::string& v : run.values) row.deterministic += "," + v;
-    row.deterministic +=
-        fmt::format(",{},{},{}", best.at("config_hash").get<std::string>(),
-                    best.at("Ev").get<double>(), best.at("diverged").get<bool>() ? 1 : 0);
-    for (const char* kind : {"kv", "kp"}) {
-      for (const double g : best.at(kind).get<std::vector<double>>())
-        row.deterministic += fmt::format(",{}", g);
-    }
-    row.deterministic +=
-        fmt::format(",{},{},{},{},{},{}", best.at("found_in_generation").get<int>(), to_1pct,
-                    best.at("generations").get<int>(), best.at("evaluations").get<std::size_t>(),
-                    best.at("cache_hits").get<std::size_t>(), diverged);
-    row.wall_time_s = fmt::format("{:.3f}", wall);
-    return row;
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(best_path.string(), "a best.json written by vssga tune", e.what());
-  }
+  SweepRow row;
+  row.index = run.index;
+  row.deterministic = fmt::format("{},{}", run.index, run.id);
+  for (const std::string& v : run.values) row.deterministic += "," + v;
+  row.deterministic += fmt::format(",{},{},{}", best.config_hash, best.ev, best.diverged ? 1 : 0);
+  for (const double g : best.kv) row.deterministic += fmt::format(",{}", g);
+  for (const double g : best.kp) row.deterministic += fmt::format(",{}", g);
+  row.deterministic += fmt::format(",{},{},{},{},{},{}", best.found_in_generation, to_1pct,
+                                   best.generations, best.evaluations, best.cache_hits, diverged);
+  row.wall_time_s = fmt::format("{:.3f}", wall);
+  return row;
 }
 
 void write_results_files(const fs::path& dir, const SweepPlan& plan,
@@ -443,24 +431,22 @@ SweepDirectory::SweepDirectory(const SweepPlan& plan, const std::string& sweep_t
         continue;
       }
       const fs::path case_path = case_dir_of(run_path, run);
-      if (fs::exists(case_path / layout::kBest)) {
-        const nlohmann::json best = nlohmann::json::parse(
-            read_text_file((case_path / layout::kBest).string(), argument, kMaxRunFileBytes),
-            nullptr, false);
-        // Finished only with its summary too (written after best.json): a run killed between
-        // the two is run again, which skips its finished case and writes the summary.
-        if (!best.is_discarded() && best.value("config_hash", std::string()) == run.config_hash &&
-            fs::exists(run_path / layout::kSummaryMarkdown) &&
-            fs::exists(run_path / layout::kSummaryCsv)) {
-          try {
-            rows_[run.index] = read_run_row(plan, run, run_path);
+      // Finished only with its summary too (written after best.json): a run killed between
+      // the two is run again, which skips its finished case and writes the summary.
+      if (fs::exists(case_path / layout::kBest) &&
+          fs::exists(run_path / layout::kSummaryMarkdown) &&
+          fs::exists(run_path / layout::kSummaryCsv)) {
+        try {
+          const BestRecord best = read_best_record(case_path / layout::kBest, argument);
+          if (best.config_hash == run.config_hash) {
+            rows_[run.index] = read_run_row(plan, run, run_path, best);
             progress_[run.index] = RunProgress::Finished;
             continue;
-          } catch (const InputError& e) {
-            // Not Finished: the run is done again, and fails there, named, if it still cannot be
-            // read; the other runs go on.
-            spdlog::warn("sweep: {} cannot be read ({}): run again", run_path.string(), e.what());
           }
+        } catch (const InputError& e) {
+          // Not Finished: the run is done again, and fails there, named, if it still cannot be
+          // read; the other runs go on.
+          spdlog::warn("sweep: {} cannot be read ({}): run again", run_path.string(), e.what());
         }
       }
       if (fs::exists(case_path / layout::kCheckpoint))
@@ -594,7 +580,9 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, con
           halt.store(true);  // stopped with a checkpoint (signal or test hook)
           continue;
         }
-        const SweepRow row = read_run_row(plan, run, run_dir);
+        const BestRecord best =
+            read_best_record(case_dir_of(run_dir, run) / layout::kBest, "sweep");
+        const SweepRow row = read_run_row(plan, run, run_dir, best);
         directory.record(row);
         const double seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - run_start).count();
@@ -602,14 +590,11 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, con
         ++done;
         ++outcome.finished;
         busy_s += seconds;
-        const nlohmann::json best = nlohmann::json::parse(read_text_file(
-            (layout::case_dir(run_dir, run.config.run.cases.front()) / layout::kBest).string(),
-            "sweep", kMaxRunFileBytes));
-        outcome.evaluations += best.at("evaluations").get<std::size_t>();
+        outcome.evaluations += best.evaluations;
         if (!options.quiet) {
           const double per_run = busy_s / static_cast<double>(done) / static_cast<double>(jobs);
           spdlog::info("sweep [{}/{}] {}: best Ev {:.6g} in {:.1f} s; ETA {}", done, todo.size(),
-                       run.id, best.at("Ev").get<double>(), seconds,
+                       run.id, best.ev, seconds,
                        format_duration(per_run * static_cast<double>(todo.size() - done)));
         }
       } catch (...) {

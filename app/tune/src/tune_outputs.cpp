@@ -4,12 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <nlohmann/json.hpp>
 
 #include "vssga/app/io/run_layout.hpp"
-#include "vssga/app/io/text_file.hpp"
 #include "vssga/app/plot/plots.hpp"
-#include "vssga/app/tune/robot_source.hpp"
+#include "vssga/app/tune/best_record.hpp"
 #include "vssga/core/atomic_file.hpp"
 
 namespace vssga::app {
@@ -96,32 +94,9 @@ void write_history_files(const std::filesystem::path& case_dir, const ga::GaStat
 void write_best_json(const std::filesystem::path& case_dir, const ga::GaState& state,
                      const TuneConfig& config, int case_number, const std::string& hash,
                      const std::vector<std::pair<std::string, std::string>>& baseline_info) {
-  const std::vector<double>& x = state.best.x;
-  nlohmann::ordered_json j;
-  j["case"] = case_number;
-  j["Ev"] = state.best.result.cost;
-  j["kp"] = std::vector<double>(x.begin() + 6, x.end());
-  j["kv"] = std::vector<double>(x.begin(), x.begin() + 6);
-  j["diverged"] = state.best.result.penalized;
-  j["found_in_generation"] = state.best.generation;
-  j["seed"] = config.run.seed;
-  j["generations"] = state.next_generation - 1;
-  j["evaluations"] = state.evaluations;
-  j["cache_hits"] = state.cache_hits;
-  if (config.ga.algorithm != "vss-ga") {
-    j["algorithm"] = config.ga.algorithm;
-    nlohmann::ordered_json info = nlohmann::ordered_json::object();
-    for (const auto& [name, value] : baseline_info) info[name] = value;
-    j["baseline"] = std::move(info);
-  } else {
-    j["vss"] = config.vss.enabled;
-  }
-  j["version"] = VSSGA_VERSION_STRING;
-  j["config_hash"] = hash;
-  j["vss_space"] = std::string(ga::to_string(config.vss.space));
-  j["outside_original"] = genes_outside(x, make_ga_config(config).space);
-  j["underdamped"] = underdamped_axes(x);
-  core::write_file_atomically(case_dir / layout::kBest, j.dump(2) + "\n");
+  core::write_file_atomically(
+      case_dir / layout::kBest,
+      best_json_text(make_best_record(state, config, case_number, hash, baseline_info)));
 }
 
 void write_tune_plots(const std::filesystem::path& case_dir, const ga::GaState& state,
@@ -195,27 +170,21 @@ void write_summary(const std::filesystem::path& run_dir, const TuneConfig& confi
   const ga::SearchSpace original = make_ga_config(config).space;
   int underdamped_total = 0;
   for (const int c : config.run.cases) {
-    const auto path = layout::case_dir(run_dir, c) / layout::kBest;
-    const nlohmann::json best =
-        nlohmann::json::parse(read_text_file(path.string(), "summary", kMaxRunFileBytes));
-    const auto kv = best["kv"].get<std::vector<double>>();
-    const auto kp = best["kp"].get<std::vector<double>>();
-    std::vector<double> x = kv;
-    x.insert(x.end(), kp.begin(), kp.end());
+    const BestRecord best =
+        read_best_record(layout::case_dir(run_dir, c) / layout::kBest, "summary");
+    const std::vector<double> x = best.point();
     const int underdamped = underdamped_axes(x);
     underdamped_total += underdamped;
     const std::vector<std::string> outside = genes_outside(x, original);
     md += fmt::format(
-        "| {} | {:.6g} | {} | {} | {} | {:.1f} | {:.0f} | {} of 6 | {} |\n", c,
-        best["Ev"].get<double>(), best["diverged"].get<bool>() ? "yes" : "no",
-        best["generations"].get<int>(), best["evaluations"].get<std::size_t>(), fmt::join(kv, ", "),
-        fmt::join(kp, ", "), underdamped,
+        "| {} | {:.6g} | {} | {} | {} | {:.1f} | {:.0f} | {} of 6 | {} |\n", c, best.ev,
+        best.diverged ? "yes" : "no", best.generations, best.evaluations, fmt::join(best.kv, ", "),
+        fmt::join(best.kp, ", "), underdamped,
         outside.empty() ? std::string("none") : fmt::format("{}", fmt::join(outside, ", ")));
-    csv += fmt::format("{},{},{},{},{}", c, best["Ev"].get<double>(),
-                       best["diverged"].get<bool>() ? 1 : 0, best["generations"].get<int>(),
-                       best["evaluations"].get<std::size_t>());
-    for (const double v : kv) csv += fmt::format(",{}", v);
-    for (const double v : kp) csv += fmt::format(",{}", v);
+    csv += fmt::format("{},{},{},{},{}", c, best.ev, best.diverged ? 1 : 0, best.generations,
+                       best.evaluations);
+    for (const double v : best.kv) csv += fmt::format(",{}", v);
+    for (const double v : best.kp) csv += fmt::format(",{}", v);
     csv += fmt::format(",{},{}\n", underdamped, outside.size());
   }
   md +=

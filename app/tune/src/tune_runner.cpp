@@ -3,16 +3,14 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <chrono>
-#include <nlohmann/json.hpp>
-#include <optional>
+#include <chrono>#include <optional>
 #include <utility>
 
 #include "vssga/app/io/output_directory.hpp"
 #include "vssga/app/io/run_layout.hpp"
-#include "vssga/app/io/text_file.hpp"
 #include "vssga/app/plot/tracking_report.hpp"
 #include "vssga/app/tune/algorithm_choice.hpp"
+#include "vssga/app/tune/best_record.hpp"
 #include "vssga/app/tune/case_loop.hpp"
 #include "vssga/app/tune/case_simulator.hpp"
 #include "vssga/app/tune/checkpoint.hpp"
@@ -30,19 +28,10 @@ namespace {
 /// A finished case's best.json must come from this configuration; anything else in the
 /// directory (an edited config.toml, a copied case) would be silently mixed in otherwise.
 void check_finished_case(const std::filesystem::path& best_path, const std::string& hash) {
-  const std::string name = best_path.string();
-  nlohmann::json best;
-  try {
-    best = nlohmann::json::parse(read_text_file(name, "--resume", kMaxInputFileBytes));
-  } catch (const nlohmann::json::exception& e) {
-    throw core::InputError(name, "the best.json of a finished case", e.what());
-  }
-  const std::string found =
-      best.is_object() && best.value("config_hash", nlohmann::json()).is_string()
-          ? best["config_hash"].get<std::string>()
-          : std::string("none");
+  const std::string found = read_best_record(best_path, "--resume").config_hash;
   if (found != hash) {
-    throw core::InputError(name, fmt::format("a case of this configuration (hash {})", hash),
+    throw core::InputError(best_path.string(),
+                           fmt::format("a case of this configuration (hash {})", hash),
                            fmt::format("hash {}", found));
   }
 }

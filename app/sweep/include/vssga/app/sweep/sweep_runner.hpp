@@ -25,6 +25,7 @@
 #include "vssga/app/io/output_directory.hpp"
 #include "vssga/app/io/stop_token.hpp"
 #include "vssga/app/sweep/sweep_spec.hpp"
+#include "vssga/app/tune/best_record.hpp"
 
 namespace vssga::app {
 
@@ -43,6 +44,10 @@ struct SweepRow {
 /// Throws core::InputError naming the file when one is missing or malformed.
 [[nodiscard]] SweepRow read_run_row(const SweepPlan& plan, const SweepRun& run,
                                     const std::filesystem::path& run_dir);
+/// read_run_row of a run whose best.json is `best`, already read (history.csv and timing.csv
+/// are read from `run_dir`).
+[[nodiscard]] SweepRow read_run_row(const SweepPlan& plan, const SweepRun& run,
+                                    const std::filesystem::path& run_dir, const BestRecord& best);
 
 /// Writes results.csv and results_deterministic.csv of `rows` (sorted by index) atomically.
 void write_results_files(const std::filesystem::path& dir, const SweepPlan& plan,

@@ -20,9 +20,6 @@
 
 namespace vssga::app {
 
-/// The default: this project's GA.
-inline constexpr const char* kVssGaAlgorithm = "vss-ga";
-
 /// Every valid value of ga.algorithm: "vss-ga" first, then pagmo's algorithms.
 [[nodiscard]] const std::vector<std::string>& algorithm_names();
 

@@ -1,8 +1,8 @@
 #pragma once
 /// One simulation outside a tuning run, as `vssga simulate` and Python's simulate and evaluate
-/// set it up: a case's trajectory with the simulator's own defaults, one robot as plant and
-/// controller model, and settings given as words and numbers by the caller, whose errors name
-/// the caller's argument (a flag, a Python keyword) rather than a configuration field.
+/// set it up and report it: a case's trajectory with the simulator's own defaults, one robot as
+/// plant and controller model, and settings given as words and numbers by the caller, whose errors
+/// name the caller's argument (a flag, a Python keyword) rather than a configuration field.
 
 #include <memory>
 #include <string>
@@ -33,5 +33,20 @@ struct SingleSimulationNames {
 /// throws core::InputError naming the setting by `names`.
 [[nodiscard]] std::shared_ptr<const sim::Simulator> make_single_simulator(
     const SingleSimulationSettings& settings, const SingleSimulationNames& names);
+
+/// The outcome of one simulation as keys and values, the one mapping behind `vssga simulate
+/// --json` and Python's simulate(): calls f(key, value) for each key, in this order, the
+/// value a double, bool, std::size_t or const char*. README.md lists the keys.
+template <typename F>
+void for_each_outcome_field(const sim::SimulationOutcome& outcome, F&& f) {
+  f("Ev", outcome.ev);
+  f("max_error_m", outcome.max_error_m);
+  f("rms_error_m", outcome.rms_error_m);
+  f("diverged", outcome.diverged);
+  f("divergence_reason", sim::to_string(outcome.reason));
+  f("steps", outcome.steps);
+  f("stop_time_s", outcome.stop_time_s);
+  f("max_joint_limit_excursion_rad", outcome.max_joint_limit_excursion_rad);
+}
 
 }  // namespace vssga::app

@@ -30,6 +30,9 @@ inline constexpr IntegerRange kCaseRange{1, 4};
 inline constexpr IntegerRange kSeedRange{0, INT64_MAX};
 inline constexpr IntegerRange kSubstepsRange{1, sim::SimulationConfig::kMaxSubsteps};
 
+/// ga.algorithm's default: this project's GA.
+inline constexpr const char* kVssGaAlgorithm = "vss-ga";
+
 /// [run]
 struct RunSettings {
   std::vector<int> cases{1, 2, 3, 4};
@@ -47,7 +50,7 @@ struct GaSettings {
   double mutation_probability = 0.01;
   /// "vss-ga" or a pagmo baseline (algorithm_choice.hpp); written to TOML only when not
   /// "vss-ga", so the configurations (and hashes) of VSS-GA runs are those of before.
-  std::string algorithm = "vss-ga";
+  std::string algorithm = kVssGaAlgorithm;
 };
 
 /// [gains]: Kv and Kp search spaces, gene widths, manual gains and the initial box.
