@@ -21,7 +21,7 @@ function(vssga_add_app_room room)
 endfunction()
 
 vssga_add_app_room(io
-  SOURCES text_file.cpp csv_text.cpp toml_schema.cpp output_directory.cpp run_layout.cpp
+  SOURCES text_file.cpp file_descriptor.cpp file_kind.cpp csv_text.cpp toml_schema.cpp output_directory.cpp run_layout.cpp
           numbers.cpp integer_range.cpp fnv1a.cpp duration.cpp standard_output.cpp path_text.cpp
   PUBLIC vssga::core tomlplusplus::tomlplusplus)
 
@@ -39,7 +39,7 @@ vssga_add_app_room(tune
   PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json spdlog::spdlog ${CMAKE_DL_LIBS})
 
 vssga_add_app_room(sweep
-  SOURCES sweep_spec.cpp sweep_runner.cpp
+  SOURCES sweep_spec.cpp sweep_results.cpp sweep_directory.cpp sweep_merge.cpp sweep_runner.cpp
   PUBLIC vssga::app_tune vssga::app_io
   PRIVATE tomlplusplus::tomlplusplus spdlog::spdlog)
 

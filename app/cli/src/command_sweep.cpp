@@ -15,6 +15,7 @@
 #include "vssga/app/cli/stop_signals.hpp"
 #include "vssga/app/io/text_file.hpp"
 #include "vssga/app/report/sweep_report.hpp"
+#include "vssga/app/sweep/sweep_merge.hpp"
 #include "vssga/app/sweep/sweep_runner.hpp"
 #include "vssga/app/sweep/sweep_spec.hpp"
 #include "vssga/app/tune/robot_source.hpp"

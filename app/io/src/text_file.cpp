@@ -8,31 +8,12 @@
 #include <cerrno>
 #include <system_error>
 
+#include "vssga/app/io/file_descriptor.hpp"
+#include "vssga/app/io/file_kind.hpp"
 #include "vssga/app/io/path_text.hpp"
 #include "vssga/core/error.hpp"
 
 namespace vssga::app {
-namespace {
-
-/// "a directory", "a FIFO", ...: what a non-regular file is, for the message.
-const char* kind_of(mode_t mode) {
-  if (S_ISDIR(mode)) return "a directory";
-  if (S_ISFIFO(mode)) return "a FIFO";
-  if (S_ISCHR(mode)) return "a character device";
-  if (S_ISBLK(mode)) return "a block device";
-  if (S_ISSOCK(mode)) return "a socket";
-  return "not a regular file";
-}
-
-/// Closes a descriptor on every path out.
-struct Descriptor {
-  int fd;
-  ~Descriptor() {
-    if (fd >= 0) ::close(fd);
-  }
-};
-
-}  // namespace
 
 void require_non_empty_path(const std::string& path, const std::string& argument) {
   if (path.empty()) throw core::InputError(argument, "a path", "an empty string");
@@ -44,19 +25,19 @@ std::string read_text_file(const std::string& path, const std::string& argument,
   const std::string shown = quoted_path(path);
   // O_NONBLOCK: opening a FIFO for reading must not wait for a writer; the kind is checked on
   // the open descriptor, so nothing can be swapped in between the check and the read.
-  const Descriptor file{::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK)};
-  if (file.fd < 0) {
+  const FileDescriptor file(::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
+  if (!file.is_open()) {
     throw core::InputError(argument, "a readable file",
                            fmt::format("{} ({})", shown, std::system_category().message(errno)));
   }
   struct stat info {};
-  if (::fstat(file.fd, &info) != 0) {
+  if (::fstat(file.get(), &info) != 0) {
     throw core::InputError(argument, "a readable file",
                            fmt::format("{} ({})", shown, std::system_category().message(errno)));
   }
   if (!S_ISREG(info.st_mode)) {
     throw core::InputError(argument, "a regular file",
-                           fmt::format("{} ({})", shown, kind_of(info.st_mode)));
+                           fmt::format("{} ({})", shown, kind_of_mode(info.st_mode)));
   }
   if (static_cast<std::uintmax_t>(info.st_size) > max_bytes) {
     throw core::InputError(argument, fmt::format("a file of at most {} bytes", max_bytes),
@@ -67,7 +48,7 @@ std::string read_text_file(const std::string& path, const std::string& argument,
   text.reserve(static_cast<std::size_t>(info.st_size));
   char chunk[1 << 16];
   while (true) {
-    const ssize_t got = ::read(file.fd, chunk, sizeof chunk);
+    const ssize_t got = ::read(file.get(), chunk, sizeof chunk);
     if (got < 0) {
       if (errno == EINTR) continue;
       throw core::InputError(argument, "a readable file",

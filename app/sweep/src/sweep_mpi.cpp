@@ -16,6 +16,8 @@
 #include "vssga/app/io/csv_text.hpp"
 #include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/io/text_file.hpp"
+#include "vssga/app/sweep/sweep_directory.hpp"
+#include "vssga/app/sweep/sweep_results.hpp"
 #include "vssga/app/tune/robot_source.hpp"
 #include "vssga/app/tune/tune_runner.hpp"
 #include "vssga/core/batch_evaluator.hpp"

@@ -9,6 +9,7 @@
 #include <optional>
 #include <sstream>
 
+#include "vssga/app/io/run_layout.hpp"
 #include "vssga/core/error.hpp"
 
 namespace vssga::app {
@@ -400,6 +401,10 @@ Shard parse_shard(const std::string& text, const std::string& argument) {
     throw bad();
   }
   return shard;
+}
+
+std::filesystem::path case_dir_of(const std::filesystem::path& run_dir, const SweepRun& run) {
+  return layout::case_dir(run_dir, run.config.run.cases.front());
 }
 
 }  // namespace vssga::app

@@ -23,6 +23,7 @@
 /// The first axis varies slowest (file order); explicit runs are the outer loop.
 
 #include <cstddef>
+#include <filesystem>
 #include <string>
 #include <utility>
 #include <vector>
@@ -45,6 +46,10 @@ struct SweepRun {
   /// config_hash(config): finished runs are recognised by it.
   std::string config_hash;
 };
+
+/// The folder of `run`'s one case in its run directory `run_dir` (run_dir/case<N>).
+[[nodiscard]] std::filesystem::path case_dir_of(const std::filesystem::path& run_dir,
+                                                const SweepRun& run);
 
 struct SweepPlan {
   /// [sweep] name, or empty.
