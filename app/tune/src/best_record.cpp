@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -16,6 +17,17 @@ namespace {
 
 using core::InputError;
 using Json = nlohmann::ordered_json;
+
+bool is_number(const Json& j) {
+  return j.is_number();
+}
+bool is_string(const Json& j) {
+  return j.is_string();
+}
+/// Whether every element of an array, or value of an object, is `ok`.
+bool all(const Json& j, bool (*ok)(const Json&)) {
+  return std::all_of(j.begin(), j.end(), ok);
+}
 
 /// Reads the keys of one best.json, each checked for its type; errors name the file and key.
 class BestReader {
@@ -32,9 +44,7 @@ class BestReader {
     return *it;
   }
   [[nodiscard]] double number(const char* key) const {
-    return value(
-               key, [](const Json& j) { return j.is_number(); }, "a number")
-        .get<double>();
+    return value(key, is_number, "a number").get<double>();
   }
   /// A JSON integer that `Integer` holds (nlohmann's get<int>() would wrap a larger one).
   template <typename Integer>
@@ -58,43 +68,24 @@ class BestReader {
         .get<bool>();
   }
   [[nodiscard]] std::string text(const char* key) const {
-    return value(
-               key, [](const Json& j) { return j.is_string(); }, "a string")
-        .get<std::string>();
+    return value(key, is_string, "a string").get<std::string>();
   }
   [[nodiscard]] std::vector<double> gains(const char* key) const {
     return value(
                key,
-               [](const Json& j) {
-                 if (!j.is_array() || j.size() != 6) return false;
-                 for (const Json& v : j)
-                   if (!v.is_number()) return false;
-                 return true;
-               },
+               [](const Json& j) { return j.is_array() && j.size() == 6 && all(j, is_number); },
                "an array of 6 numbers")
         .get<std::vector<double>>();
   }
   [[nodiscard]] std::vector<std::string> names(const char* key) const {
     return value(
-               key,
-               [](const Json& j) {
-                 if (!j.is_array()) return false;
-                 for (const Json& v : j)
-                   if (!v.is_string()) return false;
-                 return true;
-               },
+               key, [](const Json& j) { return j.is_array() && all(j, is_string); },
                "an array of strings")
         .get<std::vector<std::string>>();
   }
   [[nodiscard]] std::vector<std::pair<std::string, std::string>> pairs(const char* key) const {
     const Json& j = value(
-        key,
-        [](const Json& object) {
-          if (!object.is_object()) return false;
-          for (const Json& v : object)
-            if (!v.is_string()) return false;
-          return true;
-        },
+        key, [](const Json& object) { return object.is_object() && all(object, is_string); },
         "an object of strings");
     std::vector<std::pair<std::string, std::string>> out;
     for (const auto& [name, v] : j.items()) out.emplace_back(name, v.get<std::string>());
