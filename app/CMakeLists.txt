@@ -21,7 +21,7 @@ function(vssga_add_app_room room)
 endfunction()
 
 vssga_add_app_room(io
-  SOURCES text_file.cpp csv_text.cpp toml_schema.cpp output_directory.cpp run_layout.cpp
+  SOURCES text_file.cpp file_descriptor.cpp file_kind.cpp csv_text.cpp toml_schema.cpp output_directory.cpp run_layout.cpp
           numbers.cpp integer_range.cpp fnv1a.cpp duration.cpp standard_output.cpp path_text.cpp
   PUBLIC vssga::core tomlplusplus::tomlplusplus)
 
@@ -33,15 +33,15 @@ vssga_add_app_room(plot
 vssga_add_app_room(tune
   SOURCES tune_config.cpp algorithm_choice.cpp simulation_setup.cpp robot_source.cpp
           case_simulator.cpp single_simulation.cpp gain_tuning_problem.cpp checkpoint.cpp
-          tune_outputs.cpp status_line.cpp progress_display.cpp ga_case.cpp case_progress.cpp
-          case_loop.cpp tune_runner.cpp landscape_scan.cpp
+          best_record.cpp tune_outputs.cpp status_line.cpp progress_display.cpp ga_case.cpp
+          case_progress.cpp case_loop.cpp tune_runner.cpp landscape_scan.cpp
   PUBLIC vssga::app_plot vssga::app_io vssga::sim vssga::ga vssga::core
   PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json spdlog::spdlog ${CMAKE_DL_LIBS})
 
 vssga_add_app_room(sweep
-  SOURCES sweep_spec.cpp sweep_runner.cpp
+  SOURCES sweep_spec.cpp sweep_results.cpp sweep_directory.cpp sweep_merge.cpp sweep_runner.cpp
   PUBLIC vssga::app_tune vssga::app_io
-  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json spdlog::spdlog)
+  PRIVATE tomlplusplus::tomlplusplus spdlog::spdlog)
 
 # MPI sweeps (mpirun -np N vssga sweep ...): built when MPI (Debian's OpenMPI) is found. The
 # driver is its own target, the only one that links MPI; its header has no MPI types.
