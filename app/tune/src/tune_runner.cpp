@@ -3,7 +3,8 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <chrono>#include <optional>
+#include <chrono>
+#include <optional>
 #include <utility>
 
 #include "vssga/app/io/output_directory.hpp"
