@@ -190,3 +190,52 @@ TEST_CASE(
   }
   CHECK(checked == 8);
 }
+
+TEST_CASE(
+    "tune determinism under the puma loop with sensor noise: threads, lanes and a resume give "
+    "identical files, and another noise seed changes them") {
+  // Common random numbers: the noise is a function of (noise seed, servo step, joint) only, so
+  // every gain set, thread, lane and resumed process sees the same sequence.
+  test::ScratchDir scratch("determinism-puma");
+  app::TuneConfig config = test::small_config();
+  config.simulation.servo.plant = sim::ServoPlant::Puma;
+  config.simulation.servo.noise_sigma_rad =
+      std::array<double, 6>{2e-4, 2e-4, 2e-4, 1e-4, 1e-4, 1e-4};
+  config.simulation.servo.noise_seed = 9;
+  // small_config's 1 s path asks more torque than the PUMA 560's limits give (every gain set
+  // diverges under them), so they are lifted here; the clip has its own tests (test_sim).
+  config.simulation.servo.torque_limit_nm = std::array<double, 6>{};
+  config.simulation.servo.torque_limit_nm->fill(sim::ServoLoopConfig::kNoLimit);
+  config.validate();
+  const auto one = scratch.path() / "t1";
+  REQUIRE(run(config, one, 1, {}, 1) == 0);
+  // The run must tune something (not every gain set diverged), or the comparisons are empty.
+  CHECK(test::file_text(one / "case1" / "best.json").find("\"diverged\": false") !=
+        std::string::npos);
+  struct Variant {
+    const char* name;
+    std::size_t threads;
+    int lanes;
+  };
+  for (const Variant& v : {Variant{"t2", 2, 0}, Variant{"t4-lanes2", 4, 2},
+                           Variant{"t2-lanes4", 2, 4}, Variant{"t1-lanes8", 1, 8}}) {
+    INFO("run " << v.name);
+    const auto dir = scratch.path() / v.name;
+    REQUIRE(run(config, dir, v.threads, {}, v.lanes) == 0);
+    check_same_outputs(one, dir);
+  }
+  const auto interrupted = scratch.path() / "interrupted";
+  CHECK(run(config, interrupted, 2, 4) == 130);
+  CHECK(run(config, interrupted, 1) == 0);
+  check_same_outputs(one, interrupted);
+  // The noise seed is part of the configuration: its own hash, and other results.
+  app::TuneConfig other = config;
+  other.simulation.servo.noise_seed = 10;
+  CHECK(app::config_hash(other) != app::config_hash(config));
+  const auto reseeded = scratch.path() / "noise-seed-10";
+  REQUIRE(run(other, reseeded, 2) == 0);
+  CHECK(test::file_text(reseeded / "case1" / "history.csv") !=
+        test::file_text(one / "case1" / "history.csv"));
+  // And the puma loop is not the ideal one.
+  CHECK(app::config_hash(config) != app::config_hash(test::small_config()));
+}

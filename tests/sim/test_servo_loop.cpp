@@ -276,7 +276,7 @@ TEST_CASE("servo loop: every lane kernel equals the scalar loop under the puma l
   }
 }
 
-TEST_CASE("servo loop: the ideal loop's settings change nothing; each stage changes Ev") {
+TEST_CASE("servo loop: the ideal loop's settings change nothing, and each stage changes Ev") {
   sim::SimulationWorkspace ws;
   const double ideal = short_simulator({}).run({}, ws).ev;
   sim::ServoLoopConfig unlimited;  // explicit infinite limits: no limit

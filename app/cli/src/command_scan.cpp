@@ -37,8 +37,10 @@ int run_scan(const ScanArguments& args) {
   base.kp = parse_per_axis(args.kp, "--kp");
   base.kv = parse_per_axis(args.kv, "--kv");
   for (int i = 0; i < 6; ++i) {
-    if (!(base.kp[i] > 0)) throw core::InputError("--kp", "gains > 0", core::format_number(base.kp[i]));
-    if (!(base.kv[i] > 0)) throw core::InputError("--kv", "gains > 0", core::format_number(base.kv[i]));
+    if (!(base.kp[i] > 0))
+      throw core::InputError("--kp", "gains > 0", core::format_number(base.kp[i]));
+    if (!(base.kv[i] > 0))
+      throw core::InputError("--kv", "gains > 0", core::format_number(base.kv[i]));
   }
   const ScanAxis x = ScanAxis::parse(args.x, "--x");
   const ScanAxis y = ScanAxis::parse(args.y, "--y");
@@ -66,9 +68,10 @@ int run_scan(const ScanArguments& args) {
                               to_word(config.simulation.servo.plant), x.name(), y.name()),
                   PlotOptions{stop, {}});
   const ScanPoint& best = landscape.optimum();
-  std::cout << fmt::format("case {}: {} grid points, optimum Ev = {:.9g} at {} = {:.6g}, {} = {:.6g}\n",
-                           args.case_number, landscape.points.size(), best.ev, x.name(),
-                           x.values()[best.ix], y.name(), y.values()[best.iy])
+  std::cout << fmt::format(
+                   "case {}: {} grid points, optimum Ev = {:.9g} at {} = {:.6g}, {} = {:.6g}\n",
+                   args.case_number, landscape.points.size(), best.ev, x.name(),
+                   x.values()[best.ix], y.name(), y.values()[best.iy])
             << fmt::format("  gains: kp = [{}], kv = [{}]\n", fmt::join(best.gains.kp, ", "),
                            fmt::join(best.gains.kv, ", "))
             << fmt::format("  on the grid's edge: {}\n",
@@ -85,8 +88,9 @@ int run_scan(const ScanArguments& args) {
 void register_scan_command(CLI::App& app) {
   auto args = std::make_shared<ScanArguments>();
   CLI::App* cmd = app.add_subcommand(
-      "scan", "Ev over a grid of gains (a common Kp scale against a common Kv scale, or any two "
-              "gains) around a base gain set: scan.csv and a heat map");
+      "scan",
+      "Ev over a grid of gains (a common Kp scale against a common Kv scale, or any two "
+      "gains) around a base gain set: scan.csv and a heat map");
   cmd->add_option("--case", args->case_number, "trajectory case 1-4")
       ->required()
       ->check(in_range(kCaseRange));
@@ -106,7 +110,8 @@ void register_scan_command(CLI::App& app) {
   cmd->add_option("--threads", args->threads, "evaluator threads (default: all cores)")
       ->check(in_range(IntegerRange{0, 4096}));
   cmd->add_option("--lanes", args->lanes, "gain sets per SIMD batch: 0 automatic, 1, 2, 4, 8");
-  cmd->add_option("--out", args->out, "output directory (scan.csv, scan.png, scan.svg)")->required();
+  cmd->add_option("--out", args->out, "output directory (scan.csv, scan.png, scan.svg)")
+      ->required();
   cmd->callback([args] {
     const int status = run_scan(*args);
     if (status != 0) throw CLI::RuntimeError(status);

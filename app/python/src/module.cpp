@@ -135,7 +135,7 @@ std::shared_ptr<const sim::Simulator> make_simulator(int case_number,
                                                      app::SingleSimulationSettings settings) {
   settings.case_number = case_number;
   return app::make_single_simulator(
-      settings, {"case", "integrator", "friction", "error", "servo_period_s", "substeps"});
+      settings, {"case", "integrator", "friction", "error", "servo_period_s", "substeps", "plant"});
 }
 
 template <typename Matrix>
@@ -550,8 +550,9 @@ PYBIND11_MODULE(_vssga, m) {
   });
   const auto settings = [](std::string friction, std::string integrator, double servo_period_s,
                            int substeps, std::string error, bool enforce_limits,
-                           std::optional<std::string> robot) {
+                           std::optional<std::string> robot, std::string plant) {
     app::SingleSimulationSettings s;
+    s.plant = std::move(plant);
     s.friction = std::move(friction);
     s.integrator = std::move(integrator);
     s.servo_period_s = servo_period_s;
@@ -565,29 +566,34 @@ PYBIND11_MODULE(_vssga, m) {
       "simulate",
       [settings](int case_number, const py::object& kp, const py::object& kv, std::string friction,
                  std::string integrator, double servo_period_s, int substeps, std::string error,
-                 bool enforce_limits, std::optional<std::string> robot, bool trace) {
+                 bool enforce_limits, std::optional<std::string> robot, bool trace,
+                 std::string plant) {
         return python::simulate(
             case_number, kp, kv,
             settings(std::move(friction), std::move(integrator), servo_period_s, substeps,
-                     std::move(error), enforce_limits, std::move(robot)),
+                     std::move(error), enforce_limits, std::move(robot), std::move(plant)),
             trace);
       },
       py::arg("case"), py::arg("kp") = 10000.0, py::arg("kv") = 200.0, py::kw_only(),
       py::arg("friction") = "full", py::arg("integrator") = "rk4", py::arg("servo_period_s") = 1e-3,
       py::arg("substeps") = 1, py::arg("error") = "position", py::arg("enforce_limits") = false,
-      py::arg("robot") = py::none(), py::arg("trace") = false,
+      py::arg("robot") = py::none(), py::arg("trace") = false, py::arg("plant") = "ideal",
       R"doc(Simulate one case with given gains, as `vssga simulate --case CASE --json`.
 
 case: trajectory case 1-4 (docs/METHOD.md). kp [1/s^2], kv [1/s]: one number for all six
 axes or a sequence of 6, each finite and > 0. friction: the plant's "full", "viscous" or
 "none"; integrator: "rk4" or "euler"; servo_period_s [s]; substeps: integrator steps per servo
 period; error: "position" or "pose" (what Ev sums); enforce_limits: stop as diverged beyond a
-joint limit; robot: a robot file (JSON) for plant and controller model, None the PUMA 560.
+joint limit; robot: a robot file (JSON) for plant and controller model, None the PUMA 560;
+plant: the servo loop, "ideal" (exact sensing) or "puma" (encoder counts, difference velocity,
+one period of delay, torque limits; docs/METHOD.md section 4.1).
 
 Returns a dict with the keys of `vssga simulate --json`: "Ev" (the penalty 1000 when
 diverged), "max_error_m", "rms_error_m" [m], "diverged", "divergence_reason" ("none",
 "non-finite state", ...), "steps" (servo steps run), "stop_time_s",
-"max_joint_limit_excursion_rad"; with trace=True also the samples (t = 0, then
+"max_joint_limit_excursion_rad", and per joint (6 each) "peak_torque_nm" (the peak |commanded
+torque|), "peak_torque_ratio" (to the limit, or to the PUMA 560's maximum torques without one)
+and "saturated_fraction" (servo steps clipped); with trace=True also the samples (t = 0, then
 every 10 ms) as arrays: "t" (K,) [s], "desired_m" and "actual_m" (K, 3) [m, base frame],
 "q" (K, 6) [rad], "qd" (K, 6) [rad/s], "tau" (K, 6) [N m, held over the period ending at t].
 Raises ValueError naming the argument for a bad value.)doc");
@@ -595,16 +601,17 @@ Raises ValueError naming the argument for a bad value.)doc");
       "evaluate",
       [settings](const py::object& gains, int case_number, std::int64_t threads, int lanes,
                  std::string friction, std::string integrator, double servo_period_s, int substeps,
-                 std::string error, bool enforce_limits, std::optional<std::string> robot) {
+                 std::string error, bool enforce_limits, std::optional<std::string> robot,
+                 std::string plant) {
         return python::evaluate(
             gains, case_number, threads, lanes,
             settings(std::move(friction), std::move(integrator), servo_period_s, substeps,
-                     std::move(error), enforce_limits, std::move(robot)));
+                     std::move(error), enforce_limits, std::move(robot), std::move(plant)));
       },
       py::arg("gains"), py::arg("case"), py::kw_only(), py::arg("threads") = 0,
       py::arg("lanes") = 0, py::arg("friction") = "full", py::arg("integrator") = "rk4",
       py::arg("servo_period_s") = 1e-3, py::arg("substeps") = 1, py::arg("error") = "position",
-      py::arg("enforce_limits") = false, py::arg("robot") = py::none(),
+      py::arg("enforce_limits") = false, py::arg("robot") = py::none(), py::arg("plant") = "ideal",
       R"doc(Ev of many gain sets at once, on the batch evaluator that `vssga tune` uses.
 
 gains: array of shape (N, 12), one gain set per row in the order of best.json's point:

@@ -102,6 +102,14 @@ class BestReader {
 
 }  // namespace
 
+BestRecord::ServoOutcome servo_outcome(const sim::SimulationOutcome& outcome) {
+  const auto values = [](const std::array<double, 6>& a) {
+    return std::vector<double>(a.begin(), a.end());
+  };
+  return {values(outcome.peak_torque_nm), values(outcome.peak_torque_ratio),
+          values(outcome.saturated_fraction)};
+}
+
 std::vector<double> BestRecord::point() const {
   std::vector<double> x = kv;
   x.insert(x.end(), kp.begin(), kp.end());
@@ -159,6 +167,11 @@ std::string best_json_text(const BestRecord& r) {
   j["vss_space"] = std::string(ga::to_string(r.vss_space));
   j["outside_original"] = r.outside_original;
   j["underdamped"] = r.underdamped;
+  if (r.servo) {
+    j["peak_torque_nm"] = r.servo->peak_torque_nm;
+    j["peak_torque_ratio"] = r.servo->peak_torque_ratio;
+    j["saturated_fraction"] = r.servo->saturated_fraction;
+  }
   return j.dump(2) + "\n";
 }
 
@@ -194,6 +207,10 @@ BestRecord parse_best_record(std::string_view text, const std::string& file) {
   r.vss_space = parse_vss_space(in.text("vss_space"), in.field("vss_space"));
   r.outside_original = in.names("outside_original");
   r.underdamped = in.integer<int>("underdamped");
+  if (in.has("peak_torque_nm")) {
+    r.servo = BestRecord::ServoOutcome{in.gains("peak_torque_nm"), in.gains("peak_torque_ratio"),
+                                       in.gains("saturated_fraction")};
+  }
   return r;
 }
 

@@ -93,10 +93,13 @@ void write_history_files(const std::filesystem::path& case_dir, const ga::GaStat
 
 void write_best_json(const std::filesystem::path& case_dir, const ga::GaState& state,
                      const TuneConfig& config, int case_number, const std::string& hash,
-                     const std::vector<std::pair<std::string, std::string>>& baseline_info) {
-  core::write_file_atomically(
-      case_dir / layout::kBest,
-      best_json_text(make_best_record(state, config, case_number, hash, baseline_info)));
+                     const std::vector<std::pair<std::string, std::string>>& baseline_info,
+                     const sim::SimulationOutcome* best_outcome) {
+  BestRecord record = make_best_record(state, config, case_number, hash, baseline_info);
+  if (best_outcome != nullptr && !config.simulation.servo.loop().ideal()) {
+    record.servo = servo_outcome(*best_outcome);
+  }
+  core::write_file_atomically(case_dir / layout::kBest, best_json_text(record));
 }
 
 void write_tune_plots(const std::filesystem::path& case_dir, const ga::GaState& state,

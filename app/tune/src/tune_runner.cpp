@@ -130,10 +130,12 @@ class CaseDirectory final : public CaseRecorder {
     // Tracking of the best gains, for the plots (and the CSV behind them).
     TraceRecorder recorder;
     sim::SimulationWorkspace ws;
-    (void)simulator.run(gains_from_point(state.best.x), ws, &recorder);
-    (void)write_tracking_report(
-        case_dir_, "best_", recorder.samples(), simulator.trajectory().config().plane,
-        fmt::format("case {} best gains", owner_.case_number), plot_options);
+    const sim::SimulationOutcome best_outcome =
+        simulator.run(gains_from_point(state.best.x), ws, &recorder);
+    (void)write_tracking_report(case_dir_, "best_", recorder.samples(),
+                                simulator.trajectory().config().plane,
+                                fmt::format("case {} best gains", owner_.case_number), plot_options,
+                                tracking_servo(simulator.config()));
     if (options_.stop.stop_requested()) {
       // Stopped in the plots: the checkpoint (of the finished case) stays and best.json is not
       // written, so a resume renders the plots and finishes the case.
@@ -144,7 +146,7 @@ class CaseDirectory final : public CaseRecorder {
     }
     // best.json last: its presence marks the case finished.
     write_best_json(case_dir_, state, config_, owner_.case_number, owner_.config_hash,
-                    tuning_case.info());
+                    tuning_case.info(), &best_outcome);
     std::filesystem::remove(checkpoint_);
     return true;
   }

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -40,13 +41,24 @@ struct BestRecord {
   /// Kv_i < 2 sqrt(Kp_i).
   std::vector<std::string> outside_original;
   int underdamped = 0;
+  /// What the servo loop did with the best gains, per joint (6 each): the peak |commanded
+  /// torque| [N m], its ratio to the limit (to the PUMA 560's maximum torques where the loop
+  /// sets none) and the fraction of servo steps saturated. Written for a loop other than the
+  /// ideal one only, so that the ideal loop's best.json stays as it was.
+  struct ServoOutcome {
+    std::vector<double> peak_torque_nm, peak_torque_ratio, saturated_fraction;
+  };
+  std::optional<ServoOutcome> servo;
 
   /// The 12-gene point: Kv1..Kv6 then Kp1..Kp6.
   [[nodiscard]] std::vector<double> point() const;
 };
 
+/// The servo part of a record: `outcome`'s per-joint torque figures.
+[[nodiscard]] BestRecord::ServoOutcome servo_outcome(const sim::SimulationOutcome& outcome);
+
 /// The record of a finished case: its best of `state`, the run's settings of `config`, the
-/// configuration's hash and, for a baseline, `baseline_info`.
+/// configuration's hash and, for a baseline, `baseline_info` (the servo part is the caller's).
 [[nodiscard]] BestRecord make_best_record(
     const ga::GaState& state, const TuneConfig& config, int case_number, const std::string& hash,
     const std::vector<std::pair<std::string, std::string>>& baseline_info);

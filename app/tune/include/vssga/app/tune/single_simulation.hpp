@@ -49,6 +49,9 @@ void for_each_outcome_field(const sim::SimulationOutcome& outcome, F&& f) {
   f("steps", outcome.steps);
   f("stop_time_s", outcome.stop_time_s);
   f("max_joint_limit_excursion_rad", outcome.max_joint_limit_excursion_rad);
+  f("peak_torque_nm", outcome.peak_torque_nm);
+  f("peak_torque_ratio", outcome.peak_torque_ratio);
+  f("saturated_fraction", outcome.saturated_fraction);
 }
 
 }  // namespace vssga::app

@@ -34,9 +34,12 @@ void write_history_files(const std::filesystem::path& case_dir, const ga::GaStat
 /// (axes with Kv_i < 2 sqrt(Kp_i)).
 /// For a pagmo baseline also "algorithm" and "baseline" (the (name, value) pairs of
 /// `baseline_info`: what pagmo ran); a VSS-GA run's best.json has no "algorithm".
+/// With `best_outcome` (the simulation of the best gains) and a servo loop other than the ideal
+/// one, also peak_torque_nm, peak_torque_ratio and saturated_fraction (BestRecord::servo).
 void write_best_json(const std::filesystem::path& case_dir, const ga::GaState& state,
                      const TuneConfig& config, int case_number, const std::string& hash,
-                     const std::vector<std::pair<std::string, std::string>>& baseline_info = {});
+                     const std::vector<std::pair<std::string, std::string>>& baseline_info = {},
+                     const sim::SimulationOutcome* best_outcome = nullptr);
 
 /// Convergence plot (best Ev per generation, NARROWED generations shaded) and the gains plot
 /// (best Kv_i against Kp_i with the critical damping curve Kv = 2 sqrt(Kp)). A plot that cannot
