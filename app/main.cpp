@@ -15,6 +15,7 @@
 #include "vssga/app/cli/command_simulate.hpp"
 #include "vssga/app/cli/command_sweep.hpp"
 #include "vssga/app/cli/command_tune.hpp"
+#include "vssga/app/cli/option_checks.hpp"
 #include "vssga/app/io/standard_output.hpp"
 #include "vssga/app/tune/status_line.hpp"
 #include "vssga/core/error.hpp"
@@ -109,6 +110,9 @@ int main(int argc, char** argv) {
   // An empty value is a mistake (a variable that expanded to nothing), never "the default":
   // every option that takes a value refuses one, by name.
   add_empty_value_checks(app);
+  // Every number a user types is read by one rule (decimal only) and a refusal quotes it as
+  // typed: options without a range of their own get the generic check.
+  vssga::app::check_every_number(app);
   const int status = run_command(app, argc, argv);
   try {
     vssga::app::finish_standard_output();

@@ -455,6 +455,9 @@ TEST_CASE(
               false);
   const std::string md = test::file_text(app::write_sweep_report(dir, app::ReportArms{"vss", ""}));
   CHECK(md.find("Reference arm: **VSS off** (the default)") != std::string::npos);
+  // The vss axis is named once: "but seed and vss", not "but seed, vss and vss".
+  CHECK(md.find("every axis but seed and vss. Reference arm") != std::string::npos);
+  CHECK(md.find("vss and vss") == std::string::npos);
   CHECK(md.find("VSS off 9.0, VSS on 10.0. The arms' generations are of about one size") !=
         std::string::npos);
   CHECK(md.find("| VSS on | yes (0.2000000 < 0.3000000) |") != std::string::npos);  // 1 < 3
@@ -464,9 +467,10 @@ TEST_CASE(
   CHECK(two_arm.find("| evaluations to 1% | 20.0 [20.0, 20.0] | 19.0 [19.0, 19.0] |") !=
         std::string::npos);
   // Bad input: an axis the sweep lacks names the valid ones.
-  CHECK_THROWS_WITH_AS(app::write_sweep_report(dir, app::ReportArms{"algorithm", ""}),
-                       "--arms: expected an axis of the sweep: vss, found \"algorithm\"",
-                       core::InputError);
+  CHECK_THROWS_WITH_AS(
+      app::write_sweep_report(dir, app::ReportArms{"algorithm", ""}),
+      "--arms: expected an axis of the sweep other than seed and case: vss, found \"algorithm\"",
+      core::InputError);
   // Cases 2 and 3 only: no ordering of the publication can be stated.
   write_sweep(dir,
               {{"0000-case2", 2, 1, true, "vss-ga", {0.3, 0.2}, {10, 10}, kv, kp},

@@ -465,7 +465,8 @@ seed = [1, 2]
       test::file_text(app::write_sweep_report(dir, app::ReportArms{"vss_space", "confined"}));
   CHECK(by_confined.find("| case 1 | vss_space confined (reference) | 2 | ") != std::string::npos);
   CHECK_THROWS_WITH_AS(app::write_sweep_report(dir, app::ReportArms{"bogus", ""}),
-                       "--arms: expected an axis of the sweep: vss, vss_space, found \"bogus\"",
+                       "--arms: expected an axis of the sweep other than seed and case: vss, "
+                       "vss_space, found \"bogus\"",
                        core::InputError);
   CHECK_THROWS_WITH_AS(app::write_sweep_report(dir, app::ReportArms{"vss_space", "nope"}),
                        "--reference: expected an arm of the sweep: VSS off, vss_space confined, "

@@ -375,8 +375,10 @@ TEST_CASE(
     const test::RunResult r = test::run_vssga(
         {"sweep", "--config", spec.string(), "--out", (dir.path() / "c").string(), flag, "100000"});
     CHECK(r.status == 2);
-    CHECK(r.err ==
-          fmt::format("vssga: error: {}: expected an integer in 0..1024, found 100000\n", flag));
+    // Checked by CLI11 like tune's, so its usage hint follows.
+    CHECK(r.err == fmt::format("vssga: error: {}: expected an integer in 0..1024, found 100000 "
+                               "(vssga <command> --help lists the options)\n",
+                               flag));
     CHECK_FALSE(fs::exists(dir.path() / "c"));
   }
 

@@ -117,12 +117,23 @@ void append_sweep_and_report_inputs(std::vector<BadInput>& c) {
                "{dir}/" + history +
                    ":1 column evaluations: expected a column \"evaluations\" in the header, found "
                    "a header of 2 columns without it"});
-  c.push_back({"a report --arms algorithm of a sweep without that axis",
-               {"report", "{dir}", "--arms", "algorithm"},
-               {{"results.csv", header + row("true", "0.1", "0")},
-                {history, "generation,best_ev,evaluations\n0,0.1,16\n"}},
-               2,
-               "--arms: expected an axis of the sweep: vss, found \"algorithm\""});
+  c.push_back(
+      {"a report --arms algorithm of a sweep without that axis",
+       {"report", "{dir}", "--arms", "algorithm"},
+       {{"results.csv", header + row("true", "0.1", "0")},
+        {history, "generation,best_ev,evaluations\n0,0.1,16\n"}},
+       2,
+       "--arms: expected an axis of the sweep other than seed and case: vss, found \"algorithm\""});
+  for (const char* axis : {"seed", "case"}) {
+    c.push_back({"a report --arms by seed or case, axes that are never arms",
+                 {"report", "{dir}", "--arms", axis},
+                 {{"results.csv", header + row("true", "0.1", "0")},
+                  {history, "generation,best_ev,evaluations\n0,0.1,16\n"}},
+                 2,
+                 fmt::format("--arms: expected an axis of the sweep other than seed and case: vss, "
+                             "found \"{}\" (the {} of every arm)",
+                             axis, std::string(axis) == "seed" ? "samples" : "groups")});
+  }
   // --with: a directory that holds no sweep, and the report's own sweep again (each run once).
   const std::vector<std::pair<std::string, std::string>> one_run = {
       {"results.csv", header + row("true", "0.1", "0")},
@@ -151,6 +162,73 @@ void append_sweep_and_report_inputs(std::vector<BadInput>& c) {
                one_run,
                2,
                "--with: expected a value, found an empty string"});
+}
+
+/// Round 3 (issue 25): every number typed on the command line goes through one parser, decimal
+/// only, and a refusal quotes what was typed (never "inf", a clamped value or CLI11's "Could
+/// not convert"); options that a command would ignore are refused.
+void append_number_inputs(std::vector<BadInput>& c) {
+  const std::string sweep_file = "[base.ga]\npopulation = 8\ngenerations = 2\n[axes]\ncase = [1]\n";
+  for (const char* seconds : {"1e400", "2s", "0x10", "0x1p3", "inf"}) {
+    c.push_back(
+        {"a checkpoint interval that is no decimal number of seconds in range",
+         {"tune", "--case", "1", "--out", "{dir}/out", "--checkpoint-interval", seconds},
+         {},
+         2,
+         std::string("--checkpoint-interval: expected seconds in 0..86400, found ") + seconds});
+  }
+  for (const char* period : {"1e400", "0x1p-10"}) {
+    c.push_back({"a servo period that is no finite decimal number",
+                 {"simulate", "--case", "1", "--servo-period", period},
+                 {},
+                 2,
+                 std::string("--servo-period: expected a finite number, found ") + period +
+                     (std::string(period) == "1e400" ? " (out of the range of a double)" : "")});
+  }
+  for (const char* flag : {"--threads", "--jobs"}) {
+    for (const char* count : {"99999999999999999999", "1e3", "0x10"}) {
+      c.push_back({"a sweep thread or job count beyond 64 bits, or not a decimal integer",
+                   {"sweep", "--config", "{dir}/s.toml", "--out", "{dir}/out", flag, count},
+                   {{"s.toml", sweep_file}},
+                   2,
+                   std::string(flag) + ": expected an integer in 0..1024, found " + count});
+    }
+  }
+  c.push_back({"a case beyond 64 bits",
+               {"simulate", "--case", "99999999999999999999"},
+               {},
+               2,
+               "--case: expected an integer in 1..4, found 99999999999999999999"});
+  c.push_back({"substeps beyond an int (an option without a range of its own)",
+               {"simulate", "--case", "1", "--substeps", "4294967297"},
+               {},
+               2,
+               "--substeps: expected an integer in -2147483648..2147483647, found 4294967297"});
+  c.push_back({"a hexadecimal seed",
+               {"tune", "--seed", "0x10", "--print-config"},
+               {},
+               2,
+               "--seed: expected an integer in 0..9223372036854775807, found 0x10"});
+  c.push_back({"a thread count in exponent form for verify",
+               {"verify", "--threads", "1e3"},
+               {},
+               2,
+               "--threads: expected an integer in 0..1024, found 1e3"});
+  c.push_back({"a generation count with a decimal point",
+               {"tune", "--generations", "2.0", "--print-config"},
+               {},
+               2,
+               "--generations: expected an integer in 1..10000000, found 2.0"});
+  for (const char* option : {"--config", "--out"}) {
+    c.push_back({"a sweep option before merge, which would be ignored",
+                 {"sweep", option, "{dir}/x", "merge", "{dir}/a", "{dir}/b"},
+                 {},
+                 2,
+                 std::string(option) +
+                     ": expected no option of vssga sweep before merge but --quiet and --force "
+                     "(vssga sweep merge OUT DIR...), found " +
+                     option + " before merge"});
+  }
 }
 
 std::vector<BadInput> catalogue() {
@@ -513,7 +591,7 @@ std::vector<BadInput> catalogue() {
        {"simulate", "--case", "0"},
        {},
        2,
-       "--case: expected a case number 1, 2, 3 or 4, found 0"},
+       "--case: expected an integer in 1..4, found 0"},
       {"a zero servo period (flag)",
        {"simulate", "--case", "1", "--servo-period", "0"},
        {},
@@ -534,7 +612,7 @@ std::vector<BadInput> catalogue() {
        {"simulate", "--case", "1", "--servo-period", "nan"},
        {},
        2,
-       "--servo-period: expected a finite period > 0 s, found nan"},
+       "--servo-period: expected a finite number, found nan"},
       {"zero substeps (flag)",
        {"simulate", "--case", "1", "--substeps", "0"},
        {},
@@ -698,6 +776,7 @@ std::vector<BadInput> catalogue() {
        "already exists"},
   };
   append_sweep_and_report_inputs(c);
+  append_number_inputs(c);
   return c;
 }
 

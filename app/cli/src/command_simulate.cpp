@@ -7,10 +7,12 @@
 #include <nlohmann/json.hpp>
 
 #include "vssga/app/cli/cli_values.hpp"
+#include "vssga/app/cli/option_checks.hpp"
 #include "vssga/app/io/output_directory.hpp"
 #include "vssga/app/plot/tracking_report.hpp"
 #include "vssga/app/tune/robot_source.hpp"
 #include "vssga/app/tune/simulation_setup.hpp"
+#include "vssga/app/tune/tune_config.hpp"
 #include "vssga/core/error.hpp"
 
 namespace vssga::app {
@@ -110,7 +112,9 @@ void run_simulate(const SimulateArguments& args) {
 void register_simulate_command(CLI::App& app) {
   auto args = std::make_shared<SimulateArguments>();
   CLI::App* cmd = app.add_subcommand("simulate", "Simulate one case with given gains; print Ev");
-  cmd->add_option("--case", args->case_number, "trajectory case 1-4")->required();
+  cmd->add_option("--case", args->case_number, "trajectory case 1-4")
+      ->required()
+      ->transform(in_range(kCaseRange));
   cmd->add_option("--kp", args->kp, "Kp: one value for all six axes or six comma-separated")
       ->capture_default_str();
   cmd->add_option("--kv", args->kv, "Kv: one value for all six axes or six comma-separated")

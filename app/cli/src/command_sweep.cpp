@@ -12,6 +12,7 @@
 #include <system_error>
 #include <vector>
 
+#include "vssga/app/cli/option_checks.hpp"
 #include "vssga/app/cli/stop_signals.hpp"
 #include "vssga/app/io/text_file.hpp"
 #include "vssga/app/report/sweep_report.hpp"
@@ -48,9 +49,6 @@ int run_sweep_command(const SweepArguments& args) {
     throw core::InputError("--config", "a sweep file (vssga sweep --config FILE --out DIR)",
                            "none");
   if (args.quiet) spdlog::set_level(spdlog::level::warn);
-  // The same bounds as tune's --threads: checked before anything is read or written.
-  kThreadsRange.check(args.threads, "--threads");
-  kThreadsRange.check(args.jobs, "--jobs");
   SweepOptions options;
   options.jobs = static_cast<std::size_t>(args.jobs);
   options.threads = static_cast<std::size_t>(args.threads);
@@ -123,9 +121,12 @@ void register_sweep_command(CLI::App& app) {
   cmd->add_option("--config", args->config,
                   "sweep file: [base] tune settings, [axes] lists, [[runs]] (docs/SWEEPS.md)");
   cmd->add_option("--out", args->out, "sweep directory (created; rerun on it to resume)");
+  // The same bounds as tune's --threads, checked by CLI11 before anything is read or written.
   cmd->add_option("--threads", args->threads,
-                  "evaluator threads per run (0: the cores divided among the runs in flight)");
-  cmd->add_option("--jobs", args->jobs, "runs in flight at once (0: one per core); 1 under MPI");
+                  "evaluator threads per run (0: the cores divided among the runs in flight)")
+      ->transform(in_range(kThreadsRange));
+  cmd->add_option("--jobs", args->jobs, "runs in flight at once (0: one per core); 1 under MPI")
+      ->transform(in_range(kThreadsRange));
   cmd->add_option("--shard", args->shard, "i/n: only the runs whose index modulo n is i");
   cmd->add_option("--mpi", args->mpi, "auto (when started by mpirun/srun), on or off")
       ->capture_default_str();
@@ -147,7 +148,18 @@ void register_sweep_command(CLI::App& app) {
   merge->add_flag("--force", args->force,
                   "merge into an OUT that holds a sweep of another plan (its plan replaced, its "
                   "runs of other configurations discarded)");
-  merge->callback([args] {
+  merge->callback([args, cmd] {
+    // Options of `vssga sweep` typed before `merge` (CLI11 gives them to sweep) would be
+    // ignored: refused, so that `sweep --config X --out Y merge A B` does not merge into A
+    // while the user believes Y was written. --quiet and --force mean the same on both.
+    for (const CLI::Option* option : cmd->get_options()) {
+      const std::string name = option->get_name();
+      if (option->count() == 0 || name == "--quiet" || name == "--force") continue;
+      throw core::InputError(name,
+                             "no option of vssga sweep before merge but --quiet and --force (vssga "
+                             "sweep merge OUT DIR...)",
+                             fmt::format("{} before merge", name));
+    }
     if (args->quiet) spdlog::set_level(spdlog::level::warn);
     std::vector<std::filesystem::path> inputs(args->merge_inputs.begin(), args->merge_inputs.end());
     out_of_memory_named("sweep merge", [&] {

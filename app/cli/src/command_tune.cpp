@@ -51,11 +51,6 @@ int run_tune(const TuneArguments& args) {
   }
   options.quiet = args.quiet;
   options.stop_after_generation = args.stop_after;
-  if (!(args.checkpoint_interval_s >= 0 && args.checkpoint_interval_s <= kMaxCheckpointIntervalS)) {
-    throw core::InputError("--checkpoint-interval",
-                           fmt::format("seconds in 0..{}", kMaxCheckpointIntervalS),
-                           core::format_number(args.checkpoint_interval_s));
-  }
   options.checkpoint_interval =
       std::chrono::milliseconds(std::llround(args.checkpoint_interval_s * 1000));
   if (args.quiet) spdlog::set_level(spdlog::level::warn);
@@ -133,22 +128,22 @@ void register_tune_command(CLI::App& app) {
                                    "print the effective configuration as TOML"));
   // Ranges checked by CLI11 before anything runs: a negative value must not wrap around into
   // an unsigned one (--seed -1), and the flag is named rather than the config field.
+  settings.push_back(cmd->add_option("--case", args->cases, "case 1-4 (repeatable)")
+                         ->transform(in_range(kCaseRange)));
   settings.push_back(
-      cmd->add_option("--case", args->cases, "case 1-4 (repeatable)")->check(in_range(kCaseRange)));
-  settings.push_back(
-      cmd->add_option("--seed", args->seed, "master seed")->check(in_range(kSeedRange)));
+      cmd->add_option("--seed", args->seed, "master seed")->transform(in_range(kSeedRange)));
   settings.push_back(
       cmd->add_option("--generations", args->generations, "generations after the initial one")
-          ->check(in_range(kGenerationsRange)));
+          ->transform(in_range(kGenerationsRange)));
   settings.push_back(cmd->add_option("--population", args->population, "individuals per generation")
-                         ->check(in_range(kPopulationRange)));
+                         ->transform(in_range(kPopulationRange)));
   cmd->add_option("--threads", args->threads,
                   "worker threads (0: all cores); results do not depend on it")
-      ->check(in_range(kThreadsRange));
+      ->transform(in_range(kThreadsRange));
   cmd->add_option("--lanes", args->lanes,
                   "gain sets per SIMD batch (0: widest this CPU runs, 1: scalar; default: "
                   "simulation.lanes of the configuration, 0); results do not depend on it")
-      ->check(in_range(kLanesRange));
+      ->transform(in_range(kLanesRange));
   settings.push_back(
       cmd->add_flag("--no-vss", args->no_vss, "the same GA without the variable search space"));
   // Checked by TuneConfig::validate, which names the valid algorithms (ga.algorithm).
@@ -166,7 +161,8 @@ void register_tune_command(CLI::App& app) {
   cmd->add_flag("--quiet", args->quiet, "no progress lines");
   cmd->add_option("--checkpoint-interval", args->checkpoint_interval_s,
                   "the shortest time between two checkpoints of a running case, in seconds "
-                  "(default 2; 0: after every generation); also on --resume");
+                  "(default 2; 0: after every generation); also on --resume")
+      ->transform(number_in(0, kMaxCheckpointIntervalS, "seconds"));
   cmd->add_option("--stop-after-generation", args->stop_after,
                   "testing: stop as on Ctrl-C after this generation")
       ->group("");

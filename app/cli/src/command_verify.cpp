@@ -91,7 +91,7 @@ void register_verify_command(CLI::App& app) {
       "verify", "Rerun the shipped golden regression runs; exit 1 on any difference");
   cmd->add_option("--golden", args->golden, "directory of golden runs")->capture_default_str();
   cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")
-      ->check(in_range(kThreadsRange));
+      ->transform(in_range(kThreadsRange));
   cmd->callback([args] {
     namespace fs = std::filesystem;
     if (!fs::is_directory(args->golden)) {

@@ -22,6 +22,21 @@ NumberText read_number(std::string_view text) noexcept {
   return {NumberText::Kind::Finite, value};
 }
 
+IntegerText read_integer(std::string_view text) noexcept {
+  const std::string_view digits = !text.empty() && text.front() == '+' ? text.substr(1) : text;
+  // from_chars reads a '-' itself; a '+' followed by another sign is not a number.
+  if (digits.empty() || digits.front() == '+' || (text.front() == '+' && digits.front() == '-')) {
+    return {IntegerText::Kind::NotAnInteger, 0};
+  }
+  std::int64_t value = 0;
+  const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+  if (error == std::errc::invalid_argument || end != digits.data() + digits.size()) {
+    return {IntegerText::Kind::NotAnInteger, 0};
+  }
+  if (error == std::errc::result_out_of_range) return {IntegerText::Kind::OutOfRange, 0};
+  return {IntegerText::Kind::Integer, value};
+}
+
 double parse_number(std::string_view text, std::string_view where) {
   const NumberText number = read_number(text);
   switch (number.kind) {

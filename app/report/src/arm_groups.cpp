@@ -35,11 +35,18 @@ SweepArms split_into_arms(const SweepResults& sweep, const ReportArms& options) 
     if (c != sweep.seed_column && c != sweep.case_column) axis_names.push_back(results.header[c]);
   }
   if (!has(axis_names, options.axis)) {
+    // seed and case are axes too, but never arms: the seeds are the samples of every arm, the
+    // cases its groups. Say so, rather than list the other axes as if they were all.
+    const std::string found = options.axis == "seed"   ? "\"seed\" (the samples of every arm)"
+                              : options.axis == "case" ? "\"case\" (the groups of every arm)"
+                                                       : fmt::format("\"{}\"", options.axis);
     throw InputError("--arms",
                      axis_names.empty()
-                         ? std::string("an axis of the sweep (this one has none but seed and case)")
-                         : fmt::format("an axis of the sweep: {}", fmt::join(axis_names, ", ")),
-                     fmt::format("\"{}\"", options.axis));
+                         ? std::string("an axis of the sweep other than seed and case (this one "
+                                       "has no other)")
+                         : fmt::format("an axis of the sweep other than seed and case: {}",
+                                       fmt::join(axis_names, ", ")),
+                     found);
   }
   const std::size_t c_axis = results.column(options.axis);
   std::vector<std::size_t> group_columns;

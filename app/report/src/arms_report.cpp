@@ -77,11 +77,12 @@ fs::path write_arms_report(const fs::path& dir, const SweepResults& sweep,
       fmt::format("# {}\n\n", sweep.sweep_name.empty() ? "vssga sweep report" : sweep.sweep_name);
   md += fmt::format(
       "{} finished, {} by `{}` (the runs with vss = false are the arm \"VSS off\"), "
-      "{}: the runs with the same values of every axis but seed, vss and {}. "
+      "{}: the runs with the same values of every axis but {}. "
       "Reference arm: **{}**{}. Written by `vssga report --arms {}` {}.\n\n",
       count_of(sweep.runs.size(), "run"), count_of(arms.labels.size(), "arm"), options.axis,
-      count_of(arms.groups.size(), "group"), options.axis, reference,
-      how_chosen(arms, options.axis), options.axis, VSSGA_VERSION_STRING);
+      count_of(arms.groups.size(), "group"),
+      options.axis == "vss" ? std::string("seed and vss") : "seed, vss and " + options.axis,
+      reference, how_chosen(arms, options.axis), options.axis, VSSGA_VERSION_STRING);
   md += sources_paragraph(sweep);
   md +=
       "Lower is better for every measure. p: two-sided Mann-Whitney U test of the arm against "

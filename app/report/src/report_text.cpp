@@ -22,10 +22,6 @@ std::string median_iqr(const std::vector<double>& values, bool integer) {
                      f(quantile(values, 0.75)));
 }
 
-std::string count_of(std::size_t n, std::string_view noun) {
-  return fmt::format("{} {}{}", n, noun, n == 1 ? "" : "s");
-}
-
 std::string slug_of(const std::string& label) {
   std::string out;
   for (const char c : label) {

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "vssga/app/io/count_text.hpp"
 #include "vssga/app/io/csv_text.hpp"
 #include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/io/text_file.hpp"
@@ -210,13 +211,14 @@ int coordinate(const SweepPlan& plan, SweepDirectory& directory, const SweepOpti
   const bool all_done = skipped + finished == selected;
   // --quiet silences the progress, not the news that the sweep stopped unfinished.
   if (all_done && !options.quiet) {
-    spdlog::info("sweep: {} runs finished ({} run now) in {:.1f} s; results in {}", selected,
-                 finished, wall, (directory.path() / layout::kResults).string());
+    spdlog::info("sweep: {} finished, {} by this command, in {:.1f} s; results in {}",
+                 count_of(selected, "run"), finished, wall,
+                 (directory.path() / layout::kResults).string());
   } else if (!all_done) {
     spdlog::warn(
-        "sweep: stopped with {} of {} runs finished (checkpoints written); rerun the same "
+        "sweep: stopped with {} of {} finished (checkpoints written); rerun the same "
         "command to continue",
-        skipped + finished, selected);
+        skipped + finished, count_of(selected, "run"));
   }
   return all_done ? 0 : 130;
 }

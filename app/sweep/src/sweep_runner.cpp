@@ -21,6 +21,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "vssga/app/io/count_text.hpp"
 #include "vssga/app/io/csv_text.hpp"
 #include "vssga/app/io/duration.hpp"
 #include "vssga/app/io/numbers.hpp"
@@ -656,14 +657,16 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, con
     const double rate = outcome.wall_time_s > 0
                             ? static_cast<double>(outcome.evaluations) / outcome.wall_time_s
                             : 0;
-    spdlog::info("sweep: {} runs finished ({} run now) in {}; {:.1f} evaluations/s; results in {}",
-                 outcome.selected, outcome.finished, format_duration(outcome.wall_time_s), rate,
-                 (dir / layout::kResults).string());
+    spdlog::info(
+        "sweep: {} finished, {} by this command, in {}; {:.1f} evaluations/s; results "
+        "in {}",
+        count_of(outcome.selected, "run"), outcome.finished, format_duration(outcome.wall_time_s),
+        rate, (dir / layout::kResults).string());
   } else if (!all_done) {
     spdlog::warn(
-        "sweep: stopped with {} of {} runs finished (checkpoints written); rerun the same "
+        "sweep: stopped with {} of {} finished (checkpoints written); rerun the same "
         "command to continue",
-        outcome.skipped + outcome.finished, outcome.selected);
+        outcome.skipped + outcome.finished, count_of(outcome.selected, "run"));
   }
   return outcome;
 }

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vssga/app/io/count_text.hpp"  // count_of
 #include "vssga/app/report/report_input.hpp"
 
 namespace vssga::app {
@@ -19,9 +20,6 @@ namespace vssga::app {
 
 /// "median [q1, q3]" of a sample (one decimal when `integer`, else format_ev), "-" when empty.
 [[nodiscard]] std::string median_iqr(const std::vector<double>& values, bool integer);
-
-/// "1 arm", "2 arms": a count and its noun (`noun` singular, plural by a trailing "s").
-[[nodiscard]] std::string count_of(std::size_t n, std::string_view noun);
 
 /// A file-name stem from a group label: letters, digits and '.' kept, every other run of
 /// characters one '_' ("case 1, integrator euler" -> "case_1_integrator_euler"); "all" when
