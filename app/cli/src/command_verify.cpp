@@ -8,6 +8,7 @@
 
 #include "vssga/app/cli/command_tune.hpp"
 #include "vssga/app/cli/option_checks.hpp"
+#include "vssga/app/io/environment.hpp"
 #include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/io/text_file.hpp"
 #include "vssga/app/tune/robot_source.hpp"
@@ -23,17 +24,21 @@ struct VerifyArguments {
 };
 
 /// Reruns one golden directory (config.toml + expected/) and lists the files that differ.
-std::vector<std::string> verify_one(const std::filesystem::path& golden, std::size_t threads,
+std::vector<std::string> verify_one(const std::filesystem::path& golden,
+                                    const std::filesystem::path& temporary, std::size_t threads,
                                     std::size_t& compared) {
   namespace fs = std::filesystem;
   const fs::path config_path = golden / layout::kConfig;
   const TuneConfig config = parse_tune_config(
       read_text_file(config_path.string(), "--golden", kMaxInputFileBytes), config_path.string());
   const fs::path scratch =
-      fs::temp_directory_path() /
-      fmt::format("vssga-verify-{}-{}", golden.filename().string(), ::getpid());
+      temporary / fmt::format("vssga-verify-{}-{}", golden.filename().string(), ::getpid());
   fs::remove_all(scratch);
-  fs::create_directories(scratch);
+  if (std::error_code ec; !fs::create_directories(scratch, ec) || ec) {
+    // A TMPDIR that passed the checks but takes no directory (procfs, a full disk).
+    throw core::InputError("TMPDIR", "a writable directory for temporary files",
+                           fmt::format("\"{}\" ({})", scratch.string(), ec.message()));
+  }
   TuneRunOptions options;
   options.threads = threads;
   options.quiet = true;
@@ -83,6 +88,48 @@ std::vector<std::string> verify_one(const std::filesystem::path& golden, std::si
   return differences;
 }
 
+/// The golden runs of `args.golden`, each rerun and compared; throws CLI::RuntimeError(1) when
+/// one differs.
+void run_verify(const VerifyArguments& args) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(args.golden)) {
+    throw core::InputError("--golden", "a directory of golden runs",
+                           fmt::format("\"{}\"", args.golden));
+  }
+  if (std::string_view(VSSGA_FLAVOUR_NAME) != "portable") {
+    spdlog::warn(
+        "golden files hold portable-flavour bits; this {} build may differ in the last bits",
+        VSSGA_FLAVOUR_NAME);
+  }
+  std::vector<fs::path> runs;
+  for (const auto& entry : fs::directory_iterator(args.golden)) {
+    if (fs::exists(entry.path() / layout::kConfig) && fs::is_directory(entry.path() / "expected")) {
+      runs.push_back(entry.path());
+    }
+  }
+  std::sort(runs.begin(), runs.end());
+  if (runs.empty()) {
+    throw core::InputError("--golden", "directories with config.toml and expected/",
+                           fmt::format("none in \"{}\"", args.golden));
+  }
+  // Checked before the first run: a bad TMPDIR is the environment's fault (exit 2).
+  const fs::path temporary = temporary_directory();
+  bool all_same = true;
+  for (const fs::path& run : runs) {
+    std::size_t compared = 0;
+    const std::vector<std::string> differences = verify_one(run, temporary, args.threads, compared);
+    if (differences.empty()) {
+      std::cout << fmt::format("golden {}: identical ({} files)\n", run.filename().string(),
+                               compared);
+    } else {
+      all_same = false;
+      std::cout << fmt::format("golden {}: DIFFERENT: {}\n", run.filename().string(),
+                               fmt::join(differences, ", "));
+    }
+  }
+  if (!all_same) throw CLI::RuntimeError(1);
+}
+
 }  // namespace
 
 void register_verify_command(CLI::App& app) {
@@ -93,42 +140,14 @@ void register_verify_command(CLI::App& app) {
   cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")
       ->transform(in_range(kThreadsRange));
   cmd->callback([args] {
-    namespace fs = std::filesystem;
-    if (!fs::is_directory(args->golden)) {
-      throw core::InputError("--golden", "a directory of golden runs",
-                             fmt::format("\"{}\"", args->golden));
+    try {
+      run_verify(*args);
+    } catch (const std::filesystem::filesystem_error& e) {
+      // The scratch runs' directory full or gone, a golden file unreadable: the environment,
+      // not a bug (exit 2), with the path and the cause.
+      throw core::InputError("verify", "a golden set to read and a TMPDIR to write",
+                             fmt::format("\"{}\" ({})", e.path1().string(), e.code().message()));
     }
-    if (std::string_view(VSSGA_FLAVOUR_NAME) != "portable") {
-      spdlog::warn(
-          "golden files hold portable-flavour bits; this {} build may differ in the last bits",
-          VSSGA_FLAVOUR_NAME);
-    }
-    std::vector<fs::path> runs;
-    for (const auto& entry : fs::directory_iterator(args->golden)) {
-      if (fs::exists(entry.path() / layout::kConfig) &&
-          fs::is_directory(entry.path() / "expected")) {
-        runs.push_back(entry.path());
-      }
-    }
-    std::sort(runs.begin(), runs.end());
-    if (runs.empty()) {
-      throw core::InputError("--golden", "directories with config.toml and expected/",
-                             fmt::format("none in \"{}\"", args->golden));
-    }
-    bool all_same = true;
-    for (const fs::path& run : runs) {
-      std::size_t compared = 0;
-      const std::vector<std::string> differences = verify_one(run, args->threads, compared);
-      if (differences.empty()) {
-        std::cout << fmt::format("golden {}: identical ({} files)\n", run.filename().string(),
-                                 compared);
-      } else {
-        all_same = false;
-        std::cout << fmt::format("golden {}: DIFFERENT: {}\n", run.filename().string(),
-                                 fmt::join(differences, ", "));
-      }
-    }
-    if (!all_same) throw CLI::RuntimeError(1);
   });
 }
 
