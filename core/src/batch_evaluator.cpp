@@ -163,6 +163,8 @@ struct BatchEvaluator::Impl {
   /// workspaces[s] belongs to arena slot s; a slot runs one task at a time (see isolate below).
   std::vector<std::unique_ptr<EvaluationWorkspace>> workspaces;
   std::atomic<bool> busy{false};
+  /// A stop request from outside (stop_when), polled before each chunk; may be null.
+  const std::atomic<bool>* stop_request = nullptr;
   /// Addresses that only name the two happens-before edges above for ThreadSanitizer.
   char dispatched = 0;
   char completed = 0;
@@ -194,6 +196,10 @@ BatchEvaluator::BatchEvaluator(const EvaluationProblem& problem, std::size_t thr
 BatchEvaluator::~BatchEvaluator() = default;
 BatchEvaluator::BatchEvaluator(BatchEvaluator&&) noexcept = default;
 BatchEvaluator& BatchEvaluator::operator=(BatchEvaluator&&) noexcept = default;
+
+void BatchEvaluator::stop_when(const std::atomic<bool>* flag) noexcept {
+  impl_->stop_request = flag;
+}
 
 std::size_t BatchEvaluator::thread_count() const noexcept {
   return impl_->threads;
@@ -227,6 +233,11 @@ void BatchEvaluator::evaluate(std::span<const double> points, std::span<Evaluati
 
   std::atomic<bool> stop{false};
   FailureRecord failure;
+  // Set when a chunk was skipped for a stop request: the batch is then incomplete.
+  std::atomic<bool> skipped{false};
+  const std::atomic<bool>* const stop_request = impl.stop_request;
+  if (stop_request != nullptr && stop_request->load(std::memory_order_relaxed))
+    throw BatchStopped();
 
   const std::size_t width = impl.width;
   const std::size_t chunks = (count + width - 1) / width;
@@ -234,6 +245,13 @@ void BatchEvaluator::evaluate(std::span<const double> points, std::span<Evaluati
   // Chunk c holds items [c * width, min((c + 1) * width, count)); with width 1 a chunk is one
   // item and this is the per-item path.
   const auto evaluate_chunk = [&](std::size_t c) {
+    // A stop request skips the chunks not yet begun; the ones in hand finish (a simulation
+    // cannot be cut short), so a stop waits for at most one chunk per thread.
+    if (stop_request != nullptr && stop_request->load(std::memory_order_relaxed)) {
+      skipped.store(true, std::memory_order_relaxed);
+      stop.store(true, std::memory_order_relaxed);
+      return;
+    }
     const std::size_t first = c * width;
     const std::size_t n = std::min(width, count - first);
     // Catch everything here: an exception must never escape into TBB's scheduler half-way, and
@@ -329,6 +347,7 @@ void BatchEvaluator::evaluate(std::span<const double> points, std::span<Evaluati
     throw BatchEvaluationError(i, std::vector<double>(point.begin(), point.end()),
                                failure.message());
   }
+  if (skipped.load(std::memory_order_relaxed)) throw BatchStopped();
 }
 
 }  // namespace vssga::core

@@ -299,4 +299,12 @@ std::string tiny_tune_config(int population, int generations, int seed) {
       seed, population, generations);
 }
 
+std::string slow_tune_config(int population, int generations) {
+  return fmt::format(
+      "[run]\ncases = [1]\nseed = 3\n[ga]\npopulation = {}\ngenerations = {}\nelites = 2\n"
+      "[vss]\nwindow_generations = 2\nnarrowed_generations = 2\n"
+      "[simulation]\nservo_period_s = 1e-4\nsubsteps = 4\n",
+      population, generations);
+}
+
 }  // namespace vssga::test

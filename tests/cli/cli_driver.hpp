@@ -101,4 +101,9 @@ class TempTree {
 /// A small tuning configuration (TOML): one case, a short trajectory, a few generations.
 [[nodiscard]] std::string tiny_tune_config(int population = 12, int generations = 8, int seed = 3);
 
+/// A configuration whose every simulation takes a while (about 0.3 s: 10^5 servo steps of RK4
+/// with 4 substeps), for the stop tests: with --lanes 1 a thread holds one simulation at a
+/// time, so a stop lands in the middle of a generation.
+[[nodiscard]] std::string slow_tune_config(int population, int generations);
+
 }  // namespace vssga::test

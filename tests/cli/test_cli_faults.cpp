@@ -424,7 +424,7 @@ TEST_CASE(
   };
   const fs::path whole = dir.path() / "whole";
   REQUIRE(test::run_vssga(sweep_args(whole)).status == 0);
-  for (const int signal : {SIGINT, SIGTERM}) {
+  for (const int signal : {SIGINT, SIGTERM, SIGHUP}) {
     INFO("signal " << signal);
     const fs::path out = dir.path() / fmt::format("stopped-{}", signal);
     test::Process process(sweep_args(out));
@@ -454,7 +454,7 @@ TEST_CASE("faults: SIGINT and SIGTERM stop after the generation with a checkpoin
   const std::string config_text = test::tiny_tune_config(12, 40);
   const fs::path whole = reference_run(dir, "whole", config_text);
   const fs::path config = dir.write("c.toml", config_text);
-  for (const int signal : {SIGINT, SIGTERM}) {
+  for (const int signal : {SIGINT, SIGTERM, SIGHUP}) {
     INFO("signal " << signal);
     const fs::path out = dir.path() / fmt::format("stopped-{}", signal);
     std::vector<std::string> args = tune_args(config, out);
@@ -481,14 +481,15 @@ TEST_CASE("faults: SIGINT and SIGTERM stop after the generation with a checkpoin
 
 TEST_CASE("faults: a second SIGINT exits at once, the last checkpoint intact") {
   test::TempTree dir("double-sigint");
-  // Both signals must arrive while a generation is being evaluated: a first one that lands
-  // just after a checkpoint is honoured at once (the stop check follows the checkpoint write),
-  // and the run would end cleanly before the second. So: long generations (400 individuals,
-  // over 100 ms even on a fast machine), and the first signal 30 ms after the first checkpoint
-  // appeared, well past that check and well before the generation's end.
-  const fs::path config = dir.write("c.toml", test::tiny_tune_config(400, 50));
+  // The second signal must arrive while the first is being honoured. A stop gives up the
+  // generation in hand but waits for the simulation each thread holds: simulations of about
+  // 0.3 s, one at a time per thread (--lanes 1), give the second signal that long. The first
+  // goes 30 ms into generation 1 (after generation 0's checkpoint).
+  const fs::path config = dir.write("c.toml", test::slow_tune_config(6, 50));
   const fs::path out = dir.path() / "run";
-  test::Process process(tune_args(config, out));
+  std::vector<std::string> args = tune_args(config, out);
+  args.insert(args.end(), {"--lanes", "1"});
+  test::Process process(args);
   REQUIRE(wait_for(out / "case1" / "checkpoint.vck", process));
   std::this_thread::sleep_for(milliseconds(30));
   process.send(SIGINT);

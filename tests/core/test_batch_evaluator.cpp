@@ -294,3 +294,69 @@ TEST_CASE("BatchEvaluator refuses a batch width of 0") {
                        "BatchEvaluator: batch_width() returned 0, expected 1 to 1024",
                        std::invalid_argument);
 }
+
+namespace {
+
+/// BatchedProblem that counts its evaluations and sets a stop flag at the `stop_at`-th: a
+/// stop request that arrives while the batch runs.
+class StoppingProblem : public BatchedProblem {
+ public:
+  StoppingProblem(std::size_t width, std::atomic<bool>& flag, int stop_at)
+      : BatchedProblem(width), flag_(&flag), stop_at_(stop_at) {}
+  [[nodiscard]] EvaluationResult evaluate(std::span<const double> x,
+                                          EvaluationWorkspace& ws) const override {
+    if (++evaluations == stop_at_) flag_->store(true);
+    return SyntheticProblem::evaluate(x, ws);
+  }
+  mutable std::atomic<int> evaluations{0};
+
+ private:
+  std::atomic<bool>* flag_;
+  int stop_at_;
+};
+
+}  // namespace
+
+TEST_CASE("BatchEvaluator polls its stop flag between chunks: a stop costs one chunk a thread") {
+  for (const std::size_t width : {1, 3}) {
+    for (const std::size_t threads : {1, 2, 4}) {
+      CAPTURE(width);
+      CAPTURE(threads);
+      std::atomic<bool> flag{false};
+      StoppingProblem problem(width, flag, 5);
+      BatchEvaluator evaluator(problem, threads);
+      evaluator.stop_when(&flag);
+      const auto points = make_points(300);
+      std::vector<EvaluationResult> out(300);
+      CHECK_THROWS_AS(evaluator.evaluate(points, out), BatchStopped);
+      // The chunk that set the flag, and at most one more chunk per thread begun before it.
+      CHECK(problem.evaluations <= static_cast<int>(5 + (threads + 1) * width));
+      // Still set: the next batch stops before it starts; cleared, it runs to the same bits.
+      problem.evaluations = 0;
+      CHECK_THROWS_AS(evaluator.evaluate(points, out), BatchStopped);
+      CHECK(problem.evaluations == 0);
+      flag.store(false);
+      problem.evaluations = 1000;  // past stop_at: it does not set the flag again
+      evaluator.evaluate(points, out);
+      CHECK(bit_identical(out, serial_reference(problem, points)));
+    }
+  }
+}
+
+TEST_CASE("BatchEvaluator: a stop flag that is never set changes no result of a batch") {
+  SyntheticProblem problem;
+  const auto points = make_points(257);
+  const auto expected = serial_reference(problem, points);
+  std::atomic<bool> flag{false};
+  for (const std::size_t threads : {1, 2, 4}) {
+    CAPTURE(threads);
+    BatchEvaluator evaluator(problem, threads);
+    evaluator.stop_when(&flag);
+    std::vector<EvaluationResult> out(257);
+    evaluator.evaluate(points, out);
+    CHECK(bit_identical(out, expected));
+    evaluator.stop_when(nullptr);
+    evaluator.evaluate(points, out);
+    CHECK(bit_identical(out, expected));
+  }
+}

@@ -8,6 +8,7 @@
 
 #include "vssga/app/cli/cli_values.hpp"
 #include "vssga/app/cli/option_checks.hpp"
+#include "vssga/app/cli/stop_signals.hpp"
 #include "vssga/app/io/output_directory.hpp"
 #include "vssga/app/plot/tracking_report.hpp"
 #include "vssga/app/tune/robot_source.hpp"
@@ -71,8 +72,12 @@ void run_simulate(const SimulateArguments& args) {
   if (!args.out.empty()) out_dir = prepare_output_directory(args.out, "--out", true);
   sim::SimulationWorkspace ws;
   TraceRecorder recorder;
+  // One simulation cannot be cut short (up to a minute at 10^7 steps): a signal is honoured
+  // after it, before anything is written.
+  const StopToken stop = install_stop_signal_handlers("nothing more is written");
   const sim::SimulationOutcome outcome =
       simulator.run(gains, ws, args.out.empty() ? nullptr : &recorder);
+  exit_if_stopped(stop, "simulate", "after the simulation, before writing anything");
 
   bool plotted = false;
   if (!args.out.empty()) {

@@ -206,10 +206,21 @@ void register_report_command(CLI::App& app) {
       throw core::InputError("--reference", "--arms AXIS with it", "--reference alone");
     }
     const std::vector<std::filesystem::path> with(args->with.begin(), args->with.end());
-    const std::filesystem::path report =
-        args->arms.empty() ? write_sweep_report(args->dir, PlotOptions{}, with)
-                           : write_sweep_report(args->dir, ReportArms{args->arms, args->reference},
-                                                PlotOptions{}, with);
+    // A stop kills the gnuplot in hand (its temporary image removed) and leaves report.md as
+    // it was: the report writers give up before they write it.
+    const PlotOptions plots{
+        install_stop_signal_handlers("report.md is as it was; plots/ may hold a temporary image"),
+        {}};
+    std::filesystem::path report;
+    try {
+      report =
+          args->arms.empty()
+              ? write_sweep_report(args->dir, plots, with)
+              : write_sweep_report(args->dir, ReportArms{args->arms, args->reference}, plots, with);
+    } catch (const StopRequested&) {
+      exit_if_stopped(plots.stop, "report", "report.md is as it was; run the same command again");
+      throw;
+    }
     if (!args->quiet) std::cout << read_text_file(report.string(), "report", kMaxRunFileBytes);
   });
 }

@@ -42,6 +42,16 @@ std::string default_run_directory() {
                      fmt::localtime(std::chrono::system_clock::to_time_t(now)));
 }
 
+/// `status`, after saying on stderr that the run stopped when it did and --quiet silenced the
+/// runner's own line: a stop is always said.
+int said_if_stopped(int status, const TuneArguments& args, const std::filesystem::path& dir) {
+  if (status == 130 && args.quiet) {
+    std::cerr << fmt::format("vssga tune: stopped; resume with: vssga tune --resume {}\n",
+                             dir.string());
+  }
+  return status;
+}
+
 int run_tune(const TuneArguments& args) {
   TuneRunOptions options;
   options.threads = args.threads;
@@ -69,7 +79,7 @@ int run_tune(const TuneArguments& args) {
     }
     const TuneConfig config = parse_tune_config(
         read_text_file(config_path.string(), "--resume", kMaxInputFileBytes), config_path.string());
-    return run_tuning(config, dir, options);
+    return said_if_stopped(run_tuning(config, dir, options), args, dir);
   }
 
   TuneConfig config;
@@ -107,7 +117,7 @@ int run_tune(const TuneArguments& args) {
                is_baseline(config) ? "pagmo " + config.algorithm
                                    : std::string(config.vss ? "VSS on" : "VSS off"),
                dir.string());
-  const int status = run_tuning(config, dir, options);
+  const int status = said_if_stopped(run_tuning(config, dir, options), args, dir);
   if (status == 0 && !args.quiet) {
     std::cout << read_text_file((dir / layout::kSummaryMarkdown).string(), "summary",
                                 kMaxRunFileBytes);

@@ -4,10 +4,13 @@
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <set>
+#include <utility>
 
 #include "vssga/app/cli/command_tune.hpp"
 #include "vssga/app/cli/option_checks.hpp"
+#include "vssga/app/cli/stop_signals.hpp"
 #include "vssga/app/io/environment.hpp"
 #include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/io/text_file.hpp"
@@ -23,16 +26,36 @@ struct VerifyArguments {
   std::size_t threads = 0;
 };
 
-/// Reruns one golden directory (config.toml + expected/) and lists the files that differ.
-std::vector<std::string> verify_one(const std::filesystem::path& golden,
-                                    const std::filesystem::path& temporary, std::size_t threads,
-                                    std::size_t& compared) {
+/// Removes a scratch directory on every way out (a stop, an exception included), so that
+/// verify leaves nothing under TMPDIR.
+class ScratchDirectory {
+ public:
+  explicit ScratchDirectory(std::filesystem::path path) : path_(std::move(path)) {}
+  ScratchDirectory(const ScratchDirectory&) = delete;
+  ScratchDirectory& operator=(const ScratchDirectory&) = delete;
+  ~ScratchDirectory() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// Reruns one golden directory (config.toml + expected/) and lists the files that differ;
+/// nullopt when `stop` ended the run (nothing compared).
+std::optional<std::vector<std::string>> verify_one(const std::filesystem::path& golden,
+                                                   const std::filesystem::path& temporary,
+                                                   std::size_t threads, const StopToken& stop,
+                                                   std::size_t& compared) {
   namespace fs = std::filesystem;
   const fs::path config_path = golden / layout::kConfig;
   const TuneConfig config = parse_tune_config(
       read_text_file(config_path.string(), "--golden", kMaxInputFileBytes), config_path.string());
-  const fs::path scratch =
-      temporary / fmt::format("vssga-verify-{}-{}", golden.filename().string(), ::getpid());
+  const ScratchDirectory scratch_directory(
+      temporary / fmt::format("vssga-verify-{}-{}", golden.filename().string(), ::getpid()));
+  const fs::path& scratch = scratch_directory.path();
   fs::remove_all(scratch);
   if (std::error_code ec; !fs::create_directories(scratch, ec) || ec) {
     // A TMPDIR that passed the checks but takes no directory (procfs, a full disk).
@@ -42,7 +65,9 @@ std::vector<std::string> verify_one(const std::filesystem::path& golden,
   TuneRunOptions options;
   options.threads = threads;
   options.quiet = true;
+  options.stop = stop;
   const int status = run_tuning(config, scratch, options);
+  if (status == 130 && stop.stop_requested()) return std::nullopt;
   std::vector<std::string> differences;
   if (status != 0) differences.push_back(fmt::format("(run ended with status {})", status));
   // The golden set is every deterministic file the run writes; timing, plots and the
@@ -84,7 +109,6 @@ std::vector<std::string> verify_one(const std::filesystem::path& golden,
                                         relative.string(), expected_dir.string()));
     }
   }
-  fs::remove_all(scratch);
   return differences;
 }
 
@@ -114,10 +138,19 @@ void run_verify(const VerifyArguments& args) {
   }
   // Checked before the first run: a bad TMPDIR is the environment's fault (exit 2).
   const fs::path temporary = temporary_directory();
+  const StopToken stop = install_stop_signal_handlers(
+      fmt::format("a scratch directory {}/vssga-verify-*-{} may be left to remove",
+                  temporary.string(), ::getpid()));
   bool all_same = true;
   for (const fs::path& run : runs) {
     std::size_t compared = 0;
-    const std::vector<std::string> differences = verify_one(run, temporary, args.threads, compared);
+    const std::optional<std::vector<std::string>> result =
+        verify_one(run, temporary, args.threads, stop, compared);
+    exit_if_stopped(stop, "verify",
+                    fmt::format("golden {} and the ones after it not compared, no scratch run "
+                                "left",
+                                run.filename().string()));
+    const std::vector<std::string>& differences = *result;
     if (differences.empty()) {
       std::cout << fmt::format("golden {}: identical ({} files)\n", run.filename().string(),
                                compared);

@@ -1,11 +1,14 @@
 #include "vssga/app/cli/stop_signals.hpp"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <array>
 #include <csignal>
 #include <cstring>
+#include <iostream>
 
 #include "vssga/app/tune/status_line.hpp"
 
@@ -35,7 +38,16 @@ StopToken install_stop_signal_handlers(const std::string& after_second) {
   std::memcpy(second_message.data(), line.data(), second_message_size);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  // Before, a dropped SSH session killed tune and sweep (exit 129) between checkpoints. Under
+  // nohup (SIGHUP ignored from the start) the user asked for the run to go on: it does.
+  if (std::signal(SIGHUP, on_signal) == SIG_IGN) std::signal(SIGHUP, SIG_IGN);
   return StopToken(signal_stop);
+}
+
+void exit_if_stopped(const StopToken& stop, std::string_view command, std::string_view what_now) {
+  if (!stop.stop_requested()) return;
+  std::cerr << fmt::format("vssga {}: stopped by a signal; {}\n", command, what_now);
+  throw CLI::RuntimeError(130);
 }
 
 }  // namespace vssga::app

@@ -180,6 +180,9 @@ fs::path write_arms_report(const fs::path& dir, const SweepResults& sweep,
       "original space when it leaves the run's [gains] kv_min..kv_max or kp_min..kp_max "
       "(config.toml); the ratios divide by the run's own kv_max and kp_max.\n";
   const fs::path report = dir / "report.md";
+  // Stopped while plotting: the plots not rendered would be missing from a report that looks
+  // complete, so report.md stays as it was.
+  if (plot_options.stop.stop_requested()) throw StopRequested();
   core::write_file_atomically(report, md);
   return report;
 }

@@ -348,6 +348,9 @@ fs::path write_two_arm_report(const fs::path& dir, const SweepResults& sweep,
       "conservative for paired data.\n";
 
   const fs::path report = dir / "report.md";
+  // Stopped while plotting: the plots not rendered would be missing from a report that looks
+  // complete, so report.md stays as it was.
+  if (plot_options.stop.stop_requested()) throw StopRequested();
   core::write_file_atomically(report, md);
   return report;
 }

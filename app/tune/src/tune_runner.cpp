@@ -127,6 +127,9 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
     const core::ContainedProblem problem(simulation_problem, sim_config.penalty,
                                          log_first_failure(case_number));
     core::BatchEvaluator evaluator(problem, threads);
+    // A stop gives up the VSS-GA's generation in hand (the step's strong guarantee keeps the
+    // state before it); pagmo's state cannot be rolled back, so a baseline ends its generation.
+    if (!baseline) evaluator.stop_when(options.stop.flag());
     const ga::GaConfig ga_config = make_ga_config(config);
     double elapsed_s = 0;
     int generations_timed = 0;
@@ -211,7 +214,15 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
       if (baseline) {
         baseline_case = baseline(config, problem, evaluator, nullptr, report);
       } else {
-        ga_state = algorithm.initialize();
+        try {
+          ga_state = algorithm.initialize();
+        } catch (const core::BatchStopped&) {  // no state yet: a resume starts the case again
+          display.close_line();
+          if (!options.quiet)
+            spdlog::warn("stopped in generation 0 of case {}; resume with: vssga tune --resume {}",
+                         case_number, run_dir.string());
+          return 130;
+        }
       }
       save();
     }
@@ -249,7 +260,11 @@ int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
       if (baseline_case) {
         baseline_case->step(report);
       } else {
-        algorithm.step(ga_state, report);
+        try {
+          algorithm.step(ga_state, report);
+        } catch (const core::BatchStopped&) {
+          continue;  // the state is the one before the step: the stop above checkpoints it
+        }
       }
       if (checkpoint_due()) save();
     }

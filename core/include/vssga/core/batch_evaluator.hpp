@@ -1,6 +1,7 @@
 #pragma once
 /// Parallel evaluation of a batch of points on a fixed-size oneTBB arena.
 
+#include <atomic>
 #include <cstddef>
 #include <memory>
 #include <span>
@@ -29,6 +30,14 @@ class BatchEvaluationError : public std::runtime_error {
   std::size_t index_;
   std::vector<double> point_;
   std::string cause_;
+};
+
+/// A batch given up because a stop was requested (BatchEvaluator::stop_when) before all of its
+/// items were evaluated. Its results are incomplete and must not be used: the caller treats
+/// the batch as never evaluated.
+class BatchStopped : public std::runtime_error {
+ public:
+  BatchStopped() : std::runtime_error("batch evaluation stopped on request") {}
 };
 
 /// Threads available to this process (honours the CPU affinity mask); at least 1.
@@ -66,11 +75,20 @@ class BatchEvaluator {
   /// `points[i * dimension, (i + 1) * dimension)`), writing result i to `out[i]`.
   ///
   /// Throws std::invalid_argument when `points.size() != out.size() * dimension()`.
+  /// With a stop flag (stop_when) that is set while the batch runs, the chunks not yet begun
+  /// are skipped and the call throws BatchStopped (`out` unspecified): a stop costs at most
+  /// the chunk each thread has in hand. A batch that every chunk finished is returned as
+  /// usual, whenever the flag was set, so a complete batch's results never depend on it.
   /// When an item throws or returns a non-finite cost, the remaining items are skipped and
   /// the call throws `BatchEvaluationError` for the lowest failing index seen (a chunk whose
   /// batch call throws is evaluated again item by item to find it); `out` is then
   /// unspecified. The evaluator stays usable afterwards.
   void evaluate(std::span<const double> points, std::span<EvaluationResult> out);
+
+  /// From now on, every evaluate() polls `*flag` before each chunk (nullptr: never stops).
+  /// The flag must outlive the evaluator or a later stop_when(nullptr); it may be set from
+  /// any thread or a signal handler (a lock-free atomic).
+  void stop_when(const std::atomic<bool>* flag) noexcept;
 
   [[nodiscard]] std::size_t thread_count() const noexcept;
   [[nodiscard]] std::size_t dimension() const noexcept;
