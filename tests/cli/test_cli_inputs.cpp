@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "cli_driver.hpp"
@@ -157,6 +158,76 @@ void append_sweep_and_report_inputs(std::vector<BadInput>& c) {
                2,
                "{dir}/results.csv:2 column run_id: expected runs that no other merged sweep has, "
                "found \"0000-case1\", as at {dir}/results.csv:2"});
+  // Round 3 (issue 25): every file the report reads is bounded before it is held, and a
+  // history's generations are consecutive.
+  const std::string id_row = row("true", "0.1", "0");
+  const auto with_id = [&](const std::string& id) {
+    std::string r = id_row;
+    r.replace(r.find("0000-case1"), 10, id);
+    return r;
+  };
+  report("a report of a run id longer than a file name", with_id(std::string(300, 'a')),
+         "{dir}/results.csv:2 column run_id: expected a field of at most 255 bytes, found 300 "
+         "bytes");
+  report("a report of a run id of a megabyte", with_id(std::string(1 << 20, 'a')),
+         "{dir}/results.csv:2: expected a line of at most 262144 bytes, found a longer line");
+  report("a report of a run id with a character no run directory has", with_id("0000-case1;x"),
+         "{dir}/results.csv:2 column run_id: expected a run directory name under runs/ (1 to 255 "
+         "of A-Z a-z 0-9 . _ + -, not starting with '.'), found \"0000-case1;x\"");
+  report("a report of a hidden run id", with_id(".0000-case1"),
+         "{dir}/results.csv:2 column run_id: expected a run directory name under runs/ (1 to 255 "
+         "of A-Z a-z 0-9 . _ + -, not starting with '.'), found \".0000-case1\"");
+  c.push_back({"a report of a results.csv over 16 MiB",
+               {"report", "{dir}"},
+               {{"results.csv", header + std::string(17u << 20, '#')}},
+               2,
+               fmt::format("DIR: expected a file of at most 16777216 bytes, found "
+                           "\"{{dir}}/results.csv\" ({} bytes)",
+                           header.size() + (17u << 20))});
+  report("a report of a results.csv of 300 columns", std::string(299, ',') + "\n",
+         "{dir}/results.csv:2: expected " +
+             std::to_string(std::count(header.begin(), header.end(), ',') + 1) +
+             " fields, found 300");
+  c.push_back({"a report of a header of 300 columns",
+               {"report", "{dir}"},
+               {{"results.csv", std::string(299, ',') + "\n"}},
+               2,
+               "{dir}/results.csv:1: expected at most 256 columns, found 300"});
+  for (const auto& [generations, line, found] :
+       {std::tuple<std::string, int, std::string>{"0,0.1,16\n0,0.1,16\n", 3, "0"},
+        {"0,0.1,16\n2,0.1,16\n", 3, "2"},
+        {"1,0.1,16\n", 2, "1"}}) {
+    c.push_back({"a report of a history whose generations are not consecutive from 0",
+                 {"report", "{dir}"},
+                 {{"results.csv", header + id_row},
+                  {history, "generation,best_ev,evaluations\n" + generations}},
+                 2,
+                 fmt::format("{{dir}}/{}:{} column generation: expected generation {} (one row per "
+                             "generation, from 0), found \"{}\"",
+                             history, line, line - 2, found)});
+  }
+  c.push_back({"a report of a transitions file with a line of 5000 bytes",
+               {"report", "{dir}"},
+               {{"results.csv", header + id_row},
+                {history, "generation,best_ev,evaluations\n0,0.1,16\n"},
+                {"runs/0000-case1/case1/transitions.csv",
+                 "generation,from,to\n" + std::string(5000, '1') + "\n"}},
+               2,
+               "{dir}/runs/0000-case1/case1/transitions.csv:2: expected a line of at most 4096 "
+               "bytes, found a longer line"});
+  c.push_back({"a report of a sweep named with 300 bytes",
+               {"report", "{dir}"},
+               {{"results.csv", header + id_row},
+                {history, "generation,best_ev,evaluations\n0,0.1,16\n"},
+                {"sweep.toml", "[sweep]\nname = \"" + std::string(300, 'n') + "\"\n"}},
+               2,
+               "{dir}/sweep.toml: sweep.name: expected a name of at most 255 bytes, found 300 "
+               "bytes"});
+  c.push_back({"a sweep named with 300 bytes",
+               {"sweep", "--config", "{dir}/s.toml", "--print-plan"},
+               {{"s.toml", "[sweep]\nname = \"" + std::string(300, 'n') + "\"\n" + sweep_file}},
+               2,
+               "sweep.name: expected a name of at most 255 bytes, found 300 bytes"});
   c.push_back({"an empty report --with",
                {"report", "{dir}", "--with", ""},
                one_run,

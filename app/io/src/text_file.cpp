@@ -6,7 +6,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <string_view>
 #include <system_error>
+#include <utility>
 
 #include "vssga/app/io/path_text.hpp"
 #include "vssga/core/error.hpp"
@@ -27,6 +29,11 @@ const char* kind_of(mode_t mode) {
 /// Closes a descriptor on every path out.
 struct Descriptor {
   int fd;
+  explicit Descriptor(int fd_) noexcept : fd(fd_) {}
+  Descriptor(Descriptor&& other) noexcept : fd(other.fd) { other.fd = -1; }
+  Descriptor(const Descriptor&) = delete;
+  Descriptor& operator=(const Descriptor&) = delete;
+  Descriptor& operator=(Descriptor&&) = delete;
   ~Descriptor() {
     if (fd >= 0) ::close(fd);
   }
@@ -38,13 +45,18 @@ void require_non_empty_path(const std::string& path, const std::string& argument
   if (path.empty()) throw core::InputError(argument, "a path", "an empty string");
 }
 
-std::string read_text_file(const std::string& path, const std::string& argument,
-                           std::size_t max_bytes) {
+namespace {
+
+/// Opens `path` for reading and checks, on the descriptor, that it is a regular file of at most
+/// `max_bytes`; returns the descriptor and the file's size.
+std::pair<Descriptor, std::size_t> open_checked(const std::string& path,
+                                                const std::string& argument,
+                                                std::size_t max_bytes) {
   require_non_empty_path(path, argument);
   const std::string shown = quoted_path(path);
   // O_NONBLOCK: opening a FIFO for reading must not wait for a writer; the kind is checked on
   // the open descriptor, so nothing can be swapped in between the check and the read.
-  const Descriptor file{::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK)};
+  Descriptor file{::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK)};
   if (file.fd < 0) {
     throw core::InputError(argument, "a readable file",
                            fmt::format("{} ({})", shown, std::system_category().message(errno)));
@@ -62,25 +74,76 @@ std::string read_text_file(const std::string& path, const std::string& argument,
     throw core::InputError(argument, fmt::format("a file of at most {} bytes", max_bytes),
                            fmt::format("{} ({} bytes)", shown, info.st_size));
   }
-  // A file that grows while it is read is still cut at the limit.
-  std::string text;
-  text.reserve(static_cast<std::size_t>(info.st_size));
+  const auto size = static_cast<std::size_t>(info.st_size);
+  return {std::move(file), size};
+}
+
+/// Reads the whole of `fd` in pieces, handing each to `take`; a file that grows while it is
+/// read is still cut at the limit.
+template <class Take>
+void read_pieces(int fd, const std::string& path, const std::string& argument,
+                 std::size_t max_bytes, Take&& take) {
+  std::size_t total = 0;
   char chunk[1 << 16];
   while (true) {
-    const ssize_t got = ::read(file.fd, chunk, sizeof chunk);
+    const ssize_t got = ::read(fd, chunk, sizeof chunk);
     if (got < 0) {
       if (errno == EINTR) continue;
-      throw core::InputError(argument, "a readable file",
-                             fmt::format("{} ({})", shown, std::system_category().message(errno)));
+      throw core::InputError(
+          argument, "a readable file",
+          fmt::format("{} ({})", quoted_path(path), std::system_category().message(errno)));
     }
     if (got == 0) break;
-    text.append(chunk, static_cast<std::size_t>(got));
-    if (text.size() > max_bytes) {
+    total += static_cast<std::size_t>(got);
+    if (total > max_bytes) {
       throw core::InputError(argument, fmt::format("a file of at most {} bytes", max_bytes),
-                             fmt::format("{} (grew while read)", shown));
+                             fmt::format("{} (grew while read)", quoted_path(path)));
     }
+    take(std::string_view(chunk, static_cast<std::size_t>(got)));
   }
+}
+
+}  // namespace
+
+std::string read_text_file(const std::string& path, const std::string& argument,
+                           std::size_t max_bytes) {
+  const auto [file, size] = open_checked(path, argument, max_bytes);
+  std::string text;
+  text.reserve(size);
+  read_pieces(file.fd, path, argument, max_bytes,
+              [&text](std::string_view piece) { text.append(piece); });
   return text;
+}
+
+void for_each_line(const std::string& path, const std::string& argument, std::size_t max_bytes,
+                   std::size_t max_line_bytes,
+                   const std::function<void(std::string_view line, std::size_t number)>& on_line) {
+  const auto [file, size] = open_checked(path, argument, max_bytes);
+  (void)size;
+  std::string line;  // the line being assembled: never more than max_line_bytes
+  std::size_t number = 0;
+  const auto finish = [&] {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!line.empty()) on_line(line, number);
+    line.clear();
+  };
+  read_pieces(file.fd, path, argument, max_bytes, [&](std::string_view piece) {
+    while (!piece.empty()) {
+      const std::size_t end = piece.find('\n');
+      const std::string_view part = piece.substr(0, end);
+      if (line.size() + part.size() > max_line_bytes + 1) {  // + 1: a "\r" before the "\n"
+        throw core::InputError(fmt::format("{}:{}", path, number + 1),
+                               fmt::format("a line of at most {} bytes", max_line_bytes),
+                               "a longer line");
+      }
+      line.append(part);
+      if (end == std::string_view::npos) break;
+      finish();
+      piece.remove_prefix(end + 1);
+    }
+  });
+  if (!line.empty()) finish();
 }
 
 }  // namespace vssga::app

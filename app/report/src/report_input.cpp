@@ -40,6 +40,11 @@ std::string sweep_name_of(const fs::path& path) {
   if (name == nullptr) return "";
   const auto text = name->value<std::string>();
   if (!text) throw InputError(path.string() + ": sweep.name", "a string", toml_type_name(*name));
+  if (text->size() > kMaxReportFieldBytes) {  // vssga sweep refuses one too
+    throw InputError(path.string() + ": sweep.name",
+                     fmt::format("a name of at most {} bytes", kMaxReportFieldBytes),
+                     fmt::format("{} bytes", text->size()));
+  }
   return controls_as_spaces(*text);  // one heading line
 }
 
@@ -80,41 +85,135 @@ std::string first_difference(const toml::table& a, const toml::table& b,
   return "";
 }
 
-/// A run's history and transitions, into `r`.
+/// How much of a CSV file is read.
+struct CsvLimits {
+  std::size_t max_bytes, max_rows, max_line_bytes;
+};
+constexpr CsvLimits kResultsLimits{kMaxInputFileBytes, kMaxResultsRows, 256 * 1024};
+constexpr CsvLimits kHistoryLimits{kMaxHistoryFileBytes, kMaxHistoryRows, kMaxHistoryLineBytes};
+
+/// Reads the CSV file at `path` line by line: `on_header(fields)` once, then `on_row(fields,
+/// line)` for every row. Each line's width is checked against the header's before it is split,
+/// and every bound of `limits` and kMaxReport* is checked on the way, so a hostile file is
+/// refused by file and line before it is held.
+template <class OnHeader, class OnRow>
+void for_each_csv_row(const fs::path& path, const CsvLimits& limits, OnHeader&& on_header,
+                      OnRow&& on_row) {
+  const std::string name = path.string();
+  std::size_t columns = 0, rows = 0;
+  bool header = true;
+  std::vector<std::string> fields, names;
+  for_each_line(
+      name, "DIR", limits.max_bytes, limits.max_line_bytes,
+      [&](std::string_view line, std::size_t number) {
+        const auto width = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+        if (header ? width > kMaxReportColumns : width != columns) {
+          throw InputError(fmt::format("{}:{}", name, number),
+                           header ? fmt::format("at most {} columns", kMaxReportColumns)
+                                  : fmt::format("{} fields", columns),
+                           std::to_string(width));
+        }
+        if (!header && ++rows > limits.max_rows) {
+          throw InputError(fmt::format("{}:{}", name, number),
+                           fmt::format("at most {} rows", limits.max_rows), "more");
+        }
+        fields.clear();
+        for (std::size_t start = 0;;) {
+          const std::size_t comma = line.find(',', start);
+          const std::string_view field = line.substr(start, comma - start);
+          if (field.size() > kMaxReportFieldBytes) {
+            const std::size_t c = fields.size();
+            throw InputError(fmt::format("{}:{} column {}", name, number,
+                                         c < names.size() ? names[c] : std::to_string(c + 1)),
+                             fmt::format("a field of at most {} bytes", kMaxReportFieldBytes),
+                             fmt::format("{} bytes", field.size()));
+          }
+          fields.emplace_back(field);
+          if (comma == std::string_view::npos) break;
+          start = comma + 1;
+        }
+        if (header) {
+          columns = width;
+          header = false;
+          names = fields;
+          on_header(fields);
+        } else {
+          on_row(fields, number);
+        }
+      });
+  if (header) throw InputError(name, "a CSV header", "an empty file");
+}
+
+/// The index of column `name` of a run file's header; a missing one is named by line 1, as a
+/// bad field by its own line.
+std::size_t run_file_column(const std::vector<std::string>& header, const std::string& path,
+                            const char* name) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  if (it != header.end()) return static_cast<std::size_t>(it - header.begin());
+  throw InputError(fmt::format("{}:1 column {}", path, name),
+                   fmt::format("a column \"{}\" in the header", name),
+                   fmt::format("a header of {} columns without it", header.size()));
+}
+
+/// A run's history and transitions, into `r`; only the columns the report uses are kept.
 void read_run_files(ReportedRun& r) {
   const fs::path case_dir = layout::case_dir(r.dir, r.case_number);
-  const CsvTable history = read_csv_table(case_dir / layout::kHistory);
-  if (history.rows.empty())
-    throw InputError(history.path, "a header and at least one generation", "no rows");
-  // A header column that is missing is named by line 1, as a bad field by its own line.
-  const auto column = [&history](const char* name) {
-    if (const std::optional<std::size_t> c = history.find_column(name)) return *c;
-    throw InputError(fmt::format("{}:1 column {}", history.path, name),
-                     fmt::format("a column \"{}\" in the header", name),
-                     fmt::format("a header of {} columns without it", history.header.size()));
-  };
-  const std::size_t c_best = column("best_ev"), c_evaluations = column("evaluations");
+  const std::string history = (case_dir / layout::kHistory).string();
+  std::size_t c_generation = 0, c_best = 0, c_evaluations = 0;
   std::vector<double> evaluations;
-  for (std::size_t h = 0; h < history.rows.size(); ++h) {
-    const auto& row = history.rows[h];
-    r.best_ev_history.push_back(
-        parse_number(row[c_best], fmt::format("{}:{} column best_ev", history.path, h + 2)));
-    const std::string where = fmt::format("{}:{} column evaluations", history.path, h + 2);
-    const double e = parse_number(row[c_evaluations], where);
-    // Below 1e15 a running sum of doubles stays exact.
-    if (e < 0 || e != std::floor(e) || e > 1e15)
-      throw InputError(where, "an integer in 0..1e15 (the evaluations of that generation)",
-                       row[c_evaluations]);
-    evaluations.push_back(e);
-  }
+  for_each_csv_row(
+      history, kHistoryLimits,
+      [&](const std::vector<std::string>& header) {
+        c_generation = run_file_column(header, history, "generation");
+        c_best = run_file_column(header, history, "best_ev");
+        c_evaluations = run_file_column(header, history, "evaluations");
+      },
+      [&](const std::vector<std::string>& row, std::size_t line) {
+        // One row per generation, in order from 0: a repeated or missing generation would
+        // count twice or shift the convergence measures.
+        const std::size_t expected = evaluations.size();
+        if (row[c_generation] != std::to_string(expected)) {
+          throw InputError(fmt::format("{}:{} column generation", history, line),
+                           fmt::format("generation {} (one row per generation, from 0)", expected),
+                           fmt::format("\"{}\"", row[c_generation]));
+        }
+        r.best_ev_history.push_back(
+            parse_number(row[c_best], fmt::format("{}:{} column best_ev", history, line)));
+        const std::string where = fmt::format("{}:{} column evaluations", history, line);
+        const double e = parse_number(row[c_evaluations], where);
+        // Below 1e15 a running sum of doubles stays exact.
+        if (e < 0 || e != std::floor(e) || e > 1e15)
+          throw InputError(where, "an integer in 0..1e15 (the evaluations of that generation)",
+                           row[c_evaluations]);
+        evaluations.push_back(e);
+      });
+  if (evaluations.empty())
+    throw InputError(history, "a header and at least one generation", "no rows");
   r.evaluations_so_far = cumulative_evaluations(evaluations);
   r.evaluations_to_1pct = evaluations_to_1pct(r.best_ev_history, evaluations);
   const fs::path transitions_path = case_dir / layout::kTransitions;
   if (fs::exists(transitions_path)) {
-    const CsvTable transitions = read_csv_table(transitions_path);
-    const std::size_t c_to = transitions.column("to");
-    for (const auto& t : transitions.rows) r.narrowings += t[c_to] == "narrowed";
+    const std::string transitions = transitions_path.string();
+    std::size_t c_to = 0;
+    for_each_csv_row(
+        transitions, kHistoryLimits,
+        [&](const std::vector<std::string>& header) {
+          c_to = run_file_column(header, transitions, "to");
+        },
+        [&](const std::vector<std::string>& row, std::size_t) {
+          r.narrowings += row[c_to] == "narrowed";
+        });
   }
+}
+
+/// A run id as vssga sweep makes it (a zero-padded index and a slug of [A-Za-z0-9._+-]), so
+/// that it names one directory under runs/ and nothing else: no path, no hidden name.
+bool is_run_id(const std::string& id) {
+  if (id.empty() || id.size() > kMaxReportFieldBytes || id.front() == '.') return false;
+  return std::all_of(id.begin(), id.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '.' ||
+           c == '_' || c == '+' || c == '-';
+  });
 }
 
 }  // namespace
@@ -133,18 +232,12 @@ std::size_t CsvTable::column(const std::string& name) const {
 CsvTable read_csv_table(const fs::path& path) {
   CsvTable table;
   table.path = path.string();
-  const std::vector<std::string> lines =
-      lines_of(read_text_file(path.string(), "DIR", kMaxRunFileBytes));
-  if (lines.empty()) throw InputError(table.path, "a CSV header", "an empty file");
-  table.header = split_fields(lines.front());
-  for (std::size_t i = 1; i < lines.size(); ++i) {
-    table.rows.push_back(split_fields(lines[i]));
-    if (table.rows.back().size() != table.header.size()) {
-      throw InputError(fmt::format("{}:{}", table.path, i + 1),
-                       fmt::format("{} fields", table.header.size()),
-                       std::to_string(table.rows.back().size()));
-    }
-  }
+  for_each_csv_row(
+      path, kResultsLimits, [&](const std::vector<std::string>& header) { table.header = header; },
+      [&](const std::vector<std::string>& row, std::size_t line) {
+        table.rows.push_back(row);
+        table.lines.push_back(line);
+      });
   return table;
 }
 
@@ -175,7 +268,7 @@ SweepResults read_sweep_results(const fs::path& dir) {
   const std::optional<std::size_t> c_algorithm = results.find_column("algorithm");
   for (std::size_t i = 0; i < results.rows.size(); ++i) {
     const auto& row = results.rows[i];
-    const std::size_t line = i + 2;
+    const std::size_t line = results.lines[i];
     const auto where = [&](std::size_t column) {
       return fmt::format("{}:{} column {}", results.path, line, results.header[column]);
     };
@@ -207,9 +300,11 @@ SweepResults read_sweep_results(const fs::path& dir) {
     ReportedRun r;
     r.id = row[out.id_column];
     r.dir = dir / layout::kRuns / r.id;
-    if (r.id.empty() || r.id.find_first_of("/\\") != std::string::npos || r.id == "." ||
-        r.id == "..") {
-      throw InputError(where(out.id_column), "a run directory name under runs/",
+    if (!is_run_id(r.id)) {
+      throw InputError(where(out.id_column),
+                       fmt::format("a run directory name under runs/ (1 to {} of A-Z a-z 0-9 . _ "
+                                   "+ -, not starting with '.')",
+                                   kMaxReportFieldBytes),
                        fmt::format("\"{}\"", r.id));
     }
     r.case_number = static_cast<int>(integer(out.case_column, 1, 4));
@@ -244,7 +339,7 @@ SweepResults merge_sweep_results(std::vector<SweepResults> parts) {
   const auto record = [&](const SweepResults& part) {
     std::map<std::string, std::string> ids, hashes;
     for (std::size_t i = 0; i < part.results.rows.size(); ++i) {
-      const std::string line = fmt::format("{}:{}", part.results.path, i + 2);
+      const std::string line = fmt::format("{}:{}", part.results.path, part.results.lines[i]);
       const auto& row = part.results.rows[i];
       for (auto [seen, mine, column, what] :
            {std::tuple{&id_seen, &ids, part.id_column, "run_id"},

@@ -180,6 +180,11 @@ SweepPlan parse_sweep(const std::string& toml_text, const std::string& source) {
                          "an unknown key");
       const auto name = (*table)[key].value<std::string>();
       if (!name) throw InputError("sweep.name", "a string", toml_type_name(*table->get(key)));
+      // It titles the report, which refuses a longer one (a field's bound, 255 bytes).
+      if (name->size() > 255) {
+        throw InputError("sweep.name", "a name of at most 255 bytes",
+                         fmt::format("{} bytes", name->size()));
+      }
       plan.name = *name;
     }
   }

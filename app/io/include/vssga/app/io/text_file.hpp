@@ -5,7 +5,9 @@
 /// than the limit of its kind, from its size on disk, before it is read.
 
 #include <cstddef>
+#include <functional>
 #include <string>
+#include <string_view>
 
 namespace vssga::app {
 
@@ -22,6 +24,15 @@ inline constexpr std::size_t kMaxRunFileBytes = std::size_t{2} << 30;
 /// read error.
 [[nodiscard]] std::string read_text_file(const std::string& path, const std::string& argument,
                                          std::size_t max_bytes);
+
+/// Calls `on_line(line, number)` for each non-empty line of the regular file at `path`
+/// (without its "\n" or "\r\n"; `number` counts from 1, empty lines included), reading the
+/// file in pieces so that memory does not grow with its size: the checks of read_text_file,
+/// and a line over `max_line_bytes` is refused naming "<path>:<line>". What `on_line` throws
+/// ends the reading.
+void for_each_line(const std::string& path, const std::string& argument, std::size_t max_bytes,
+                   std::size_t max_line_bytes,
+                   const std::function<void(std::string_view line, std::size_t number)>& on_line);
 
 /// Throws core::InputError naming `argument` when `path` is empty: an empty argument is a
 /// mistake (a variable that expanded to nothing), never "use the default".

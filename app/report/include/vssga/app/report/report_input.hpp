@@ -11,10 +11,33 @@
 
 namespace vssga::app {
 
+/// What the report reads is bounded before it is held (docs/RELIABILITY.md section 10): a
+/// hostile results.csv or history costs a refusal naming file and line, not gigabytes.
+/// Bytes of any one field (a run id, a seed, an axis value, a column name): a run id names a
+/// directory, at most a file name's 255 bytes.
+inline constexpr std::size_t kMaxReportFieldBytes = 255;
+/// Columns of a CSV file the report reads (results.csv has about 30 and one per axis).
+inline constexpr std::size_t kMaxReportColumns = 256;
+/// Rows of one results.csv: the most runs a sweep has (kMaxSweepRuns).
+inline constexpr std::size_t kMaxResultsRows = 100000;
+/// Rows of a history.csv or transitions.csv: the generations of one case, at most 10^6 + 1
+/// (a case makes at most 10^6 evaluations, TuneConfig's bound, and a pagmo baseline's
+/// generation may be one evaluation).
+inline constexpr std::size_t kMaxHistoryRows = 1000001;
+/// Bytes of one line of a history or transitions file (about 1 KiB of 46 numbers at most).
+inline constexpr std::size_t kMaxHistoryLineBytes = 4096;
+/// Bytes of a history or transitions file: the most rows of 1 KiB. Larger than the 16 MiB
+/// of results.csv and the configuration files because a real history can be (a population of
+/// 2 for 500 000 generations); it is read line by line, so memory grows with its rows (two
+/// numbers each), not its bytes.
+inline constexpr std::size_t kMaxHistoryFileBytes = std::size_t{1} << 30;
+
 /// A CSV file as a header and rows of fields, every row checked for the header's width.
 struct CsvTable {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
+  /// The line in the file of each row (lines count from 1, the header's included).
+  std::vector<std::size_t> lines;
   std::string path;
 
   /// The index of column `name`, nullopt when the header lacks it.
@@ -23,9 +46,11 @@ struct CsvTable {
   [[nodiscard]] std::size_t column(const std::string& name) const;
 };
 
-/// Reads a CSV file that vssga wrote (a bounded read of a regular file, refused naming "DIR").
-/// Throws core::InputError for an empty file and, naming "<path>:<line>", a row whose width
-/// differs from the header's.
+/// Reads a results.csv that vssga wrote: a regular file of at most kMaxInputFileBytes (refused
+/// naming "DIR"), at most kMaxResultsRows rows of kMaxReportColumns fields of
+/// kMaxReportFieldBytes each. Throws core::InputError for an empty file and, naming
+/// "<path>:<line>", a row whose width differs from the header's or past a bound; a row's
+/// width is checked before it is split.
 [[nodiscard]] CsvTable read_csv_table(const std::filesystem::path& path);
 
 /// One finished run as the reports need it: its row of results.csv and its history.
@@ -79,8 +104,10 @@ struct SweepResults {
 };
 
 /// Reads DIR/results.csv, checks every field of it (booleans, finite numbers, cases 1..4, each
-/// run once, run ids that name a folder under runs/), then each run's history.csv (at least one
-/// generation; best_ev finite, evaluations an integer >= 0) and transitions.csv. Throws
+/// run once, run ids that name a folder under runs/ as vssga sweep names them: 1 to 255 of
+/// A-Z a-z 0-9 . _ + -, not starting with '.'), then each run's history.csv (at least one
+/// generation, the generations consecutive from 0; best_ev finite, evaluations an integer >=
+/// 0) and transitions.csv, each under the bounds above. Throws
 /// core::InputError naming the file, line and column of the first bad field, or "DIR" when DIR
 /// holds no results.csv; a results.csv without rows is refused.
 [[nodiscard]] SweepResults read_sweep_results(const std::filesystem::path& dir);
