@@ -11,6 +11,7 @@ vssga_add_test_suite(test_cli
     test_cli_numbers.cpp
     test_cli_environment.cpp
     test_cli_stop.cpp
+    test_cli_outputs.cpp
   LIBS vssga::app nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus fmt::fmt)
 target_compile_definitions(test_cli PRIVATE VSSGA_BINARY="$<TARGET_FILE:vssga>"
   VSSGA_GOLDEN_DIR="${PROJECT_SOURCE_DIR}/tests/golden")

@@ -93,6 +93,9 @@ Process::Process(const std::vector<std::string>& args, const RunOptions& options
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_path_.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (options.working_directory) {
+    posix_spawn_file_actions_addchdir_np(&actions, options.working_directory->c_str());
+  }
   // The child starts with default dispositions and an empty mask whatever the test runner set.
   posix_spawnattr_t attributes;
   posix_spawnattr_init(&attributes);

@@ -34,6 +34,8 @@ struct RunOptions {
   std::optional<long> memory_limit_kib;
   /// "NAME=value" entries added to (or replacing in) the inherited environment.
   std::vector<std::string> environment;
+  /// The child's working directory (default: the test's).
+  std::optional<std::filesystem::path> working_directory;
 };
 
 /// A running vssga. The destructor kills it (SIGKILL) if it is still running.

@@ -36,10 +36,14 @@ struct TuneArguments {
   std::optional<int> stop_after;
 };
 
-std::string default_run_directory() {
+/// runs/<date>-<time>, or with -2, -3, ... when another run took it (several started in the
+/// same second), made here by mkdir so that parallel starts never share one.
+std::filesystem::path new_default_run_directory() {
   const auto now = std::chrono::system_clock::now();
-  return fmt::format("runs/{:%Y%m%d-%H%M%S}",
-                     fmt::localtime(std::chrono::system_clock::to_time_t(now)));
+  return create_unique_directory(
+      "runs",
+      fmt::format("{:%Y%m%d-%H%M%S}", fmt::localtime(std::chrono::system_clock::to_time_t(now))),
+      "--out");
 }
 
 /// `status`, after saying on stderr that the run stopped when it did and --quiet silenced the
@@ -106,7 +110,7 @@ int run_tune(const TuneArguments& args) {
     return 0;
   }
   (void)run_lanes(config, args.lanes, "--lanes");  // before the output directory
-  const std::string out = args.out.empty() ? default_run_directory() : args.out;
+  const std::string out = args.out.empty() ? new_default_run_directory().string() : args.out;
   const auto dir = prepare_output_directory(out, "--out", args.force);
   options.stop = install_stop_signal_handlers(
       fmt::format("continue with: vssga tune --resume {} (or, if it stopped before writing {}, "
@@ -160,8 +164,9 @@ void register_tune_command(CLI::App& app) {
   settings.push_back(cmd->add_option("--algorithm", args->algorithm,
                                      "vss-ga (default) or a pagmo baseline: sga, de, sade, "
                                      "de1220, pso, pso_gen, cmaes, xnes, gaco, sea"));
-  settings.push_back(
-      cmd->add_option("--out", args->out, "output directory (default runs/<date>-<time>)"));
+  settings.push_back(cmd->add_option(
+      "--out", args->out,
+      "output directory (default runs/<date>-<time>, or with -2, -3, ... when taken)"));
   settings.push_back(
       cmd->add_flag("--force", args->force, "write into an existing output directory"));
   auto* resume =

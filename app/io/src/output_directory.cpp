@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -62,6 +63,28 @@ std::filesystem::path prepare_output_directory(const std::string& path, const st
         fmt::format("{} ({})", quoted_path(path), std::system_category().message(errno)));
   }
   return dir;
+}
+
+std::filesystem::path create_unique_directory(const std::filesystem::path& parent,
+                                              const std::string& stem,
+                                              const std::string& argument) {
+  std::error_code ec;
+  std::filesystem::create_directories(parent, ec);  // an error shows in the mkdir below
+  // A bound, so that a directory where mkdir always says EEXIST cannot loop for ever.
+  constexpr int kMaxSuffix = 100000;
+  for (int suffix = 1; suffix <= kMaxSuffix; ++suffix) {
+    const std::filesystem::path path =
+        parent / (suffix == 1 ? stem : fmt::format("{}-{}", stem, suffix));
+    if (::mkdir(path.c_str(), 0777) == 0) return path;
+    if (errno != EEXIST) {
+      throw core::InputError(argument, "a directory that can be created",
+                             fmt::format("{} ({})", quoted_path(path.string()),
+                                         std::system_category().message(errno)));
+    }
+  }
+  throw core::InputError(
+      argument, "a name not taken yet",
+      fmt::format("{} and {} more taken", quoted_path((parent / stem).string()), kMaxSuffix - 1));
 }
 
 DirectoryLock::DirectoryLock(const std::filesystem::path& dir, const std::string& argument,

@@ -12,6 +12,14 @@ namespace vssga::app {
 std::filesystem::path prepare_output_directory(const std::string& path, const std::string& argument,
                                                bool allow_existing);
 
+/// Creates a new directory `parent`/`stem`, or, when that exists, the first of `stem`-2,
+/// `stem`-3, ... that does not, each tried with one mkdir: mkdir is atomic, so processes that
+/// start at once never get the same directory (a default output directory named by the time
+/// alone collided for runs started in one second). `parent` is created if need be. Throws
+/// core::InputError naming `argument` when a directory cannot be created there.
+std::filesystem::path create_unique_directory(const std::filesystem::path& parent,
+                                              const std::string& stem, const std::string& argument);
+
 /// An exclusive advisory lock (flock) on "<dir>/<lock_name>" (layout::kLock for a run
 /// directory, layout::kSweepLock for a sweep directory), held for the object's lifetime,
 /// so that two processes never run in one directory at once (they would remove each other's
