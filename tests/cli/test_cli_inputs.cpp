@@ -889,6 +889,37 @@ TEST_CASE(
   MESSAGE("bad inputs tried: " << tried);
 }
 
+TEST_CASE("inputs: sweep --print-plan --shard i/n prints the runs that shard runs, no others") {
+  test::TempTree dir("print-plan-shard");
+  const std::string spec =
+      dir.write("s.toml", "[axes]\ncase = [1, 2, 3]\nseed = [1, 2]\n").string();
+  const test::RunResult whole = test::run_vssga({"sweep", "--config", spec, "--print-plan"});
+  REQUIRE_MESSAGE(whole.status == 0, whole.err);
+  std::istringstream all(whole.out);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(all, line);) lines.push_back(line);
+  REQUIRE(lines.size() == 7);  // the header and 6 runs
+  for (int i = 0; i < 3; ++i) {
+    const test::RunResult shard = test::run_vssga(
+        {"sweep", "--config", spec, "--print-plan", "--shard", fmt::format("{}/3", i)});
+    REQUIRE_MESSAGE(shard.status == 0, shard.err);
+    // Before, every shard printed all six runs.
+    CHECK(shard.out == fmt::format("{}\n{}\n{}\n", lines[0], lines[1 + i], lines[4 + i]));
+  }
+  // A shard with no run prints the header alone.
+  const test::RunResult empty =
+      test::run_vssga({"sweep", "--config", spec, "--print-plan", "--shard", "7/8"});
+  CHECK(empty.out == lines[0] + "\n");
+  // And merge, which takes every shard's runs, refuses a --shard it would ignore.
+  const test::RunResult merge =
+      test::run_vssga({"sweep", "--shard", "1/3", "merge", (dir.path() / "a").string(),
+                       (dir.path() / "b").string()});
+  CHECK(merge.status == 2);
+  CHECK(
+      merge.err.starts_with("vssga: error: --shard: expected no option of vssga sweep before "
+                            "merge"));
+}
+
 #ifdef VSSGA_HAVE_PAGMO
 namespace fs = std::filesystem;
 

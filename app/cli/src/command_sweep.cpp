@@ -61,7 +61,8 @@ int run_sweep_command(const SweepArguments& args) {
   if (args.print_plan) {
     const SweepPlan plan =
         parse_sweep(read_text_file(args.config, "--config", kMaxInputFileBytes), args.config);
-    std::cout << plan.plan_csv();
+    // The runs this command would run: a preview honours the selection (--shard) as the run.
+    std::cout << plan_csv_of(plan, options.shard);
     return 0;
   }
   if (args.out.empty())

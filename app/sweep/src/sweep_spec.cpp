@@ -154,8 +154,14 @@ std::vector<std::string> sweep_axis_names() {
 }
 
 std::string SweepPlan::plan_csv() const {
+  return plan_csv_of(*this, Shard{});
+}
+
+std::string plan_csv_of(const SweepPlan& plan, const Shard& shard) {
   std::string out = "run_index,run_id,config_hash\n";
-  for (const SweepRun& r : runs) out += fmt::format("{},{},{}\n", r.index, r.id, r.config_hash);
+  for (const SweepRun& r : plan.runs) {
+    if (shard.contains(r.index)) out += fmt::format("{},{},{}\n", r.index, r.id, r.config_hash);
+  }
   return out;
 }
 

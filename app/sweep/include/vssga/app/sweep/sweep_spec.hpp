@@ -80,4 +80,8 @@ struct Shard {
 /// Parses "i/n" (0 <= i < n); throws core::InputError naming `argument`.
 [[nodiscard]] Shard parse_shard(const std::string& text, const std::string& argument);
 
+/// The lines of plan_csv() of the runs of `shard` only, with the header: what `vssga sweep
+/// --print-plan --shard i/n` prints, the runs that `--shard i/n` would run.
+[[nodiscard]] std::string plan_csv_of(const SweepPlan& plan, const Shard& shard);
+
 }  // namespace vssga::app
