@@ -363,7 +363,7 @@ TEST_CASE("report --arms algorithm: VSS-GA reference, evaluations, best gains, c
   const std::string md =
       test::file_text(app::write_sweep_report(dir, app::ReportArms{"algorithm", ""}));
   INFO(md);
-  CHECK(md.find("7 runs finished, 3 arms by `algorithm`") != std::string::npos);
+  CHECK(md.find("7 runs finished, 3 arms by algorithm") != std::string::npos);
   CHECK(md.find("2 groups: the runs with the same values") != std::string::npos);
   CHECK(md.find("Reference arm: **algorithm vss-ga** (the VSS-GA, the default with --arms "
                 "algorithm)") != std::string::npos);
@@ -502,8 +502,8 @@ TEST_CASE("report --with: the runs of several sweeps are reported as one, each r
   const std::string md = test::file_text(
       app::write_sweep_report(first, app::ReportArms{"algorithm", ""}, {}, {second}));
   INFO(md);
-  CHECK(md.find("6 runs finished, 2 arms by `algorithm`") != std::string::npos);
-  CHECK(md.find(fmt::format("The runs of 2 sweeps, reported together: `{}` (4 runs), `{}` (2 "
+  CHECK(md.find("6 runs finished, 2 arms by algorithm") != std::string::npos);
+  CHECK(md.find(fmt::format("The runs of 2 sweeps, reported together: {} (4 runs), {} (2 "
                             "runs).",
                             first.string(), second.string())) != std::string::npos);
   // Three runs an arm; every VSS-GA run below every sea run: U = 9 / 0, exact p = 2 / C(6, 3).
@@ -625,4 +625,60 @@ TEST_CASE("report text: a count takes the singular noun for one, the plural othe
   CHECK(vssga::app::count_of(1, "arm") == "1 arm");
   CHECK(vssga::app::count_of(1, "group") == "1 group");
   CHECK(vssga::app::count_of(90, "run") == "90 runs");
+}
+
+TEST_CASE("report: markdown_text shows a user's text as it is and nothing else") {
+  CHECK(app::markdown_text("case 1, integrator euler") == "case 1, integrator euler");
+  CHECK(app::markdown_text("<img src=x onerror=alert(1)>") == "\\<img src=x onerror=alert(1)\\>");
+  CHECK(app::markdown_text("![x](http://e/x.png)") == "\\!\\[x\\](http://e/x.png)");
+  CHECK(app::markdown_text("a|b `c` *d* _e_ #f &amp; ~g~ $h$ \\") ==
+        "a\\|b \\`c\\` \\*d\\* \\_e\\_ \\#f \\&amp; \\~g\\~ \\$h\\$ \\\\");
+  // Bidi overrides and isolates, zero-width and C1 characters, and bytes that are not UTF-8,
+  // are shown as U+FFFD; controls as spaces; other UTF-8 is kept.
+  CHECK(app::markdown_text("abc\u202Efed") == "abc\uFFFDfed");
+  CHECK(app::markdown_text("a\u2066b\u200Bc\uFEFF") == "a\uFFFDb\uFFFDc\uFFFD");
+  CHECK(app::markdown_text("x\xc2\x85y") == "x\uFFFDy");
+  CHECK(app::markdown_text("bad \xff\xfe and \xc0\xaf") == "bad \uFFFD\uFFFD and \uFFFD\uFFFD");
+  CHECK(app::markdown_text("line\nbreak\t") == "line break ");
+  CHECK(app::markdown_text("Ev \u2264 0.2, \u00e9t\u00e9") == "Ev \u2264 0.2, \u00e9t\u00e9");
+}
+
+TEST_CASE("report: a sweep name and axis values reach report.md escaped, in both reports") {
+  test::ScratchDir scratch("sweep-report-markdown");
+  const test::WithoutPlots no_plots(scratch.path() / "bin");
+  const fs::path dir = scratch.path() / "sweep";
+  const std::array<double, 6> kv = {200, 200, 200, 200, 200, 200};
+  const std::array<double, 6> kp = {5000, 5000, 5000, 5000, 5000, 5000};
+  // results.csv is text a user can edit: an axis value with HTML and an image.
+  const std::string hostile = "<b>x</b>![i](http://e/i.png)";
+  write_sweep(dir,
+              {{"0000-case1-on", 1, 1, true, "vss-ga", {0.3, 0.2}, {10, 10}, kv, kp},
+               {"0001-case1-off", 1, 1, false, "vss-ga", {0.3, 0.25}, {10, 9}, kv, kp},
+               {"0002-case1-x", 1, 1, true, hostile, {0.3, 0.22}, {10, 9}, kv, kp}},
+              true);
+  write(dir / "sweep.toml",
+        "[sweep]\nname = \"<script>alert(1)</script> ![x](http://e/x.png) \u202Eevil\"\n");
+  const std::string title =
+      "# \\<script\\>alert(1)\\</script\\> \\!\\[x\\](http://e/x.png) \uFFFDevil\n";
+  for (const bool arms : {false, true}) {
+    CAPTURE(arms);
+    const std::string md =
+        test::file_text(arms ? app::write_sweep_report(dir, app::ReportArms{"algorithm", ""})
+                             : app::write_sweep_report(dir));
+    CHECK(md.starts_with(title));
+    // No '<' or "![" of the user's is left unescaped, and no bidi override at all.
+    const auto unescaped = [&md](const std::string& needle) {
+      for (std::size_t at = md.find(needle); at != std::string::npos; at = md.find(needle, at + 1))
+        if (at == 0 || md[at - 1] != '\\') return true;
+      return false;
+    };
+    CHECK_FALSE(unescaped("<script"));
+    CHECK_FALSE(unescaped("<b>"));
+    CHECK_FALSE(unescaped("[i]("));
+    CHECK_FALSE(unescaped("[x]("));
+    CHECK(md.find("\u202E") == std::string::npos);
+  }
+  const std::string md =
+      test::file_text(app::write_sweep_report(dir, app::ReportArms{"algorithm", ""}));
+  CHECK(md.find("| algorithm \\<b\\>x\\</b\\>\\!\\[i\\](http://e/i.png) |") != std::string::npos);
 }

@@ -438,11 +438,11 @@ seed = [1, 2]
   REQUIRE(app::run_sweep(plan, toml, dir, options).status == 0);
   const fs::path report = app::write_sweep_report(dir, app::ReportArms{"vss_space", ""});
   const std::string md = test::file_text(report);
-  CHECK(md.find("3 arms by `vss_space`") != std::string::npos);
+  CHECK(md.find("3 arms by vss\\_space") != std::string::npos);
   CHECK(md.find("Reference arm: **VSS off**") != std::string::npos);
   CHECK(md.find("| case 1 | VSS off (reference) | 2 | ") != std::string::npos);
-  CHECK(md.find("| case 1 | vss_space confined | 2 | ") != std::string::npos);
-  CHECK(md.find("| case 1 | vss_space recentred | 2 | ") != std::string::npos);
+  CHECK(md.find("| case 1 | vss\\_space confined | 2 | ") != std::string::npos);
+  CHECK(md.find("| case 1 | vss\\_space recentred | 2 | ") != std::string::npos);
   CHECK(md.find("| arm | case 1 |\n") != std::string::npos);  // Table 2 layout, a row per arm
   CHECK(md.find("plots/case_1_arms_convergence.png") != std::string::npos);
   // The plot's data: generation, then median, q1, q3 of each of the 3 arms; 4 generations.
@@ -463,7 +463,8 @@ seed = [1, 2]
   // Another reference, by its bare value; unknown axes and arms are named.
   const std::string by_confined =
       test::file_text(app::write_sweep_report(dir, app::ReportArms{"vss_space", "confined"}));
-  CHECK(by_confined.find("| case 1 | vss_space confined (reference) | 2 | ") != std::string::npos);
+  CHECK(by_confined.find("| case 1 | vss\\_space confined (reference) | 2 | ") !=
+        std::string::npos);
   CHECK_THROWS_WITH_AS(app::write_sweep_report(dir, app::ReportArms{"bogus", ""}),
                        "--arms: expected an axis of the sweep other than seed and case: vss, "
                        "vss_space, found \"bogus\"",

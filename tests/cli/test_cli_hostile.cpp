@@ -172,6 +172,42 @@ TEST_CASE("hostile: verify compares against the whole golden set") {
   }
 }
 
+TEST_CASE("hostile: verify reads its golden set without following links, naming what it refuses") {
+  TempTree dir("hostile-verify-links");
+  const fs::path golden = dir.path() / "golden";
+  fs::copy(VSSGA_GOLDEN_DIR, golden, fs::copy_options::recursive);
+  const fs::path expected = golden / "small" / "expected" / "case1";
+  const auto refused = [&](const fs::path& path, const std::string& kind) {
+    const RunResult r = vssga::test::run_vssga({"verify", "--golden", golden.string()});
+    CHECK(r.status == 2);
+    CHECK(r.err == fmt::format("vssga: error: --golden: expected a golden set of directories and "
+                               "regular files (no links), found \"{}\" ({})\n",
+                               path.string(), kind));
+    CHECK(r.out.empty());
+  };
+  SUBCASE("a link to /etc/passwd among the expected files") {
+    fs::create_symlink("/etc/passwd", expected / "passwd");
+    refused(expected / "passwd", "a symbolic link");
+  }
+  SUBCASE("an expected file replaced by a link to the real one") {
+    fs::rename(expected / "best.json", dir.path() / "best.json");
+    fs::create_symlink(dir.path() / "best.json", expected / "best.json");
+    refused(expected / "best.json", "a symbolic link");
+  }
+  SUBCASE("a golden run that is a link to a directory") {
+    fs::create_directory_symlink(golden / "small", golden / "linked");
+    refused(golden / "linked", "a symbolic link");
+  }
+  SUBCASE("a dangling link") {
+    fs::create_symlink(dir.path() / "nothing", golden / "small" / "dangling");
+    refused(golden / "small" / "dangling", "a symbolic link");
+  }
+  SUBCASE("a FIFO") {
+    REQUIRE(::mkfifo((expected / "fifo").c_str(), 0600) == 0);
+    refused(expected / "fifo", "a FIFO");
+  }
+}
+
 TEST_CASE("hostile: a path too long for the file system keeps its cause in the message") {
   TempTree dir("hostile-long-path");
   const std::string name = (dir.path() / std::string(300, 'x')).string();

@@ -26,6 +26,27 @@ struct VerifyArguments {
   std::size_t threads = 0;
 };
 
+/// Refuses, by name, anything under `root` that is not a directory or a regular file: a golden
+/// set is read without following links (a link to /etc/passwd in expected/ used to be compared
+/// as if it were a file of the set), and a FIFO or device would block or never end.
+void check_golden_tree(const std::filesystem::path& root) {
+  namespace fs = std::filesystem;
+  const auto check = [](const fs::directory_entry& entry) {
+    const fs::file_status status = entry.symlink_status();
+    const char* kind = fs::is_symlink(status)        ? "a symbolic link"
+                       : fs::is_directory(status)    ? nullptr
+                       : fs::is_regular_file(status) ? nullptr
+                       : fs::is_fifo(status)         ? "a FIFO"
+                       : fs::is_socket(status)       ? "a socket"
+                                                     : "a device or other special file";
+    if (kind != nullptr) {
+      throw core::InputError("--golden", "a golden set of directories and regular files (no links)",
+                             fmt::format("\"{}\" ({})", entry.path().string(), kind));
+    }
+  };
+  for (const auto& entry : fs::recursive_directory_iterator(root)) check(entry);
+}
+
 /// Removes a scratch directory on every way out (a stop, an exception included), so that
 /// verify leaves nothing under TMPDIR.
 class ScratchDirectory {
@@ -125,6 +146,7 @@ void run_verify(const VerifyArguments& args) {
         "golden files hold portable-flavour bits; this {} build may differ in the last bits",
         VSSGA_FLAVOUR_NAME);
   }
+  check_golden_tree(args.golden);  // before anything of it is read
   std::vector<fs::path> runs;
   for (const auto& entry : fs::directory_iterator(args.golden)) {
     if (fs::exists(entry.path() / layout::kConfig) && fs::is_directory(entry.path() / "expected")) {

@@ -73,16 +73,20 @@ fs::path write_arms_report(const fs::path& dir, const SweepResults& sweep,
 
   const fs::path plots = dir / "plots";
   fs::create_directories(plots);
+  // Every user text (the sweep's name, the axis and its values in the arm and group labels,
+  // run ids, seeds) goes through markdown_text: shown as it is, never read as markup or HTML.
+  const std::string axis = markdown_text(options.axis);
   std::string md =
-      fmt::format("# {}\n\n", sweep.sweep_name.empty() ? "vssga sweep report" : sweep.sweep_name);
+      fmt::format("# {}\n\n", sweep.sweep_name.empty() ? std::string("vssga sweep report")
+                                                       : markdown_text(sweep.sweep_name));
   md += fmt::format(
-      "{} finished, {} by `{}` (the runs with vss = false are the arm \"VSS off\"), "
+      "{} finished, {} by {} (the runs with vss = false are the arm \"VSS off\"), "
       "{}: the runs with the same values of every axis but {}. "
-      "Reference arm: **{}**{}. Written by `vssga report --arms {}` {}.\n\n",
-      count_of(sweep.runs.size(), "run"), count_of(arms.labels.size(), "arm"), options.axis,
+      "Reference arm: **{}**{}. Written by `vssga report --arms` {} {}.\n\n",
+      count_of(sweep.runs.size(), "run"), count_of(arms.labels.size(), "arm"), axis,
       count_of(arms.groups.size(), "group"),
-      options.axis == "vss" ? std::string("seed and vss") : "seed, vss and " + options.axis,
-      reference, how_chosen(arms, options.axis), options.axis, VSSGA_VERSION_STRING);
+      options.axis == "vss" ? std::string("seed and vss") : "seed, vss and " + axis,
+      markdown_text(reference), how_chosen(arms, options.axis), axis, VSSGA_VERSION_STRING);
   md += sources_paragraph(sweep);
   md +=
       "Lower is better for every measure. p: two-sided Mann-Whitney U test of the arm against "
@@ -111,14 +115,15 @@ fs::path write_arms_report(const fs::path& dir, const SweepResults& sweep,
         "\n## {}\n\n{}"
         "![best Ev against evaluations, every arm](plots/{}_arms_convergence_evaluations.png)\n\n"
         "![best Ev against generation, every arm](plots/{}_arms_convergence.png)\n\n",
-        g.label, generation_size_note(g), g.slug, g.slug);
+        markdown_text(g.label), generation_size_note(g), g.slug, g.slug);
     sections +=
         "| arm | runs | measure | median [q1, q3] | U (arm, reference) | p | p method | p_Holm | "
         "r / P(arm < reference) |\n|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t a = 0; a < g.arms.size(); ++a) {
       const Arm& arm = g.arms[a];
-      const std::string label = a == 0 ? arm.label + " (reference)" : arm.label;
-      md += fmt::format("| {} | {} | {} |", g.label, label, arm.runs.size());
+      const std::string label =
+          markdown_text(arm.label) + (a == 0 ? std::string(" (reference)") : std::string());
+      md += fmt::format("| {} | {} | {} |", markdown_text(g.label), label, arm.runs.size());
       for (std::size_t m = 0; m < kArmMeasures.size(); ++m) {
         md += fmt::format(
             " {} | {} |",
@@ -139,12 +144,12 @@ fs::path write_arms_report(const fs::path& dir, const SweepResults& sweep,
     for (const Arm& arm : g.arms) {
       for (const ReportedRun* r : arm.runs) {
         const RunGains& run_gains = gains[static_cast<std::size_t>(r - sweep.runs.data())];
-        sections +=
-            fmt::format("| {} | {} | {} | {}{} | {:.0f} | {:.0f} | {} | {} | {} |\n", r->id,
-                        r->seed, arm.label, format_ev(r->best_ev), r->diverged ? " (diverged)" : "",
-                        r->generations_to_1pct, r->evaluations_to_1pct, underdamped_axes(run_gains),
-                        outside_original_space(run_gains) ? "yes" : "no",
-                        r->can_narrow() ? std::to_string(r->narrowings) : "-");
+        sections += fmt::format(
+            "| {} | {} | {} | {}{} | {:.0f} | {:.0f} | {} | {} | {} |\n", markdown_text(r->id),
+            markdown_text(r->seed), markdown_text(arm.label), format_ev(r->best_ev),
+            r->diverged ? " (diverged)" : "", r->generations_to_1pct, r->evaluations_to_1pct,
+            underdamped_axes(run_gains), outside_original_space(run_gains) ? "yes" : "no",
+            r->can_narrow() ? std::to_string(r->narrowings) : "-");
       }
     }
   }

@@ -67,7 +67,8 @@ std::string generation_size_note(const ArmGroup& group) {
   const std::vector<std::optional<double>> sizes = median_evaluations_per_generation(group);
   std::vector<std::string> parts;
   for (std::size_t a = 0; a < group.arms.size(); ++a) {
-    if (sizes[a]) parts.push_back(fmt::format("{} {:.1f}", group.arms[a].label, *sizes[a]));
+    if (sizes[a])
+      parts.push_back(fmt::format("{} {:.1f}", markdown_text(group.arms[a].label), *sizes[a]));
   }
   if (parts.empty()) return "";
   std::string note =
@@ -102,12 +103,12 @@ std::string best_gains_table(const ArmGroup& group, const SweepResults& sweep,
       of_arm.push_back(gains[static_cast<std::size_t>(r - sweep.runs.data())]);
     const BestGainsSummary s = summarise_best_gains(of_arm);
     if (s.runs == 0) {
-      md += fmt::format("| {} | 0 | - | - | - | - | - | - |\n", arm.label);
+      md += fmt::format("| {} | 0 | - | - | - | - | - | - |\n", markdown_text(arm.label));
       continue;
     }
     md += fmt::format(
         "| {} | {} | {} of {} ({:.1f}%) | {} of {} | {} of {} | {:.3f} | {:.3f} | {:.3f} |\n",
-        arm.label, s.runs, s.underdamped_axes, 6 * s.runs,
+        markdown_text(arm.label), s.runs, s.underdamped_axes, 6 * s.runs,
         100.0 * static_cast<double>(s.underdamped_axes) / static_cast<double>(6 * s.runs),
         s.runs_underdamped, s.runs, s.runs_outside, s.runs, s.max_kv_ratio, s.max_kp_ratio,
         s.median_max_kp_ratio);
@@ -121,7 +122,7 @@ std::string best_ev_per_case_table(const SweepResults& sweep, const SweepArms& a
   for (const int c : cases) columns.push_back(fmt::format("case {}", c));
   std::string md = table_head(columns);
   for (const std::string& arm : arms.labels) {
-    md += fmt::format("| {} |", arm);
+    md += fmt::format("| {} |", markdown_text(arm));
     for (const int c : cases) {
       const ReportedRun* best = nullptr;
       for (std::size_t i = 0; i < sweep.runs.size(); ++i) {
@@ -160,7 +161,7 @@ std::string case_ordering_table(const SweepResults& sweep, const SweepArms& arms
     for (const auto& [case_number, ev] : ev_by_case)
       median_by_case[case_number] = quantile(ev, 0.5);
     const std::vector<CaseOrdering> held = publication_orderings(median_by_case);
-    md += fmt::format("| {} |", arm);
+    md += fmt::format("| {} |", markdown_text(arm));
     for (const CaseOrdering& column : columns) {
       const auto it = std::find_if(held.begin(), held.end(), [&column](const CaseOrdering& o) {
         return o.lower_case == column.lower_case && o.higher_case == column.higher_case;

@@ -182,7 +182,10 @@ fs::path write_two_arm_report(const fs::path& dir, const SweepResults& sweep,
     comparisons.push_back(c);
   }
 
-  std::string md = fmt::format("# {}\n\n", sweep_name.empty() ? "vssga sweep report" : sweep_name);
+  // Every user text (the sweep's name, group labels from its axis values, run ids, seeds) goes
+  // through markdown_text: shown as it is, never read as markup or HTML.
+  std::string md = fmt::format("# {}\n\n", sweep_name.empty() ? std::string("vssga sweep report")
+                                                              : markdown_text(sweep_name));
   md += fmt::format(
       "{} finished from `{}` ({}: the runs with the same values of every axis but seed and "
       "vss). Written by `vssga report` {}.\n\n",
@@ -209,14 +212,14 @@ fs::path write_two_arm_report(const fs::path& dir, const SweepResults& sweep,
       const double m = quantile(values_of(r, f), 0.5);
       return integer ? fmt::format("{:.1f}", m) : format_ev(m);
     };
-    md += fmt::format("| {} | {} / {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", g.label,
-                      g.on.size(), g.off.size(), med(g.on, &ReportedRun::best_ev, false),
-                      med(g.off, &ReportedRun::best_ev, false), c.ev ? format_p(c.ev->p) : "-",
-                      c.ev ? fmt::format("{:+.2f}", c.ev->rank_biserial) : "-",
-                      med(g.on, &ReportedRun::generations_to_1pct, true),
-                      med(g.off, &ReportedRun::generations_to_1pct, true),
-                      c.speed ? format_p(c.speed->p) : "-",
-                      c.speed ? fmt::format("{:+.2f}", c.speed->rank_biserial) : "-");
+    md += fmt::format(
+        "| {} | {} / {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", markdown_text(g.label),
+        g.on.size(), g.off.size(), med(g.on, &ReportedRun::best_ev, false),
+        med(g.off, &ReportedRun::best_ev, false), c.ev ? format_p(c.ev->p) : "-",
+        c.ev ? fmt::format("{:+.2f}", c.ev->rank_biserial) : "-",
+        med(g.on, &ReportedRun::generations_to_1pct, true),
+        med(g.off, &ReportedRun::generations_to_1pct, true), c.speed ? format_p(c.speed->p) : "-",
+        c.speed ? fmt::format("{:+.2f}", c.speed->rank_biserial) : "-");
     if (c.ev) {
       ++tested;
       ev_better += c.ev->rank_biserial > 0;
@@ -274,8 +277,8 @@ fs::path write_two_arm_report(const fs::path& dir, const SweepResults& sweep,
     for (const double v : all->kp) kp.push_back(fmt::format("{:.0f}", v));
     md += fmt::format("| {} | {} | {} | {}{} | {} | {} | {} |\n", case_number,
                       on ? format_ev(on->best_ev) : "-", off ? format_ev(off->best_ev) : "-",
-                      format_ev(all->best_ev), all->diverged ? " (diverged)" : "", all->id,
-                      fmt::join(kv, ", "), fmt::join(kp, ", "));
+                      format_ev(all->best_ev), all->diverged ? " (diverged)" : "",
+                      markdown_text(all->id), fmt::join(kv, ", "), fmt::join(kp, ", "));
   }
 
   for (std::size_t i = 0; i < groups.size(); ++i) {
@@ -284,7 +287,7 @@ fs::path write_two_arm_report(const fs::path& dir, const SweepResults& sweep,
     md += fmt::format(
         "\n## {}\n\n![best Ev against generation](plots/{}_convergence.png)\n\n"
         "![final best Ev and generations to 1%](plots/{}_distributions.png)\n\n",
-        g.label, g.slug, g.slug);
+        markdown_text(g.label), g.slug, g.slug);
     md +=
         "| measure | VSS on: median [q1, q3] | VSS off: median [q1, q3] | p | p method | p, normal "
         "approximation | "
@@ -315,8 +318,8 @@ fs::path write_two_arm_report(const fs::path& dir, const SweepResults& sweep,
         "|---|---|---|---|---|---|---|\n";
     for (const auto* arm : {&g.on, &g.off}) {
       for (const ReportedRun* r : *arm) {
-        md += fmt::format("| {} | {} | {} | {}{} | {:.0f} | {:.0f} | {} |\n", r->id, r->seed,
-                          r->vss ? "on" : "off", format_ev(r->best_ev),
+        md += fmt::format("| {} | {} | {} | {}{} | {:.0f} | {:.0f} | {} |\n", markdown_text(r->id),
+                          markdown_text(r->seed), r->vss ? "on" : "off", format_ev(r->best_ev),
                           r->diverged ? " (diverged)" : "", r->generations_to_1pct,
                           r->last_improvement, r->vss ? std::to_string(r->narrowings) : "-");
       }

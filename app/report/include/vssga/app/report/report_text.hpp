@@ -35,8 +35,16 @@ namespace vssga::app {
 /// path kept to one line of the report.
 [[nodiscard]] std::string controls_as_spaces(std::string text);
 
+/// `text` (a user's: a sweep name, an axis value, a run id, a path) as Markdown that shows it
+/// as it is and does nothing else: every character that Markdown or its HTML could read as
+/// markup (\ ` * _ [ ] < > ! | # & ~ $) backslash-escaped, control characters as spaces, the
+/// invisible characters that reorder or hide text (bidi overrides and isolates such as U+202E,
+/// zero-width characters, U+FEFF) and bytes that are not UTF-8 as U+FFFD. The one helper for
+/// every user text that reaches report.md; never inside a code span, where a backslash shows.
+[[nodiscard]] std::string markdown_text(std::string_view text);
+
 /// For merged sweeps (`vssga report --with`), the paragraph that names the directories and
-/// their runs; "" for one sweep. Control characters of a path print as spaces.
+/// their runs; "" for one sweep. The paths go through markdown_text.
 [[nodiscard]] std::string sources_paragraph(const SweepResults& sweep);
 
 }  // namespace vssga::app
