@@ -55,10 +55,11 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 void write_file_atomically(const std::filesystem::path& path,
                            std::span<const std::string_view> parts) {
   if (!path.has_filename()) fail(path, "naming the file", EISDIR);
-  // A hidden sibling ".<name>.tmp-<pid>": a crash can leave one behind, and the pattern lets a
-  // resume recognise (and remove) it without mistaking it for a result.
+  // A hidden sibling ".<name>.vssga-tmp-<pid>": a crash can leave one behind, and the pattern
+  // lets a resume recognise (and remove) it without mistaking it for a result, or another
+  // program's file for it.
   const std::filesystem::path temp_path =
-      path.parent_path() / fmt::format(".{}.tmp-{}", path.filename().string(), ::getpid());
+      path.parent_path() / temporary_name_for(path.filename().string());
 
   const int fd = ::open(temp_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   if (fd < 0) fail(path, fmt::format("creating '{}'", temp_path.string()), errno);
@@ -92,12 +93,20 @@ void write_file_atomically(const std::filesystem::path& path,
   }
 }
 
+namespace {
+constexpr std::string_view kTemporaryMarker = ".vssga-tmp-";
+}  // namespace
+
+std::string temporary_name_for(std::string_view name) {
+  return fmt::format(".{}{}{}", name, kTemporaryMarker, ::getpid());
+}
+
 bool is_temporary_file_name(std::string_view name) noexcept {
-  const std::size_t marker = name.rfind(".tmp-");
+  const std::size_t marker = name.rfind(kTemporaryMarker);
   if (name.size() < 2 || name.front() != '.' || marker == std::string_view::npos || marker < 2) {
     return false;
   }
-  const std::string_view digits = name.substr(marker + 5);
+  const std::string_view digits = name.substr(marker + kTemporaryMarker.size());
   return !digits.empty() && digits.find_first_not_of("0123456789") == std::string_view::npos;
 }
 

@@ -201,7 +201,7 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
 
 bool has_temporary_leftovers(const fs::path& dir) {
   for (const auto& [name, content] : snapshot(dir)) {
-    if (name.find(".tmp-") != std::string::npos) return true;
+    if (name.find(".vssga-tmp-") != std::string::npos) return true;
   }
   return false;
 }
@@ -324,8 +324,8 @@ TEST_CASE(
 
   // A leftover of a killed merge is removed by the next merge, under the lock.
   REQUIRE(app::merge_sweeps(out, {shard}, true) == 0);
-  fs::create_directories(out / "runs" / ".0001-case1-seed1-vss_off.tmp-99999" / "case1");
-  std::ofstream(out / "runs" / ".0001-case1-seed1-vss_off.tmp-99999" / "case1" / "x") << "x";
+  fs::create_directories(out / "runs" / ".0001-case1-seed1-vss_off.vssga-tmp-99999" / "case1");
+  std::ofstream(out / "runs" / ".0001-case1-seed1-vss_off.vssga-tmp-99999" / "case1" / "x") << "x";
   REQUIRE(app::merge_sweeps(out, {shard}, true) == 0);
   CHECK_FALSE(has_temporary_leftovers(out));
   // A copy that fails half-way (an unreadable file) leaves no temporary directory behind.

@@ -274,7 +274,8 @@ std::vector<std::string> incomplete_files(const fs::path& dir) {
     const fs::path path = dir / relative;
     const std::string name = path.filename().string();
     // A temporary file of a killed writer: never read by vssga, removed by the next run.
-    if (name.size() > 1 && name.front() == '.' && name.find(".tmp-") != std::string::npos) continue;
+    if (name.size() > 1 && name.front() == '.' && name.find(".vssga-tmp-") != std::string::npos)
+      continue;
     // A checkpoint belongs to the tune run whose config.toml is beside its case directory
     // (RUN/case1/checkpoint.vck; in a sweep, SWEEP/runs/ID/case1/checkpoint.vck).
     std::string hash;

@@ -95,9 +95,9 @@ class TempTree {
 
 /// Checks that every file a run leaves behind is complete: *.json, *.toml, *.csv, *.md,
 /// *.vck, *.png, *.svg parse (or carry their end markers); empty ".vssga.lock" and ".sweep.lock"
-/// files and temporary ".*.tmp-*" leftovers are allowed. Returns one line per bad file (empty:
-/// all good). A checkpoint is read with the hash of its run's config.toml, the one beside its
-/// case directory (written before any checkpoint); works for a tune and a sweep directory.
+/// files and temporary ".*.vssga-tmp-*" leftovers are allowed. Returns one line per bad file
+/// (empty: all good). A checkpoint is read with the hash of its run's config.toml, the one beside
+/// its case directory (written before any checkpoint); works for a tune and a sweep directory.
 [[nodiscard]] std::vector<std::string> incomplete_files(const std::filesystem::path& dir);
 
 /// A small tuning configuration (TOML): one case, a short trajectory, a few generations.

@@ -93,7 +93,7 @@ bool wait_for(const fs::path& path, test::Process& process,
 
 bool temporary_leftovers(const fs::path& dir) {
   for (const std::string& f : test::files_in(dir)) {
-    if (f.find(".tmp-") != std::string::npos) return true;
+    if (f.find(".vssga-tmp-") != std::string::npos) return true;
   }
   return false;
 }
@@ -186,7 +186,7 @@ KillTally kill_episodes(const test::TempTree& dir, std::uint64_t seed, int kills
     }
     compare(killed);
     for (const std::string& f : test::files_in(killed)) {
-      CHECK_MESSAGE(f.find(".tmp-") == std::string::npos,
+      CHECK_MESSAGE(f.find(".vssga-tmp-") == std::string::npos,
                     "left over: " << f);  // a resume removes them
     }
   }
@@ -312,12 +312,12 @@ TEST_CASE(
   fs::create_directories(out / "runs");
   std::ofstream(out / ".sweep.lock").flush();
   std::ofstream(out / "sweep.toml") << kTinySweep;
-  std::ofstream(out / ".plan.csv.tmp-12345") << "run_index,id";
+  std::ofstream(out / ".plan.csv.vssga-tmp-12345") << "run_index,id";
   const test::RunResult r = test::run_vssga(
       {"sweep", "--config", spec.string(), "--out", out.string(), "--quiet", "--threads", "2"});
   REQUIRE_MESSAGE(r.status == 0, r.describe() << ": " << r.err);
   CHECK(fs::exists(out / "results_deterministic.csv"));
-  CHECK_FALSE(fs::exists(out / ".plan.csv.tmp-12345"));
+  CHECK_FALSE(fs::exists(out / ".plan.csv.vssga-tmp-12345"));
   CHECK(test::incomplete_files(out).empty());
 
   // Anything else without a plan.csv is still not a sweep directory.

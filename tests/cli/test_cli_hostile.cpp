@@ -142,12 +142,12 @@ TEST_CASE("hostile: a directory left by a run killed at its start is treated as 
   TempTree dir("hostile-early-kill");
   const fs::path config = dir.write("c.toml", tune_config_with_cases("[1]"));
   const fs::path out = dir.write("run/.vssga.lock", "");
-  (void)dir.write("run/.config.toml.tmp-12345", "[run]\n");
+  (void)dir.write("run/.config.toml.vssga-tmp-12345", "[run]\n");
   const RunResult r = vssga::test::run_vssga(
       {"tune", "--config", config.string(), "--out", (dir.path() / "run").string(), "--quiet"});
   CHECK_MESSAGE(r.status == 0, r.err);
   CHECK(fs::exists(out.parent_path() / "case1" / "best.json"));
-  CHECK_FALSE(fs::exists(out.parent_path() / ".config.toml.tmp-12345"));
+  CHECK_FALSE(fs::exists(out.parent_path() / ".config.toml.vssga-tmp-12345"));
 }
 
 TEST_CASE("hostile: verify compares against the whole golden set") {

@@ -86,7 +86,7 @@ std::string tune_config(const test::TempTree& dir) {
 const char* const kTalkativeGnuplot =
     "out=$(sed -n \"s/^set output '\\(.*\\)'$/\\1/p\")\n"
     "echo 'gnuplot chatter on stdout'; echo 'gnuplot warning: on stderr' >&2\n"
-    "case \"$out\" in *.png.tmp-*) printf 'PNG\\000\\000\\000\\000IEND\\256\\102\\140\\202' "
+    "case \"$out\" in *.png.vssga-tmp-*) printf 'PNG\\000\\000\\000\\000IEND\\256\\102\\140\\202' "
     "> \"$out\";; *) printf '<svg></svg>\\n' > \"$out\";; esac\n";
 
 }  // namespace
@@ -166,7 +166,7 @@ TEST_CASE("plots: gnuplot's scripts never hold a path of the user's (every comma
             .status == 0);
   CHECK(test::run_vssga({"report", sweep_out.string(), "--quiet"}, options).status == 0);
   const std::string scripts = test::read_file(log);
-  CHECK(scripts.find("set output '.best_path.png.tmp-") != std::string::npos);
+  CHECK(scripts.find("set output '.best_path.png.vssga-tmp-") != std::string::npos);
   CHECK(scripts.find("_distributions.dat'") != std::string::npos);
   CHECK(scripts.find(dir.path().string()) == std::string::npos);
   CHECK(scripts.find('`') == std::string::npos);

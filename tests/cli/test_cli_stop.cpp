@@ -41,8 +41,7 @@ std::vector<std::string> temporaries_under(const fs::path& dir) {
   std::vector<std::string> found;
   for (const auto& entry : fs::recursive_directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
-    if (name.find(".tmp-") != std::string::npos || name.find("vssga-tmp") != std::string::npos)
-      found.push_back(entry.path().string());
+    if (name.find("vssga-tmp") != std::string::npos) found.push_back(entry.path().string());
   }
   return found;
 }

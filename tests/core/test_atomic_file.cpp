@@ -75,7 +75,7 @@ TEST_CASE("write_file_atomically names the path and the system error for a missi
   const fs::path target = dir.path() / "missing" / "out.txt";
   const std::string expected = fmt::format(
       "cannot write '{}': creating '{}' failed: No such file or directory", target.string(),
-      (target.parent_path() / fmt::format(".out.txt.tmp-{}", ::getpid())).string());
+      (target.parent_path() / fmt::format(".out.txt.vssga-tmp-{}", ::getpid())).string());
   CHECK_THROWS_WITH_AS(write_file_atomically(target, "x"), expected.c_str(), InputError);
 }
 
@@ -102,27 +102,35 @@ TEST_CASE("write_file_atomically leaves the target and no temporary file when re
 
 TEST_CASE("write_file_atomically: the temporary file is hidden and recognised as one") {
   using vssga::core::is_temporary_file_name;
-  CHECK(is_temporary_file_name(".checkpoint.vck.tmp-12345"));
-  CHECK(is_temporary_file_name(".best.png.tmp-1"));
-  CHECK_FALSE(is_temporary_file_name("checkpoint.vck.tmp-12345"));  // not hidden
+  CHECK(is_temporary_file_name(".checkpoint.vck.vssga-tmp-12345"));
+  CHECK(is_temporary_file_name(".best.png.vssga-tmp-1"));
+  CHECK(vssga::core::temporary_name_for("best.json") ==
+        fmt::format(".best.json.vssga-tmp-{}", ::getpid()));
+  CHECK(is_temporary_file_name(vssga::core::temporary_name_for("x")));
+  CHECK_FALSE(is_temporary_file_name("checkpoint.vck.vssga-tmp-12345"));  // not hidden
   CHECK_FALSE(is_temporary_file_name(".vssga.lock"));
-  CHECK_FALSE(is_temporary_file_name(".x.tmp-"));  // no pid
-  CHECK_FALSE(is_temporary_file_name(".x.tmp-12a"));
-  CHECK_FALSE(is_temporary_file_name(".tmp-12"));  // no name
+  CHECK_FALSE(is_temporary_file_name(".x.vssga-tmp-"));  // no pid
+  CHECK_FALSE(is_temporary_file_name(".x.vssga-tmp-12a"));
+  CHECK_FALSE(is_temporary_file_name(".vssga-tmp-12"));  // no name
   CHECK_FALSE(is_temporary_file_name("history.csv"));
+  // Another program's temporary files, in the pattern vssga itself used before: not ours.
+  CHECK_FALSE(is_temporary_file_name(".checkpoint.vck.tmp-12345"));
+  CHECK_FALSE(is_temporary_file_name(".swap.tmp-1"));
 }
 
 TEST_CASE("remove_temporary_files removes leftovers of a killed writer and nothing else") {
   const TempDir dir;
   write_file_atomically(dir.path() / "result.json", "{}");
-  std::ofstream(dir.path() / ".result.json.tmp-999999") << "half a fi";
-  std::ofstream(dir.path() / ".plot.png.tmp-42") << "\x89PN";
+  std::ofstream(dir.path() / ".result.json.vssga-tmp-999999") << "half a fi";
+  std::ofstream(dir.path() / ".plot.png.vssga-tmp-42") << "\x89PN";
   std::ofstream(dir.path() / ".vssga.lock");
-  fs::create_directories(dir.path() / ".sub.tmp-7");  // a directory of that name stays
+  std::ofstream(dir.path() / ".editor.txt.tmp-42") << "another program's";
+  fs::create_directories(dir.path() / ".sub.vssga-tmp-7");  // a directory of that name stays
   CHECK(vssga::core::remove_temporary_files(dir.path()) == 2);
   CHECK(fs::exists(dir.path() / "result.json"));
   CHECK(fs::exists(dir.path() / ".vssga.lock"));
-  CHECK(fs::exists(dir.path() / ".sub.tmp-7"));
-  CHECK(entries(dir.path()) == 3);
+  CHECK(fs::exists(dir.path() / ".editor.txt.tmp-42"));
+  CHECK(fs::exists(dir.path() / ".sub.vssga-tmp-7"));
+  CHECK(entries(dir.path()) == 4);
   CHECK(vssga::core::remove_temporary_files(dir.path() / "missing") == 0);  // no throw
 }

@@ -19,6 +19,8 @@
 #include <string_view>
 #include <system_error>
 
+#include "vssga/core/atomic_file.hpp"
+
 namespace vssga::app {
 namespace {
 
@@ -281,8 +283,7 @@ bool render_plot(const std::filesystem::path& dir, const std::string& name,
                             {"svg", "svg size 960,640 dynamic noenhanced"}};
   for (const Format& format : formats) {
     const std::string target_name = fmt::format("{}.{}", name, format.extension);
-    const std::string temporary_name =
-        fmt::format(".{}.{}.tmp-{}", name, format.extension, ::getpid());
+    const std::string temporary_name = core::temporary_name_for(target_name);
     const std::filesystem::path target = dir / target_name;
     const std::filesystem::path temporary = dir / temporary_name;
     const std::string script =

@@ -120,7 +120,7 @@ std::string plan_difference(const std::string& old_plan, const std::string& new_
   return counts.empty() ? "another plan.csv" : counts.substr(0, counts.size() - 2);
 }
 
-/// Removes the temporary run directories (".<id>.tmp-<pid>") that a merge killed or failed
+/// Removes the temporary run directories (".<id>.vssga-tmp-<pid>") that a merge killed or failed
 /// while copying left under runs/. Called under the sweep lock: no live merge owns them.
 void remove_temporary_directories(const fs::path& runs) {
   for (const auto& entry : fs::directory_iterator(runs)) {
@@ -744,7 +744,7 @@ std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& input
           target.record(row);
           continue;
         }
-        const fs::path temporary = to.parent_path() / fmt::format(".{}.tmp-{}", run.id, ::getpid());
+        const fs::path temporary = to.parent_path() / core::temporary_name_for(run.id);
         fs::remove_all(temporary);
         try {
           copy_run_tree(from, temporary);

@@ -10,7 +10,8 @@ namespace vssga::core {
 /// Replaces `path` with `content` so that a reader (or a crash) sees either the old file or the
 /// complete new one, never a partial write.
 ///
-/// Writes a hidden temporary sibling ".<name>.tmp-<pid>", checks every write and the close (ENOSPC,
+/// Writes a hidden temporary sibling ".<name>.vssga-tmp-<pid>" (temporary_name_for), checks
+/// every write and the close (ENOSPC,
 /// EIO, ...), fsyncs it, then renames it over `path` (atomic on POSIX within one file system)
 /// and fsyncs the directory. The parent directory must exist.
 /// Throws InputError naming `path` and the system's error text on any failure; the temporary
@@ -24,15 +25,21 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
 void write_file_atomically(const std::filesystem::path& path,
                            std::span<const std::string_view> parts);
 
-/// True for the name of a temporary file that write_file_atomically (or a plot renderer
-/// following the same convention) may leave behind when the process is killed mid-write:
-/// ".<name>.tmp-<digits>".
+/// The name of this process's temporary sibling of a file (or directory) called `name`:
+/// ".<name>.vssga-tmp-<pid>". Every temporary that vssga writes is named so (results,
+/// checkpoints, plots, a merge's run directories): the marker is vssga's own, so that removing
+/// leftovers never touches another program's ".x.tmp-123".
+[[nodiscard]] std::string temporary_name_for(std::string_view name);
+
+/// True for the name of a temporary file that vssga may leave behind when it is killed
+/// mid-write (temporary_name_for): ".<name>.vssga-tmp-<digits>", and nothing else.
 [[nodiscard]] bool is_temporary_file_name(std::string_view file_name) noexcept;
 
-/// Removes every temporary file (is_temporary_file_name) directly inside `dir`, returning how
-/// many were removed. For a directory this process owns exclusively (e.g. under a lock):
-/// another live writer's temporary file would be removed too. Errors are ignored (a file that
-/// cannot be removed stays; it is never read).
+/// Removes every temporary file of vssga's (is_temporary_file_name) directly inside `dir`,
+/// returning how many were removed; any other file stays, whatever its name. For a directory
+/// this process owns exclusively (e.g. under a lock): another live vssga's temporary file
+/// would be removed too. Errors are ignored (a file that cannot be removed stays; it is never
+/// read).
 std::size_t remove_temporary_files(const std::filesystem::path& dir) noexcept;
 
 }  // namespace vssga::core

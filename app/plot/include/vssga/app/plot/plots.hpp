@@ -5,10 +5,10 @@
 /// set to the plot's directory, and its script names files only by vssga-chosen relative names
 /// (gnuplot_file: [A-Za-z0-9._-]), so an output path of any bytes works exactly, wherever it is.
 /// Free text (titles, labels) goes through gnuplot_text, which leaves nothing gnuplot would
-/// substitute or execute. Each image is written under a temporary name (".<name>.<ext>.tmp-<pid>",
-/// core::is_temporary_file_name), checked for its end marker, fsynced and renamed: complete or
-/// absent. gnuplot runs under a time limit and is killed when a stop is requested; its own
-/// output (stdout and stderr) is captured, never printed as it is.
+/// substitute or execute. Each image is written under a temporary name
+/// (".<name>.<ext>.vssga-tmp-<pid>", core::temporary_name_for), checked for its end marker,
+/// fsynced and renamed: complete or absent. gnuplot runs under a time limit and is killed when a
+/// stop is requested; its own output (stdout and stderr) is captured, never printed as it is.
 
 #include <chrono>
 #include <filesystem>
