@@ -204,7 +204,7 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
 
 bool has_temporary_leftovers(const fs::path& dir) {
   for (const auto& [name, content] : snapshot(dir)) {
-    if (name.find(".tmp-") != std::string::npos) return true;
+    if (name.find(".vssga-tmp-") != std::string::npos) return true;
   }
   return false;
 }
@@ -327,8 +327,8 @@ TEST_CASE(
 
   // A leftover of a killed merge is removed by the next merge, under the lock.
   REQUIRE(app::merge_sweeps(out, {shard}, true) == 0);
-  fs::create_directories(out / "runs" / ".0001-case1-seed1-vss_off.tmp-99999" / "case1");
-  std::ofstream(out / "runs" / ".0001-case1-seed1-vss_off.tmp-99999" / "case1" / "x") << "x";
+  fs::create_directories(out / "runs" / ".0001-case1-seed1-vss_off.vssga-tmp-99999" / "case1");
+  std::ofstream(out / "runs" / ".0001-case1-seed1-vss_off.vssga-tmp-99999" / "case1" / "x") << "x";
   REQUIRE(app::merge_sweeps(out, {shard}, true) == 0);
   CHECK_FALSE(has_temporary_leftovers(out));
   // A copy that fails half-way (an unreadable file) leaves no temporary directory behind.
@@ -441,11 +441,11 @@ seed = [1, 2]
   REQUIRE(app::run_sweep(plan, toml, dir, options).status == 0);
   const fs::path report = app::write_sweep_report(dir, app::ReportArms{"vss_space", ""});
   const std::string md = test::file_text(report);
-  CHECK(md.find("3 arms by `vss_space`") != std::string::npos);
+  CHECK(md.find("3 arms by vss\\_space") != std::string::npos);
   CHECK(md.find("Reference arm: **VSS off**") != std::string::npos);
   CHECK(md.find("| case 1 | VSS off (reference) | 2 | ") != std::string::npos);
-  CHECK(md.find("| case 1 | vss_space confined | 2 | ") != std::string::npos);
-  CHECK(md.find("| case 1 | vss_space recentred | 2 | ") != std::string::npos);
+  CHECK(md.find("| case 1 | vss\\_space confined | 2 | ") != std::string::npos);
+  CHECK(md.find("| case 1 | vss\\_space recentred | 2 | ") != std::string::npos);
   CHECK(md.find("| arm | case 1 |\n") != std::string::npos);  // Table 2 layout, a row per arm
   CHECK(md.find("plots/case_1_arms_convergence.png") != std::string::npos);
   // The plot's data: generation, then median, q1, q3 of each of the 3 arms; 4 generations.
@@ -466,9 +466,11 @@ seed = [1, 2]
   // Another reference, by its bare value; unknown axes and arms are named.
   const std::string by_confined =
       test::file_text(app::write_sweep_report(dir, app::ReportArms{"vss_space", "confined"}));
-  CHECK(by_confined.find("| case 1 | vss_space confined (reference) | 2 | ") != std::string::npos);
+  CHECK(by_confined.find("| case 1 | vss\\_space confined (reference) | 2 | ") !=
+        std::string::npos);
   CHECK_THROWS_WITH_AS(app::write_sweep_report(dir, app::ReportArms{"bogus", ""}),
-                       "--arms: expected an axis of the sweep: vss, vss_space, found \"bogus\"",
+                       "--arms: expected an axis of the sweep other than seed and case: vss, "
+                       "vss_space, found \"bogus\"",
                        core::InputError);
   CHECK_THROWS_WITH_AS(app::write_sweep_report(dir, app::ReportArms{"vss_space", "nope"}),
                        "--reference: expected an arm of the sweep: VSS off, vss_space confined, "

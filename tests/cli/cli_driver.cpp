@@ -93,6 +93,9 @@ Process::Process(const std::vector<std::string>& args, const RunOptions& options
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err_path_.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (options.working_directory) {
+    posix_spawn_file_actions_addchdir_np(&actions, options.working_directory->c_str());
+  }
   // The child starts with default dispositions and an empty mask whatever the test runner set.
   posix_spawnattr_t attributes;
   posix_spawnattr_init(&attributes);
@@ -271,7 +274,8 @@ std::vector<std::string> incomplete_files(const fs::path& dir) {
     const fs::path path = dir / relative;
     const std::string name = path.filename().string();
     // A temporary file of a killed writer: never read by vssga, removed by the next run.
-    if (name.size() > 1 && name.front() == '.' && name.find(".tmp-") != std::string::npos) continue;
+    if (name.size() > 1 && name.front() == '.' && name.find(".vssga-tmp-") != std::string::npos)
+      continue;
     // A checkpoint belongs to the tune run whose config.toml is beside its case directory
     // (RUN/case1/checkpoint.vck; in a sweep, SWEEP/runs/ID/case1/checkpoint.vck).
     std::string hash;
@@ -297,6 +301,14 @@ std::string tiny_tune_config(int population, int generations, int seed) {
       "[vss]\nwindow_generations = 2\nnarrowed_generations = 2\n\n"
       "[trajectory]\ntotal_time_s = 0.5\nramp_time_s = 0.125\n",
       seed, population, generations);
+}
+
+std::string slow_tune_config(int population, int generations) {
+  return fmt::format(
+      "[run]\ncases = [1]\nseed = 3\n[ga]\npopulation = {}\ngenerations = {}\nelites = 2\n"
+      "[vss]\nwindow_generations = 2\nnarrowed_generations = 2\n"
+      "[simulation]\nservo_period_s = 1e-4\nsubsteps = 4\n",
+      population, generations);
 }
 
 }  // namespace vssga::test

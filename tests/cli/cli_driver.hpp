@@ -34,6 +34,8 @@ struct RunOptions {
   std::optional<long> memory_limit_kib;
   /// "NAME=value" entries added to (or replacing in) the inherited environment.
   std::vector<std::string> environment;
+  /// The child's working directory (default: the test's).
+  std::optional<std::filesystem::path> working_directory;
 };
 
 /// A running vssga. The destructor kills it (SIGKILL) if it is still running.
@@ -93,12 +95,17 @@ class TempTree {
 
 /// Checks that every file a run leaves behind is complete: *.json, *.toml, *.csv, *.md,
 /// *.vck, *.png, *.svg parse (or carry their end markers); empty ".vssga.lock" and ".sweep.lock"
-/// files and temporary ".*.tmp-*" leftovers are allowed. Returns one line per bad file (empty:
-/// all good). A checkpoint is read with the hash of its run's config.toml, the one beside its
-/// case directory (written before any checkpoint); works for a tune and a sweep directory.
+/// files and temporary ".*.vssga-tmp-*" leftovers are allowed. Returns one line per bad file
+/// (empty: all good). A checkpoint is read with the hash of its run's config.toml, the one beside
+/// its case directory (written before any checkpoint); works for a tune and a sweep directory.
 [[nodiscard]] std::vector<std::string> incomplete_files(const std::filesystem::path& dir);
 
 /// A small tuning configuration (TOML): one case, a short trajectory, a few generations.
 [[nodiscard]] std::string tiny_tune_config(int population = 12, int generations = 8, int seed = 3);
+
+/// A configuration whose every simulation takes a while (about 0.3 s: 10^5 servo steps of RK4
+/// with 4 substeps), for the stop tests: with --lanes 1 a thread holds one simulation at a
+/// time, so a stop lands in the middle of a generation.
+[[nodiscard]] std::string slow_tune_config(int population, int generations);
 
 }  // namespace vssga::test

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "cli_driver.hpp"
@@ -117,12 +118,23 @@ void append_sweep_and_report_inputs(std::vector<BadInput>& c) {
                "{dir}/" + history +
                    ":1 column evaluations: expected a column \"evaluations\" in the header, found "
                    "a header of 2 columns without it"});
-  c.push_back({"a report --arms algorithm of a sweep without that axis",
-               {"report", "{dir}", "--arms", "algorithm"},
-               {{"results.csv", header + row("true", "0.1", "0")},
-                {history, "generation,best_ev,evaluations\n0,0.1,16\n"}},
-               2,
-               "--arms: expected an axis of the sweep: vss, found \"algorithm\""});
+  c.push_back(
+      {"a report --arms algorithm of a sweep without that axis",
+       {"report", "{dir}", "--arms", "algorithm"},
+       {{"results.csv", header + row("true", "0.1", "0")},
+        {history, "generation,best_ev,evaluations\n0,0.1,16\n"}},
+       2,
+       "--arms: expected an axis of the sweep other than seed and case: vss, found \"algorithm\""});
+  for (const char* axis : {"seed", "case"}) {
+    c.push_back({"a report --arms by seed or case, axes that are never arms",
+                 {"report", "{dir}", "--arms", axis},
+                 {{"results.csv", header + row("true", "0.1", "0")},
+                  {history, "generation,best_ev,evaluations\n0,0.1,16\n"}},
+                 2,
+                 fmt::format("--arms: expected an axis of the sweep other than seed and case: vss, "
+                             "found \"{}\" (the {} of every arm)",
+                             axis, std::string(axis) == "seed" ? "samples" : "groups")});
+  }
   // --with: a directory that holds no sweep, and the report's own sweep again (each run once).
   const std::vector<std::pair<std::string, std::string>> one_run = {
       {"results.csv", header + row("true", "0.1", "0")},
@@ -146,11 +158,148 @@ void append_sweep_and_report_inputs(std::vector<BadInput>& c) {
                2,
                "{dir}/results.csv:2 column run_id: expected runs that no other merged sweep has, "
                "found \"0000-case1\", as at {dir}/results.csv:2"});
+  // Round 3 (issue 25): every file the report reads is bounded before it is held, and a
+  // history's generations are consecutive.
+  const std::string id_row = row("true", "0.1", "0");
+  const auto with_id = [&](const std::string& id) {
+    std::string r = id_row;
+    r.replace(r.find("0000-case1"), 10, id);
+    return r;
+  };
+  report("a report of a run id longer than a file name", with_id(std::string(300, 'a')),
+         "{dir}/results.csv:2 column run_id: expected a field of at most 255 bytes, found 300 "
+         "bytes");
+  report("a report of a run id of a megabyte", with_id(std::string(1 << 20, 'a')),
+         "{dir}/results.csv:2: expected a line of at most 262144 bytes, found a longer line");
+  report("a report of a run id with a character no run directory has", with_id("0000-case1;x"),
+         "{dir}/results.csv:2 column run_id: expected a run directory name under runs/ (1 to 255 "
+         "of A-Z a-z 0-9 . _ + -, not starting with '.'), found \"0000-case1;x\"");
+  report("a report of a hidden run id", with_id(".0000-case1"),
+         "{dir}/results.csv:2 column run_id: expected a run directory name under runs/ (1 to 255 "
+         "of A-Z a-z 0-9 . _ + -, not starting with '.'), found \".0000-case1\"");
+  c.push_back({"a report of a results.csv over 16 MiB",
+               {"report", "{dir}"},
+               {{"results.csv", header + std::string(17u << 20, '#')}},
+               2,
+               fmt::format("DIR: expected a file of at most 16777216 bytes, found "
+                           "\"{{dir}}/results.csv\" ({} bytes)",
+                           header.size() + (17u << 20))});
+  report("a report of a results.csv of 300 columns", std::string(299, ',') + "\n",
+         "{dir}/results.csv:2: expected " +
+             std::to_string(std::count(header.begin(), header.end(), ',') + 1) +
+             " fields, found 300");
+  c.push_back({"a report of a header of 300 columns",
+               {"report", "{dir}"},
+               {{"results.csv", std::string(299, ',') + "\n"}},
+               2,
+               "{dir}/results.csv:1: expected at most 256 columns, found 300"});
+  for (const auto& [generations, line, found] :
+       {std::tuple<std::string, int, std::string>{"0,0.1,16\n0,0.1,16\n", 3, "0"},
+        {"0,0.1,16\n2,0.1,16\n", 3, "2"},
+        {"1,0.1,16\n", 2, "1"}}) {
+    c.push_back({"a report of a history whose generations are not consecutive from 0",
+                 {"report", "{dir}"},
+                 {{"results.csv", header + id_row},
+                  {history, "generation,best_ev,evaluations\n" + generations}},
+                 2,
+                 fmt::format("{{dir}}/{}:{} column generation: expected generation {} (one row per "
+                             "generation, from 0), found \"{}\"",
+                             history, line, line - 2, found)});
+  }
+  c.push_back({"a report of a transitions file with a line of 5000 bytes",
+               {"report", "{dir}"},
+               {{"results.csv", header + id_row},
+                {history, "generation,best_ev,evaluations\n0,0.1,16\n"},
+                {"runs/0000-case1/case1/transitions.csv",
+                 "generation,from,to\n" + std::string(5000, '1') + "\n"}},
+               2,
+               "{dir}/runs/0000-case1/case1/transitions.csv:2: expected a line of at most 4096 "
+               "bytes, found a longer line"});
+  c.push_back({"a report of a sweep named with 300 bytes",
+               {"report", "{dir}"},
+               {{"results.csv", header + id_row},
+                {history, "generation,best_ev,evaluations\n0,0.1,16\n"},
+                {"sweep.toml", "[sweep]\nname = \"" + std::string(300, 'n') + "\"\n"}},
+               2,
+               "{dir}/sweep.toml: sweep.name: expected a name of at most 255 bytes, found 300 "
+               "bytes"});
+  c.push_back({"a sweep named with 300 bytes",
+               {"sweep", "--config", "{dir}/s.toml", "--print-plan"},
+               {{"s.toml", "[sweep]\nname = \"" + std::string(300, 'n') + "\"\n" + sweep_file}},
+               2,
+               "sweep.name: expected a name of at most 255 bytes, found 300 bytes"});
   c.push_back({"an empty report --with",
                {"report", "{dir}", "--with", ""},
                one_run,
                2,
                "--with: expected a value, found an empty string"});
+}
+
+/// Round 3 (issue 25): every number typed on the command line goes through one parser, decimal
+/// only, and a refusal quotes what was typed (never "inf", a clamped value or CLI11's "Could
+/// not convert"); options that a command would ignore are refused.
+void append_number_inputs(std::vector<BadInput>& c) {
+  const std::string sweep_file = "[base.ga]\npopulation = 8\ngenerations = 2\n[axes]\ncase = [1]\n";
+  for (const char* seconds : {"1e400", "2s", "0x10", "0x1p3", "inf"}) {
+    c.push_back(
+        {"a checkpoint interval that is no decimal number of seconds in range",
+         {"tune", "--case", "1", "--out", "{dir}/out", "--checkpoint-interval", seconds},
+         {},
+         2,
+         std::string("--checkpoint-interval: expected seconds in 0..86400, found ") + seconds});
+  }
+  for (const char* period : {"1e400", "0x1p-10"}) {
+    c.push_back({"a servo period that is no finite decimal number",
+                 {"simulate", "--case", "1", "--servo-period", period},
+                 {},
+                 2,
+                 std::string("--servo-period: expected a finite number, found ") + period +
+                     (std::string(period) == "1e400" ? " (out of the range of a double)" : "")});
+  }
+  for (const char* flag : {"--threads", "--jobs"}) {
+    for (const char* count : {"99999999999999999999", "1e3", "0x10"}) {
+      c.push_back({"a sweep thread or job count beyond 64 bits, or not a decimal integer",
+                   {"sweep", "--config", "{dir}/s.toml", "--out", "{dir}/out", flag, count},
+                   {{"s.toml", sweep_file}},
+                   2,
+                   std::string(flag) + ": expected an integer in 0..1024, found " + count});
+    }
+  }
+  c.push_back({"a case beyond 64 bits",
+               {"simulate", "--case", "99999999999999999999"},
+               {},
+               2,
+               "--case: expected an integer in 1..4, found 99999999999999999999"});
+  c.push_back({"substeps beyond an int (an option without a range of its own)",
+               {"simulate", "--case", "1", "--substeps", "4294967297"},
+               {},
+               2,
+               "--substeps: expected an integer in -2147483648..2147483647, found 4294967297"});
+  c.push_back({"a hexadecimal seed",
+               {"tune", "--seed", "0x10", "--print-config"},
+               {},
+               2,
+               "--seed: expected an integer in 0..9223372036854775807, found 0x10"});
+  c.push_back({"a thread count in exponent form for verify",
+               {"verify", "--threads", "1e3"},
+               {},
+               2,
+               "--threads: expected an integer in 0..1024, found 1e3"});
+  c.push_back({"a generation count with a decimal point",
+               {"tune", "--generations", "2.0", "--print-config"},
+               {},
+               2,
+               "--generations: expected an integer in 1..10000000, found 2.0"});
+  for (const char* option : {"--config", "--out"}) {
+    c.push_back({"a sweep option before merge, which would be ignored",
+                 {"sweep", option, "{dir}/x", "merge", "{dir}/a", "{dir}/b"},
+                 {},
+                 2,
+                 std::string(option) +
+                     ": expected no option of vssga sweep before merge but --quiet and --force "
+                     "(vssga sweep merge OUT DIR...), found " +
+                     option + " before merge"});
+  }
 }
 
 std::vector<BadInput> catalogue() {
@@ -576,7 +725,7 @@ std::vector<BadInput> catalogue() {
        {"simulate", "--case", "0"},
        {},
        2,
-       "--case: expected a case number 1, 2, 3 or 4, found 0"},
+       "--case: expected an integer in 1..4, found 0"},
       {"a zero servo period (flag)",
        {"simulate", "--case", "1", "--servo-period", "0"},
        {},
@@ -597,7 +746,7 @@ std::vector<BadInput> catalogue() {
        {"simulate", "--case", "1", "--servo-period", "nan"},
        {},
        2,
-       "--servo-period: expected a finite period > 0 s, found nan"},
+       "--servo-period: expected a finite number, found nan"},
       {"zero substeps (flag)",
        {"simulate", "--case", "1", "--substeps", "0"},
        {},
@@ -761,6 +910,7 @@ std::vector<BadInput> catalogue() {
        "already exists"},
   };
   append_sweep_and_report_inputs(c);
+  append_number_inputs(c);
   return c;
 }
 
@@ -800,6 +950,37 @@ TEST_CASE(
     CHECK(r.out.empty());
   }
   MESSAGE("bad inputs tried: " << tried);
+}
+
+TEST_CASE("inputs: sweep --print-plan --shard i/n prints the runs that shard runs, no others") {
+  test::TempTree dir("print-plan-shard");
+  const std::string spec =
+      dir.write("s.toml", "[axes]\ncase = [1, 2, 3]\nseed = [1, 2]\n").string();
+  const test::RunResult whole = test::run_vssga({"sweep", "--config", spec, "--print-plan"});
+  REQUIRE_MESSAGE(whole.status == 0, whole.err);
+  std::istringstream all(whole.out);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(all, line);) lines.push_back(line);
+  REQUIRE(lines.size() == 7);  // the header and 6 runs
+  for (int i = 0; i < 3; ++i) {
+    const test::RunResult shard = test::run_vssga(
+        {"sweep", "--config", spec, "--print-plan", "--shard", fmt::format("{}/3", i)});
+    REQUIRE_MESSAGE(shard.status == 0, shard.err);
+    // Before, every shard printed all six runs.
+    CHECK(shard.out == fmt::format("{}\n{}\n{}\n", lines[0], lines[1 + i], lines[4 + i]));
+  }
+  // A shard with no run prints the header alone.
+  const test::RunResult empty =
+      test::run_vssga({"sweep", "--config", spec, "--print-plan", "--shard", "7/8"});
+  CHECK(empty.out == lines[0] + "\n");
+  // And merge, which takes every shard's runs, refuses a --shard it would ignore.
+  const test::RunResult merge =
+      test::run_vssga({"sweep", "--shard", "1/3", "merge", (dir.path() / "a").string(),
+                       (dir.path() / "b").string()});
+  CHECK(merge.status == 2);
+  CHECK(
+      merge.err.starts_with("vssga: error: --shard: expected no option of vssga sweep before "
+                            "merge"));
 }
 
 #ifdef VSSGA_HAVE_PAGMO

@@ -77,8 +77,8 @@ TEST_CASE("servo: tune under the puma loop writes the best gains' torques to bes
   for (const char* plant : {"ideal", "puma"}) {
     CAPTURE(plant);
     const fs::path out = dir.path() / plant;
-    const test::RunResult tune = test::run_vssga({"tune", "--config", config.string(), "--plant",
-                                                  plant, "--out", out.string(), "--quiet"});
+    const test::RunResult tune = test::run_vssga(
+        {"tune", "--config", config.string(), "--plant", plant, "--out", out.string(), "--quiet"});
     REQUIRE_MESSAGE(tune.status == 0, tune.describe() << ": " << tune.err);
     const nlohmann::json best = nlohmann::json::parse(test::read_file(out / "case1" / "best.json"));
     const bool ideal = std::string(plant) == "ideal";

@@ -93,7 +93,7 @@ void register_scan_command(CLI::App& app) {
       "gains) around a base gain set: scan.csv and a heat map");
   cmd->add_option("--case", args->case_number, "trajectory case 1-4")
       ->required()
-      ->check(in_range(kCaseRange));
+      ->transform(in_range(kCaseRange));
   cmd->add_option("--config", args->config_file,
                   "tune configuration (TOML) whose simulation, trajectory and model_error "
                   "settings the case takes");
@@ -108,8 +108,9 @@ void register_scan_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--y", args->y, "y axis, as --x")->capture_default_str();
   cmd->add_option("--threads", args->threads, "evaluator threads (default: all cores)")
-      ->check(in_range(IntegerRange{0, 4096}));
-  cmd->add_option("--lanes", args->lanes, "gain sets per SIMD batch: 0 automatic, 1, 2, 4, 8");
+      ->transform(in_range(kThreadsRange));
+  cmd->add_option("--lanes", args->lanes, "gain sets per SIMD batch: 0 automatic, 1, 2, 4, 8")
+      ->transform(in_range(kLanesRange));
   cmd->add_option("--out", args->out, "output directory (scan.csv, scan.png, scan.svg)")
       ->required();
   cmd->callback([args] {

@@ -9,9 +9,12 @@
 #include <nlohmann/json.hpp>
 
 #include "vssga/app/cli/cli_values.hpp"
+#include "vssga/app/cli/option_checks.hpp"
+#include "vssga/app/cli/stop_signals.hpp"
 #include "vssga/app/io/output_directory.hpp"
 #include "vssga/app/plot/tracking_report.hpp"
 #include "vssga/app/tune/single_simulation.hpp"
+#include "vssga/app/tune/tune_config.hpp"
 #include "vssga/core/error.hpp"
 
 namespace vssga::app {
@@ -75,8 +78,12 @@ void run_simulate(const SimulateArguments& args) {
   if (!args.out.empty()) out_dir = prepare_output_directory(args.out, "--out", true);
   sim::SimulationWorkspace ws;
   TraceRecorder recorder(trace_steps);
+  // One simulation cannot be cut short (up to a minute at 10^7 steps): a signal is honoured
+  // after it, before anything is written.
+  const StopToken stop = install_stop_signal_handlers("nothing more is written");
   const sim::SimulationOutcome outcome =
       simulator->run(gains, ws, args.out.empty() ? nullptr : &recorder);
+  exit_if_stopped(stop, "simulate", "after the simulation, before writing anything");
 
   bool plotted = false;
   if (!args.out.empty()) {
@@ -118,7 +125,9 @@ void run_simulate(const SimulateArguments& args) {
 void register_simulate_command(CLI::App& app) {
   auto args = std::make_shared<SimulateArguments>();
   CLI::App* cmd = app.add_subcommand("simulate", "Simulate one case with given gains; print Ev");
-  cmd->add_option("--case", args->case_number, "trajectory case 1-4")->required();
+  cmd->add_option("--case", args->case_number, "trajectory case 1-4")
+      ->required()
+      ->transform(in_range(kCaseRange));
   cmd->add_option("--kp", args->kp, "Kp: one value for all six axes or six comma-separated")
       ->capture_default_str();
   cmd->add_option("--kv", args->kv, "Kv: one value for all six axes or six comma-separated")

@@ -37,10 +37,24 @@ struct TuneArguments {
   std::optional<int> stop_after;
 };
 
-std::string default_run_directory() {
+/// runs/<date>-<time>, or with -2, -3, ... when another run took it (several started in the
+/// same second), made here by mkdir so that parallel starts never share one.
+std::filesystem::path new_default_run_directory() {
   const auto now = std::chrono::system_clock::now();
-  return fmt::format("runs/{:%Y%m%d-%H%M%S}",
-                     fmt::localtime(std::chrono::system_clock::to_time_t(now)));
+  return create_unique_directory(
+      "runs",
+      fmt::format("{:%Y%m%d-%H%M%S}", fmt::localtime(std::chrono::system_clock::to_time_t(now))),
+      "--out");
+}
+
+/// `status`, after saying on stderr that the run stopped when it did and --quiet silenced the
+/// runner's own line: a stop is always said.
+int said_if_stopped(int status, const TuneArguments& args, const std::filesystem::path& dir) {
+  if (status == 130 && args.quiet) {
+    std::cerr << fmt::format("vssga tune: stopped; resume with: vssga tune --resume {}\n",
+                             dir.string());
+  }
+  return status;
 }
 
 int run_tune(const TuneArguments& args) {
@@ -52,11 +66,6 @@ int run_tune(const TuneArguments& args) {
   }
   options.quiet = args.quiet;
   options.stop_after_generation = args.stop_after;
-  if (!(args.checkpoint_interval_s >= 0 && args.checkpoint_interval_s <= kMaxCheckpointIntervalS)) {
-    throw core::InputError("--checkpoint-interval",
-                           fmt::format("seconds in 0..{}", kMaxCheckpointIntervalS),
-                           core::format_number(args.checkpoint_interval_s));
-  }
   options.checkpoint_interval =
       std::chrono::milliseconds(std::llround(args.checkpoint_interval_s * 1000));
   if (args.quiet) spdlog::set_level(spdlog::level::warn);
@@ -75,7 +84,7 @@ int run_tune(const TuneArguments& args) {
     }
     const TuneConfig config = parse_tune_config(
         read_text_file(config_path.string(), "--resume", kMaxInputFileBytes), config_path.string());
-    return run_tuning(config, dir, options);
+    return said_if_stopped(run_tuning(config, dir, options), args, dir);
   }
 
   TuneConfig config;
@@ -104,7 +113,7 @@ int run_tune(const TuneArguments& args) {
     return 0;
   }
   (void)run_lanes(config, args.lanes, "--lanes");  // before the output directory
-  const std::string out = args.out.empty() ? default_run_directory() : args.out;
+  const std::string out = args.out.empty() ? new_default_run_directory().string() : args.out;
   const auto dir = prepare_output_directory(out, "--out", args.force);
   options.stop = install_stop_signal_handlers(
       fmt::format("continue with: vssga tune --resume {} (or, if it stopped before writing {}, "
@@ -116,7 +125,7 @@ int run_tune(const TuneArguments& args) {
                is_baseline(config) ? "pagmo " + config.ga.algorithm
                                    : std::string(config.vss.enabled ? "VSS on" : "VSS off"),
                dir.string());
-  const int status = run_tuning(config, dir, options);
+  const int status = said_if_stopped(run_tuning(config, dir, options), args, dir);
   if (status == 0 && !args.quiet) {
     std::cout << read_text_file((dir / layout::kSummaryMarkdown).string(), "summary",
                                 kMaxRunFileBytes);
@@ -137,22 +146,22 @@ void register_tune_command(CLI::App& app) {
                                    "print the effective configuration as TOML"));
   // Ranges checked by CLI11 before anything runs: a negative value must not wrap around into
   // an unsigned one (--seed -1), and the flag is named rather than the config field.
+  settings.push_back(cmd->add_option("--case", args->cases, "case 1-4 (repeatable)")
+                         ->transform(in_range(kCaseRange)));
   settings.push_back(
-      cmd->add_option("--case", args->cases, "case 1-4 (repeatable)")->check(in_range(kCaseRange)));
-  settings.push_back(
-      cmd->add_option("--seed", args->seed, "master seed")->check(in_range(kSeedRange)));
+      cmd->add_option("--seed", args->seed, "master seed")->transform(in_range(kSeedRange)));
   settings.push_back(
       cmd->add_option("--generations", args->generations, "generations after the initial one")
-          ->check(in_range(kGenerationsRange)));
+          ->transform(in_range(kGenerationsRange)));
   settings.push_back(cmd->add_option("--population", args->population, "individuals per generation")
-                         ->check(in_range(kPopulationRange)));
+                         ->transform(in_range(kPopulationRange)));
   cmd->add_option("--threads", args->threads,
                   "worker threads (0: all cores); results do not depend on it")
-      ->check(in_range(kThreadsRange));
+      ->transform(in_range(kThreadsRange));
   cmd->add_option("--lanes", args->lanes,
                   "gain sets per SIMD batch (0: widest this CPU runs, 1: scalar; default: "
                   "simulation.lanes of the configuration, 0); results do not depend on it")
-      ->check(in_range(kLanesRange));
+      ->transform(in_range(kLanesRange));
   settings.push_back(
       cmd->add_flag("--no-vss", args->no_vss, "the same GA without the variable search space"));
   // Checked by TuneConfig::validate, which names the valid algorithms (ga.algorithm).
@@ -162,8 +171,9 @@ void register_tune_command(CLI::App& app) {
   settings.push_back(cmd->add_option("--algorithm", args->algorithm,
                                      "vss-ga (default) or a pagmo baseline: sga, de, sade, "
                                      "de1220, pso, pso_gen, cmaes, xnes, gaco, sea"));
-  settings.push_back(
-      cmd->add_option("--out", args->out, "output directory (default runs/<date>-<time>)"));
+  settings.push_back(cmd->add_option(
+      "--out", args->out,
+      "output directory (default runs/<date>-<time>, or with -2, -3, ... when taken)"));
   settings.push_back(
       cmd->add_flag("--force", args->force, "write into an existing output directory"));
   auto* resume =
@@ -173,7 +183,8 @@ void register_tune_command(CLI::App& app) {
   cmd->add_flag("--quiet", args->quiet, "no progress lines");
   cmd->add_option("--checkpoint-interval", args->checkpoint_interval_s,
                   "the shortest time between two checkpoints of a running case, in seconds "
-                  "(default 2; 0: after every generation); also on --resume");
+                  "(default 2; 0: after every generation); also on --resume")
+      ->transform(number_in(0, kMaxCheckpointIntervalS, "seconds"));
   cmd->add_option("--stop-after-generation", args->stop_after,
                   "testing: stop as on Ctrl-C after this generation")
       ->group("");

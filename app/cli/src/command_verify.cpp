@@ -4,10 +4,14 @@
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <set>
+#include <utility>
 
 #include "vssga/app/cli/command_tune.hpp"
 #include "vssga/app/cli/option_checks.hpp"
+#include "vssga/app/cli/stop_signals.hpp"
+#include "vssga/app/io/environment.hpp"
 #include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/io/text_file.hpp"
 #include "vssga/app/tune/robot_source.hpp"
@@ -22,22 +26,69 @@ struct VerifyArguments {
   std::size_t threads = 0;
 };
 
-/// Reruns one golden directory (config.toml + expected/) and lists the files that differ.
-std::vector<std::string> verify_one(const std::filesystem::path& golden, std::size_t threads,
-                                    std::size_t& compared) {
+/// Refuses, by name, anything under `root` that is not a directory or a regular file: a golden
+/// set is read without following links (a link to /etc/passwd in expected/ used to be compared
+/// as if it were a file of the set), and a FIFO or device would block or never end.
+void check_golden_tree(const std::filesystem::path& root) {
+  namespace fs = std::filesystem;
+  const auto check = [](const fs::directory_entry& entry) {
+    const fs::file_status status = entry.symlink_status();
+    const char* kind = fs::is_symlink(status)        ? "a symbolic link"
+                       : fs::is_directory(status)    ? nullptr
+                       : fs::is_regular_file(status) ? nullptr
+                       : fs::is_fifo(status)         ? "a FIFO"
+                       : fs::is_socket(status)       ? "a socket"
+                                                     : "a device or other special file";
+    if (kind != nullptr) {
+      throw core::InputError("--golden", "a golden set of directories and regular files (no links)",
+                             fmt::format("\"{}\" ({})", entry.path().string(), kind));
+    }
+  };
+  for (const auto& entry : fs::recursive_directory_iterator(root)) check(entry);
+}
+
+/// Removes a scratch directory on every way out (a stop, an exception included), so that
+/// verify leaves nothing under TMPDIR.
+class ScratchDirectory {
+ public:
+  explicit ScratchDirectory(std::filesystem::path path) : path_(std::move(path)) {}
+  ScratchDirectory(const ScratchDirectory&) = delete;
+  ScratchDirectory& operator=(const ScratchDirectory&) = delete;
+  ~ScratchDirectory() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  [[nodiscard]] const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+/// Reruns one golden directory (config.toml + expected/) and lists the files that differ;
+/// nullopt when `stop` ended the run (nothing compared).
+std::optional<std::vector<std::string>> verify_one(const std::filesystem::path& golden,
+                                                   const std::filesystem::path& temporary,
+                                                   std::size_t threads, const StopToken& stop,
+                                                   std::size_t& compared) {
   namespace fs = std::filesystem;
   const fs::path config_path = golden / layout::kConfig;
   const TuneConfig config = parse_tune_config(
       read_text_file(config_path.string(), "--golden", kMaxInputFileBytes), config_path.string());
-  const fs::path scratch =
-      fs::temp_directory_path() /
-      fmt::format("vssga-verify-{}-{}", golden.filename().string(), ::getpid());
+  const ScratchDirectory scratch_directory(
+      temporary / fmt::format("vssga-verify-{}-{}", golden.filename().string(), ::getpid()));
+  const fs::path& scratch = scratch_directory.path();
   fs::remove_all(scratch);
-  fs::create_directories(scratch);
+  if (std::error_code ec; !fs::create_directories(scratch, ec) || ec) {
+    // A TMPDIR that passed the checks but takes no directory (procfs, a full disk).
+    throw core::InputError("TMPDIR", "a writable directory for temporary files",
+                           fmt::format("\"{}\" ({})", scratch.string(), ec.message()));
+  }
   TuneRunOptions options;
   options.threads = threads;
   options.quiet = true;
+  options.stop = stop;
   const int status = run_tuning(config, scratch, options);
+  if (status == 130 && stop.stop_requested()) return std::nullopt;
   std::vector<std::string> differences;
   if (status != 0) differences.push_back(fmt::format("(run ended with status {})", status));
   // The golden set is every deterministic file the run writes; timing, plots and the
@@ -79,8 +130,59 @@ std::vector<std::string> verify_one(const std::filesystem::path& golden, std::si
                                         relative.string(), expected_dir.string()));
     }
   }
-  fs::remove_all(scratch);
   return differences;
+}
+
+/// The golden runs of `args.golden`, each rerun and compared; throws CLI::RuntimeError(1) when
+/// one differs.
+void run_verify(const VerifyArguments& args) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(args.golden)) {
+    throw core::InputError("--golden", "a directory of golden runs",
+                           fmt::format("\"{}\"", args.golden));
+  }
+  if (std::string_view(VSSGA_FLAVOUR_NAME) != "portable") {
+    spdlog::warn(
+        "golden files hold portable-flavour bits; this {} build may differ in the last bits",
+        VSSGA_FLAVOUR_NAME);
+  }
+  check_golden_tree(args.golden);  // before anything of it is read
+  std::vector<fs::path> runs;
+  for (const auto& entry : fs::directory_iterator(args.golden)) {
+    if (fs::exists(entry.path() / layout::kConfig) && fs::is_directory(entry.path() / "expected")) {
+      runs.push_back(entry.path());
+    }
+  }
+  std::sort(runs.begin(), runs.end());
+  if (runs.empty()) {
+    throw core::InputError("--golden", "directories with config.toml and expected/",
+                           fmt::format("none in \"{}\"", args.golden));
+  }
+  // Checked before the first run: a bad TMPDIR is the environment's fault (exit 2).
+  const fs::path temporary = temporary_directory();
+  const StopToken stop = install_stop_signal_handlers(
+      fmt::format("a scratch directory {}/vssga-verify-*-{} may be left to remove",
+                  temporary.string(), ::getpid()));
+  bool all_same = true;
+  for (const fs::path& run : runs) {
+    std::size_t compared = 0;
+    const std::optional<std::vector<std::string>> result =
+        verify_one(run, temporary, args.threads, stop, compared);
+    exit_if_stopped(stop, "verify",
+                    fmt::format("golden {} and the ones after it not compared, no scratch run "
+                                "left",
+                                run.filename().string()));
+    const std::vector<std::string>& differences = *result;
+    if (differences.empty()) {
+      std::cout << fmt::format("golden {}: identical ({} files)\n", run.filename().string(),
+                               compared);
+    } else {
+      all_same = false;
+      std::cout << fmt::format("golden {}: DIFFERENT: {}\n", run.filename().string(),
+                               fmt::join(differences, ", "));
+    }
+  }
+  if (!all_same) throw CLI::RuntimeError(1);
 }
 
 }  // namespace
@@ -91,44 +193,16 @@ void register_verify_command(CLI::App& app) {
       "verify", "Rerun the shipped golden regression runs; exit 1 on any difference");
   cmd->add_option("--golden", args->golden, "directory of golden runs")->capture_default_str();
   cmd->add_option("--threads", args->threads, "worker threads (0: all cores)")
-      ->check(in_range(kThreadsRange));
+      ->transform(in_range(kThreadsRange));
   cmd->callback([args] {
-    namespace fs = std::filesystem;
-    if (!fs::is_directory(args->golden)) {
-      throw core::InputError("--golden", "a directory of golden runs",
-                             fmt::format("\"{}\"", args->golden));
+    try {
+      run_verify(*args);
+    } catch (const std::filesystem::filesystem_error& e) {
+      // The scratch runs' directory full or gone, a golden file unreadable: the environment,
+      // not a bug (exit 2), with the path and the cause.
+      throw core::InputError("verify", "a golden set to read and a TMPDIR to write",
+                             fmt::format("\"{}\" ({})", e.path1().string(), e.code().message()));
     }
-    if (std::string_view(VSSGA_FLAVOUR_NAME) != "portable") {
-      spdlog::warn(
-          "golden files hold portable-flavour bits; this {} build may differ in the last bits",
-          VSSGA_FLAVOUR_NAME);
-    }
-    std::vector<fs::path> runs;
-    for (const auto& entry : fs::directory_iterator(args->golden)) {
-      if (fs::exists(entry.path() / layout::kConfig) &&
-          fs::is_directory(entry.path() / "expected")) {
-        runs.push_back(entry.path());
-      }
-    }
-    std::sort(runs.begin(), runs.end());
-    if (runs.empty()) {
-      throw core::InputError("--golden", "directories with config.toml and expected/",
-                             fmt::format("none in \"{}\"", args->golden));
-    }
-    bool all_same = true;
-    for (const fs::path& run : runs) {
-      std::size_t compared = 0;
-      const std::vector<std::string> differences = verify_one(run, args->threads, compared);
-      if (differences.empty()) {
-        std::cout << fmt::format("golden {}: identical ({} files)\n", run.filename().string(),
-                                 compared);
-      } else {
-        all_same = false;
-        std::cout << fmt::format("golden {}: DIFFERENT: {}\n", run.filename().string(),
-                                 fmt::join(differences, ", "));
-      }
-    }
-    if (!all_same) throw CLI::RuntimeError(1);
   });
 }
 

@@ -22,6 +22,7 @@
 #include "vssga/app/sweep/sweep_directory.hpp"
 #include "vssga/app/sweep/sweep_results.hpp"
 #include "vssga/app/sweep/sweep_spec.hpp"
+#include "vssga/core/atomic_file.hpp"
 #include "vssga/core/error.hpp"
 
 namespace vssga::app {
@@ -178,7 +179,7 @@ std::size_t merge_sweeps(const fs::path& out, const std::vector<fs::path>& input
           target.record(row);
           continue;
         }
-        const fs::path temporary = to.parent_path() / fmt::format(".{}.tmp-{}", run.id, ::getpid());
+        const fs::path temporary = to.parent_path() / core::temporary_name_for(run.id);
         fs::remove_all(temporary);
         try {
           copy_run_tree(from, temporary);

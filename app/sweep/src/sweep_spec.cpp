@@ -155,8 +155,14 @@ std::vector<std::string> sweep_axis_names() {
 }
 
 std::string SweepPlan::plan_csv() const {
+  return plan_csv_of(*this, Shard{});
+}
+
+std::string plan_csv_of(const SweepPlan& plan, const Shard& shard) {
   std::string out = "run_index,run_id,config_hash\n";
-  for (const SweepRun& r : runs) out += fmt::format("{},{},{}\n", r.index, r.id, r.config_hash);
+  for (const SweepRun& r : plan.runs) {
+    if (shard.contains(r.index)) out += fmt::format("{},{},{}\n", r.index, r.id, r.config_hash);
+  }
   return out;
 }
 
@@ -181,6 +187,11 @@ SweepPlan parse_sweep(const std::string& toml_text, const std::string& source) {
                          "an unknown key");
       const auto name = (*table)[key].value<std::string>();
       if (!name) throw InputError("sweep.name", "a string", toml_type_name(*table->get(key)));
+      // It titles the report, which refuses a longer one (a field's bound, 255 bytes).
+      if (name->size() > 255) {
+        throw InputError("sweep.name", "a name of at most 255 bytes",
+                         fmt::format("{} bytes", name->size()));
+      }
       plan.name = *name;
     }
   }

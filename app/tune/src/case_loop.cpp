@@ -24,6 +24,9 @@ CaseEnd run_case(const CaseRun& run, CaseRecorder& recorder) {
   const core::ContainedProblem problem(simulation_problem, config.simulation.penalty,
                                        log_first_failure(run.case_number));
   core::BatchEvaluator evaluator(problem, run.threads);
+  // A stop gives up the VSS-GA's generation in hand (the step's strong guarantee keeps the
+  // state before it); pagmo's state cannot be rolled back, so a baseline ends its generation.
+  if (!is_baseline(config)) evaluator.stop_when(run.stop.flag());
   const ga::SearchSpace original = make_ga_config(config).space;
   CaseProgress progress(config, original, run.case_number, run.cases_after, run.display);
   const TuningCase::Observer observer = [&progress](const ga::GenerationRecord& r) {
@@ -31,10 +34,16 @@ CaseEnd run_case(const CaseRun& run, CaseRecorder& recorder) {
   };
 
   std::optional<ResumePoint> resume = recorder.resume_point();
-  const std::unique_ptr<TuningCase> tuning_case =
-      resume
-          ? start_tuning_case(config, problem, evaluator, &resume->contents, resume->name, observer)
-          : start_tuning_case(config, problem, evaluator, nullptr, {}, observer);
+  std::unique_ptr<TuningCase> tuning_case;
+  try {
+    tuning_case = resume ? start_tuning_case(config, problem, evaluator, &resume->contents,
+                                             resume->name, observer)
+                         : start_tuning_case(config, problem, evaluator, nullptr, {}, observer);
+  } catch (const core::BatchStopped&) {  // in generation 0: no state yet
+    run.display.close_line();
+    recorder.stopped_before_start();
+    return CaseEnd::Stopped;
+  }
   if (resume) progress.resumed(tuning_case->state().evaluations);
   recorder.started(*tuning_case, resume.has_value());
   resume.reset();  // a resumed state lives in the case now
@@ -48,7 +57,11 @@ CaseEnd run_case(const CaseRun& run, CaseRecorder& recorder) {
       return CaseEnd::Stopped;
     }
     if (tuning_case->finished()) break;
-    tuning_case->step(observer);
+    try {
+      tuning_case->step(observer);
+    } catch (const core::BatchStopped&) {
+      continue;  // the state is the one before the step: the stop above checkpoints it
+    }
     recorder.stepped(*tuning_case);
   }
   // The live line stays open through what the recorder does (the plots): finish_case replaces

@@ -107,6 +107,12 @@ class CaseDirectory final : public CaseRecorder {
     if (due) save(tuning_case);
   }
 
+  void stopped_before_start() override {
+    if (!options_.quiet)
+      spdlog::warn("stopped in generation 0 of case {}; resume with: vssga tune --resume {}",
+                   owner_.case_number, run_dir_.string());
+  }
+
   void stopped(const TuningCase& tuning_case, std::size_t failures) override {
     const ga::GaState& state = tuning_case.state();
     if (state.next_generation != saved_generation_) save(tuning_case);
@@ -182,6 +188,7 @@ class CaseStates final : public CaseRecorder {
   void started(const TuningCase&, bool) override {}
   void stepped(const TuningCase&) override {}
   void stopped(const TuningCase&, std::size_t) override {}
+  void stopped_before_start() override {}
   bool finished(const TuningCase& tuning_case, const sim::Simulator&) override {
     cases_.push_back({case_number_, tuning_case.state()});
     return true;

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vssga/app/io/count_text.hpp"  // count_of
 #include "vssga/app/report/report_input.hpp"
 
 namespace vssga::app {
@@ -19,9 +20,6 @@ namespace vssga::app {
 
 /// "median [q1, q3]" of a sample (one decimal when `integer`, else format_ev), "-" when empty.
 [[nodiscard]] std::string median_iqr(const std::vector<double>& values, bool integer);
-
-/// "1 arm", "2 arms": a count and its noun (`noun` singular, plural by a trailing "s").
-[[nodiscard]] std::string count_of(std::size_t n, std::string_view noun);
 
 /// A file-name stem from a group label: letters, digits and '.' kept, every other run of
 /// characters one '_' ("case 1, integrator euler" -> "case_1_integrator_euler"); "all" when
@@ -37,8 +35,16 @@ namespace vssga::app {
 /// path kept to one line of the report.
 [[nodiscard]] std::string controls_as_spaces(std::string text);
 
+/// `text` (a user's: a sweep name, an axis value, a run id, a path) as Markdown that shows it
+/// as it is and does nothing else: every character that Markdown or its HTML could read as
+/// markup (\ ` * _ [ ] < > ! | # & ~ $) backslash-escaped, control characters as spaces, the
+/// invisible characters that reorder or hide text (bidi overrides and isolates such as U+202E,
+/// zero-width characters, U+FEFF) and bytes that are not UTF-8 as U+FFFD. The one helper for
+/// every user text that reaches report.md; never inside a code span, where a backslash shows.
+[[nodiscard]] std::string markdown_text(std::string_view text);
+
 /// For merged sweeps (`vssga report --with`), the paragraph that names the directories and
-/// their runs; "" for one sweep. Control characters of a path print as spaces.
+/// their runs; "" for one sweep. The paths go through markdown_text.
 [[nodiscard]] std::string sources_paragraph(const SweepResults& sweep);
 
 }  // namespace vssga::app

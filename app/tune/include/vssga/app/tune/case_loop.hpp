@@ -39,6 +39,9 @@ class CaseRecorder {
   /// On a stop request before the case finished (the display's live line already ended);
   /// `failures`: evaluations of this session given the penalty.
   virtual void stopped(const TuningCase& tuning_case, std::size_t failures) = 0;
+  /// On a stop request during generation 0 of a new case: there is no state to keep (a resume
+  /// starts the case again).
+  virtual void stopped_before_start() = 0;
   /// Once the case has run its last generation, on the simulator of its best gains. Returns
   /// false when a stop request interrupted what it does: the case then ends as stopped.
   [[nodiscard]] virtual bool finished(const TuningCase& tuning_case,
