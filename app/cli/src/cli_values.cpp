@@ -72,4 +72,17 @@ sim::JointVector parse_per_axis(std::string_view text, std::string_view argument
   return Eigen::Map<const sim::JointVector>(values.data());
 }
 
+sim::Gains parse_gains(std::string_view kp_text, std::string_view kv_text) {
+  sim::Gains gains;
+  gains.kp = parse_per_axis(kp_text, "--kp");
+  gains.kv = parse_per_axis(kv_text, "--kv");
+  for (int i = 0; i < 6; ++i) {
+    if (!(gains.kp[i] > 0))
+      throw core::InputError("--kp", "gains > 0", core::format_number(gains.kp[i]));
+    if (!(gains.kv[i] > 0))
+      throw core::InputError("--kv", "gains > 0", core::format_number(gains.kv[i]));
+  }
+  return gains;
+}
+
 }  // namespace vssga::app

@@ -33,15 +33,7 @@ struct ScanArguments {
 };
 
 int run_scan(const ScanArguments& args) {
-  sim::Gains base;
-  base.kp = parse_per_axis(args.kp, "--kp");
-  base.kv = parse_per_axis(args.kv, "--kv");
-  for (int i = 0; i < 6; ++i) {
-    if (!(base.kp[i] > 0))
-      throw core::InputError("--kp", "gains > 0", core::format_number(base.kp[i]));
-    if (!(base.kv[i] > 0))
-      throw core::InputError("--kv", "gains > 0", core::format_number(base.kv[i]));
-  }
+  const sim::Gains base = parse_gains(args.kp, args.kv);
   const ScanAxis x = ScanAxis::parse(args.x, "--x");
   const ScanAxis y = ScanAxis::parse(args.y, "--y");
   // The case as a tuning run of the configuration has it (simulation, trajectory, model error).

@@ -33,15 +33,7 @@ struct SimulateArguments {
 };
 
 void run_simulate(const SimulateArguments& args) {
-  sim::Gains gains;
-  gains.kp = parse_per_axis(args.kp, "--kp");
-  gains.kv = parse_per_axis(args.kv, "--kv");
-  for (int i = 0; i < 6; ++i) {
-    if (!(gains.kp[i] > 0))
-      throw core::InputError("--kp", "gains > 0", core::format_number(gains.kp[i]));
-    if (!(gains.kv[i] > 0))
-      throw core::InputError("--kv", "gains > 0", core::format_number(gains.kv[i]));
-  }
+  const sim::Gains gains = parse_gains(args.kp, args.kv);
   SingleSimulationSettings settings;
   settings.case_number = args.case_number;
   settings.integrator = args.integrator;

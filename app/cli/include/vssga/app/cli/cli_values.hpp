@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "vssga/sim/controller.hpp"
 #include "vssga/sim/types.hpp"
 
 namespace vssga::app {
@@ -20,5 +21,8 @@ namespace vssga::app {
 
 /// One number (applied to all six axes) or six, e.g. for --kp.
 [[nodiscard]] sim::JointVector parse_per_axis(std::string_view text, std::string_view argument);
+
+/// The gains of --kp and --kv (parse_per_axis each), every one > 0; errors name the flag.
+[[nodiscard]] sim::Gains parse_gains(std::string_view kp_text, std::string_view kv_text);
 
 }  // namespace vssga::app
