@@ -1074,13 +1074,13 @@ struct NoTrace {
   void record(const TracePoint<T>&) {}
 };
 
-/// The desired motion of servo step `step`: the simulator's table, or computed for a run too
-/// long to tabulate (the same values either way).
-inline DesiredPoint desired_point(const RunInputs& in, std::size_t step) {
+/// The desired motion of servo step `step`: the simulator's table, or computed into `buffer`
+/// for a run too long to tabulate (the same values either way).
+inline const DesiredPoint& desired_point(const RunInputs& in, std::size_t step,
+                                         DesiredPoint& buffer) {
   if (in.desired != nullptr) return in.desired[step];
-  DesiredPoint point;
-  in.desired_at(in.desired_context, step, point);
-  return point;
+  in.desired_at(in.desired_context, step, buffer);
+  return buffer;
 }
 
 /// Simulator::run for LaneTraits<T>::kLanes gain sets at once (gains[k * 12 ..] for lane k):
@@ -1149,7 +1149,8 @@ inline void run(const RunInputs& in, const double* gains, RunScratch<T>& ws, Lan
   };
   if constexpr (kTrace) {
     // At t = 0 the arm is at the path's start (IK): the actual position is the desired one.
-    const DesiredPoint start = desired_point(in, 0);
+    DesiredPoint buffer;
+    const DesiredPoint& start = desired_point(in, 0, buffer);
     record(0.0, start.position, broadcast<T>(start.position));
   }
   Mask active = Tr::all_true();
@@ -1167,6 +1168,7 @@ inline void run(const RunInputs& in, const double* gains, RunScratch<T>& ws, Lan
   }
   int samples = 0;
   const KernelModel& plant = *in.plant;
+  DesiredPoint desired_buffer;  // used only for a run too long to tabulate
   for (std::size_t step = 0; step < in.servo_steps && any_of(active); ++step) {
     const double t = static_cast<double>(step) * period;
     // Measure (step 0's measurement is taken above), estimate, control, clip, delay.
@@ -1182,8 +1184,8 @@ inline void run(const RunInputs& in, const double* gains, RunScratch<T>& ws, Lan
     const bool direct = servo.delay_periods == 0 && !servo.limit_torque;
     T* const request = direct ? tau : requested;
     T position_norm;
-    const Mask singular = control(in, angles, velocity, desired_point(in, step), kv, kp,
-                                  ws.controller, request, position_norm);
+    const Mask singular = control(in, angles, velocity, desired_point(in, step, desired_buffer),
+                                  kv, kp, ws.controller, request, position_norm);
     stop(active & singular, DivergenceReason::SingularJacobian, t);
     stop(active & !(position_norm <= T(in.divergence_bound_m)), DivergenceReason::ErrorBound, t);
     if (!any_of(active)) break;
@@ -1228,7 +1230,7 @@ inline void run(const RunInputs& in, const double* gains, RunScratch<T>& ws, Lan
     }
     if (!sample && !traced) continue;
 
-    const DesiredPoint desired = desired_point(in, step + 1);
+    const DesiredPoint& desired = desired_point(in, step + 1, desired_buffer);
     DynamicsScratch<T>& dyn = ws.controller.dynamics;
     joint_trig(plant, q, dyn.trig);
     forward_kinematics(plant, dyn.trig, dyn.frames);
