@@ -9,6 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -335,6 +336,100 @@ std::map<std::string, std::string> contents_of(const fs::path& dir) {
   std::map<std::string, std::string> out;
   for (const std::string& f : test::files_in(dir)) out[f] = test::read_file(dir / f);
   return out;
+}
+
+TEST_CASE(
+    "faults: a finished run with a file missing or unreadable is never counted as done: tune "
+    "refuses it naming the file, a sweep runs it again") {
+  test::TempTree dir("damaged");
+  SUBCASE("tune --resume and tune --force refuse a finished case without one of its files") {
+    const fs::path run = reference_run(dir, "run", test::tiny_tune_config(8, 3));
+    // Each file a finished case holds besides best.json, the plots aside; one missing, and
+    // one that is a directory instead of a file.
+    for (const char* name :
+         {"history.csv", "transitions.csv", "timing.csv", "best_trajectory.csv", "history.csv/"}) {
+      const std::string file(name);
+      const bool as_directory = file.back() == '/';
+      const fs::path path = run / "case1" / (as_directory ? file.substr(0, file.size() - 1) : file);
+      const std::string bytes = test::read_file(path);
+      fs::remove(path);
+      if (as_directory) fs::create_directory(path);
+      const std::map<std::string, std::string> before = contents_of(run);
+      INFO("file " << name);
+      for (const bool force : {false, true}) {
+        std::vector<std::string> args =
+            force ? tune_args(dir.path() / "run.toml", run) : resume_args(run);
+        if (force) args.push_back("--force");
+        const test::RunResult r = test::run_vssga(args);
+        CHECK(r.status == 2);
+        CHECK(r.err == fmt::format("vssga: error: {}: expected a file of the finished case (its "
+                                   "best.json is there), found none: the case is damaged; "
+                                   "remove the directory \"{}\" to run it again\n",
+                                   path.string(), (run / "case1").string()));
+        CHECK(contents_of(run) == before);  // refused before anything is written
+      }
+      if (as_directory) fs::remove(path);
+      std::ofstream(path, std::ios::binary) << bytes;
+    }
+    // Once the damaged case is removed, a resume runs it again, to the same files.
+    fs::remove_all(run / "case1");
+    const fs::path whole = reference_run(dir, "whole", test::tiny_tune_config(8, 3));
+    const test::RunResult again = test::run_vssga(resume_args(run));
+    REQUIRE_MESSAGE(again.status == 0, again.err);
+    check_same_results(whole, run);
+  }
+  SUBCASE("a sweep reruns a damaged run, with and without --force, to the same results") {
+    const std::string sweep = test::tiny_sweep_toml(3);
+    const fs::path spec = dir.write("sweep.toml", sweep);
+    const auto sweep_args = [&](const fs::path& out) {
+      return std::vector<std::string>{"sweep",      "--config", spec.string(), "--out",
+                                      out.string(), "--quiet",  "--threads",   "2"};
+    };
+    const fs::path whole = dir.path() / "whole";
+    REQUIRE(test::run_vssga(sweep_args(whole)).status == 0);
+    const fs::path out = dir.path() / "out";
+    REQUIRE(test::run_vssga(sweep_args(out)).status == 0);
+    const fs::path runs = out / "runs";
+    std::vector<fs::path> run_dirs;
+    for (const auto& entry : fs::directory_iterator(runs)) run_dirs.push_back(entry.path());
+    std::sort(run_dirs.begin(), run_dirs.end());
+    REQUIRE(run_dirs.size() == 4);
+    const auto case_of = [](const fs::path& run_dir) {
+      for (const auto& entry : fs::directory_iterator(run_dir)) {
+        if (entry.is_directory()) return entry.path();
+      }
+      return fs::path();
+    };
+    // The damage: a history.csv removed, a transitions.csv removed, a history of its header
+    // only, a best.json cut short.
+    const auto damage = [&] {
+      fs::remove(case_of(run_dirs[0]) / "history.csv");
+      fs::remove(case_of(run_dirs[1]) / "transitions.csv");
+      const fs::path history = case_of(run_dirs[2]) / "history.csv";
+      const std::string text = test::read_file(history);
+      std::ofstream(history, std::ios::binary | std::ios::trunc)
+          << text.substr(0, text.find('\n') + 1);
+      const fs::path best = case_of(run_dirs[3]) / "best.json";
+      const std::string json = test::read_file(best);
+      std::ofstream(best, std::ios::binary | std::ios::trunc) << json.substr(0, json.size() / 2);
+    };
+    for (const bool force : {false, true}) {
+      INFO("--force " << force);
+      damage();
+      std::vector<std::string> args = sweep_args(out);
+      if (force) args.push_back("--force");
+      const test::RunResult r = test::run_vssga(args);
+      REQUIRE_MESSAGE(r.status == 0, r.err);
+      for (const fs::path& run_dir : run_dirs) {
+        CHECK(r.err.find(fmt::format("sweep: {} is damaged (", run_dir.string())) !=
+              std::string::npos);
+      }
+      CHECK(r.err.find("removed, run again") != std::string::npos);
+      check_same_results(whole, out, sweep_deterministic);
+      CHECK(test::read_file(out / "results_deterministic.csv") ==
+            test::read_file(whole / "results_deterministic.csv"));
+    }
+  }
 }
 
 TEST_CASE(

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <utility>
 #include <vector>
 
 #include "named_filesystem_errors.hpp"
@@ -12,6 +13,7 @@
 #include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/io/text_file.hpp"
 #include "vssga/app/tune/best_record.hpp"
+#include "vssga/app/tune/tune_runner.hpp"
 #include "vssga/core/atomic_file.hpp"
 #include "vssga/core/error.hpp"
 
@@ -81,6 +83,7 @@ SweepDirectory::SweepDirectory(const SweepPlan& plan, const std::string& sweep_t
   const fs::path runs = dir_ / layout::kRuns;
   const fs::path plan_path = dir_ / layout::kPlan;
   std::vector<fs::path> discarded;
+  std::vector<std::pair<fs::path, std::string>> damaged;  // run directory, why
   named_filesystem_errors(argument, [&] {
     std::error_code ec;
     const fs::file_status status = fs::symlink_status(dir_, ec);
@@ -145,22 +148,29 @@ SweepDirectory::SweepDirectory(const SweepPlan& plan, const std::string& sweep_t
         continue;
       }
       const fs::path case_path = case_dir_of(run_path, run);
-      // Finished only with its summary too (written after best.json): a run killed between
-      // the two is run again, which skips its finished case and writes the summary.
-      if (fs::exists(case_path / layout::kBest) &&
-          fs::exists(run_path / layout::kSummaryMarkdown) &&
-          fs::exists(run_path / layout::kSummaryCsv)) {
+      // A run whose case has best.json is finished only when its files are complete and can be
+      // read: one that is not (a history.csv removed, a truncated best.json) is damaged, and
+      // with no checkpoint left it cannot be finished again; it is removed and run again, never
+      // counted as done. Finished also needs its summary (written after best.json): a run
+      // killed between the two is run again, which skips its finished case and writes it.
+      if (fs::exists(fs::symlink_status(case_path / layout::kBest, ec))) {
         try {
+          if (const auto missing = missing_case_file(case_path)) {
+            throw InputError(missing->string(), "a file of the finished case", "none");
+          }
           const BestRecord best = read_best_record(case_path / layout::kBest, argument);
           if (best.config_hash == run.config_hash) {
-            rows_[run.index] = read_run_row(plan, run, run_path, best);
-            progress_[run.index] = RunProgress::Finished;
-            continue;
+            SweepRow row = read_run_row(plan, run, run_path, best);
+            if (fs::exists(run_path / layout::kSummaryMarkdown) &&
+                fs::exists(run_path / layout::kSummaryCsv)) {
+              rows_[run.index] = std::move(row);
+              progress_[run.index] = RunProgress::Finished;
+              continue;
+            }
           }
         } catch (const InputError& e) {
-          // Not Finished: the run is done again, and fails there, named, if it still cannot be
-          // read; the other runs go on.
-          spdlog::warn("sweep: {} cannot be read ({}): run again", run_path.string(), e.what());
+          damaged.emplace_back(run_path, e.what());
+          continue;
         }
       }
       if (fs::exists(case_path / layout::kCheckpoint))
@@ -177,6 +187,10 @@ SweepDirectory::SweepDirectory(const SweepPlan& plan, const std::string& sweep_t
     remove_temporary_directories(runs);
     for (const fs::path& run_path : discarded) {
       spdlog::warn("sweep: discarding {} (a run of another configuration)", run_path.string());
+      fs::remove_all(run_path);
+    }
+    for (const auto& [run_path, why] : damaged) {
+      spdlog::warn("sweep: {} is damaged ({}): removed, run again", run_path.string(), why);
       fs::remove_all(run_path);
     }
     core::write_file_atomically(dir_ / layout::kSweepFile, sweep_text);

@@ -27,13 +27,22 @@ namespace vssga::app {
 namespace {
 
 /// A finished case's best.json must come from this configuration; anything else in the
-/// directory (an edited config.toml, a copied case) would be silently mixed in otherwise.
+/// directory (an edited config.toml, a copied case) would be silently mixed in otherwise. Its
+/// other files must be there too: a case without its history is never counted as done (there
+/// is no checkpoint left to write it from), it is refused naming the file.
 void check_finished_case(const std::filesystem::path& best_path, const std::string& hash) {
   const std::string found = read_best_record(best_path, "--resume").config_hash;
   if (found != hash) {
     throw core::InputError(best_path.string(),
                            fmt::format("a case of this configuration (hash {})", hash),
                            fmt::format("hash {}", found));
+  }
+  const std::filesystem::path case_dir = best_path.parent_path();
+  if (const auto missing = missing_case_file(case_dir)) {
+    throw core::InputError(
+        missing->string(), "a file of the finished case (its best.json is there)",
+        fmt::format("none: the case is damaged; remove the directory \"{}\" to run it again",
+                    case_dir.string()));
   }
 }
 
@@ -223,6 +232,16 @@ CaseRun case_run(const TuneConfig& config, const sim::RobotModel& robot,
 }
 
 }  // namespace
+
+std::optional<std::filesystem::path> missing_case_file(const std::filesystem::path& case_dir) {
+  for (const char* name :
+       {layout::kHistory, layout::kTransitions, layout::kTiming, layout::kBestTrajectory}) {
+    std::error_code ec;
+    const std::filesystem::path path = case_dir / name;
+    if (!std::filesystem::is_regular_file(std::filesystem::symlink_status(path, ec))) return path;
+  }
+  return std::nullopt;
+}
 
 int run_lanes(const TuneConfig& config, std::optional<int> lanes, std::string_view option) {
   const int width = lanes.value_or(static_cast<int>(config.simulation.lanes));

@@ -49,6 +49,13 @@ struct TuneRunOptions {
 [[nodiscard]] int run_lanes(const TuneConfig& config, std::optional<int> lanes,
                             std::string_view option);
 
+/// The files a finished case (one with best.json) holds besides best.json, the plots aside
+/// (optional: gnuplot may be missing): written before best.json, so a case that lacks one was
+/// damaged after it finished. Returns the first missing one (or one that is not a regular
+/// file), nothing when the case is complete.
+[[nodiscard]] std::optional<std::filesystem::path> missing_case_file(
+    const std::filesystem::path& case_dir);
+
 /// Exit status of a run: 0 when every case finished, 130 when stopped (options.stop, or the
 /// test hook) after writing a checkpoint.
 int run_tuning(const TuneConfig& config, const std::filesystem::path& run_dir,
