@@ -1,6 +1,12 @@
 """evaluate() == simulate() == `vssga simulate --json`, bit for bit, for any threads/lanes."""
 
+import os
+import signal
+import threading
+import time
+
 import numpy as np
+import pytest
 
 import vssga
 from conftest import cli_json, per_axis
@@ -67,3 +73,35 @@ def test_simulate_trace():
 def test_empty_batch():
     ev, diverged = vssga.evaluate(np.zeros((0, 12)), 1)
     assert ev.shape == (0,) and diverged.shape == (0,)
+
+
+def test_sigint_stops_a_long_batch_within_a_chunk():
+    # 6000 rows take about 25 s on one thread; Ctrl-C is honoured within a chunk (one
+    # simulation a thread), for one thread and scalar lanes as for two threads.
+    gains = np.tile([200.0] * 6 + [10000.0] * 6, (6000, 1))
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        for kwargs in ({"threads": 1, "lanes": 1}, {"threads": 2}):
+            timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+            start = time.monotonic()
+            timer.start()
+            try:
+                with pytest.raises(KeyboardInterrupt):
+                    vssga.evaluate(gains, 1, **kwargs)
+            finally:
+                timer.join()
+            assert time.monotonic() - start < 5, kwargs
+        # The module is usable afterwards, its results unchanged.
+        ev, _ = vssga.evaluate(GAINS, 1, threads=1)
+        assert np.array_equal(ev, vssga.evaluate(GAINS, 1, threads=2)[0])
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def test_an_array_too_large_to_copy_is_a_memory_error_naming_gains():
+    # Broadcast views take no memory; their float64 copies would (89 GiB and 894 GiB).
+    for view in (np.broadcast_to(np.ones(12), (10**9, 12)),
+                 np.broadcast_to(np.ones(12, dtype=np.int64), (10**10, 12))):
+        with pytest.raises(MemoryError, match=r"^gains: expected an array whose float64 copy "
+                                              r"fits in memory, found shape \(10+, 12\)"):
+            vssga.evaluate(view, 1)

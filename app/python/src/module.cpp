@@ -19,6 +19,7 @@
 #include <condition_variable>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <optional>
 #include <sstream>
@@ -83,7 +84,22 @@ py::array_t<double, py::array::c_style> real_array(const py::handle& obj, const 
         name, "an array of real numbers (float or integer dtype)",
         "dtype " + py::str(a.dtype()).cast<std::string>() + " of shape " + shape_text(a));
   }
-  return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+  // The float64 copy that the evaluators read: numpy makes it (when `a` is not one already),
+  // so a copy too large for memory (a broadcast view of 10^9 rows) is a MemoryError naming the
+  // argument, not pybind11's "cannot create a pybind11::array_t from a nullptr".
+  py::object copy;
+  try {
+    copy = py::module_::import("numpy").attr("ascontiguousarray")(a, py::arg("dtype") = "float64");
+  } catch (py::error_already_set& e) {
+    if (!e.matches(PyExc_MemoryError)) throw;
+    const double gib = static_cast<double>(a.size()) * 8.0 / (1024.0 * 1024.0 * 1024.0);
+    const std::string message = fmt::format(
+        "{}: expected an array whose float64 copy fits in memory, found shape {} ({:.3g} GiB)",
+        name, shape_text(a), gib);
+    PyErr_SetString(PyExc_MemoryError, message.c_str());
+    throw py::error_already_set();
+  }
+  return py::array_t<double, py::array::c_style>::ensure(copy);
 }
 
 /// A 6-vector: `obj` of shape (6,). Non-finite values refused naming `name`.
@@ -197,6 +213,9 @@ py::dict simulate(int case_number, const py::object& kp, const py::object& kv,
   return d;
 }
 
+bool run_interruptible(const std::function<void()>& work, app::StopSource& stop);
+[[noreturn]] void raise_interrupt(bool pending);
+
 py::tuple evaluate(const py::object& gains_obj, int case_number, std::int64_t threads, int lanes,
                    const app::SingleSimulationSettings& settings) {
   const auto gains = real_array(gains_obj, "gains");
@@ -223,12 +242,24 @@ py::tuple evaluate(const py::object& gains_obj, int case_number, std::int64_t th
   py::array_t<bool> diverged(static_cast<py::ssize_t>(n));
   if (n > 0) {
     std::vector<core::EvaluationResult> results(n);
-    {
-      py::gil_scoped_release release;
-      core::BatchEvaluator evaluator(
-          problem, threads == 0 ? core::default_thread_count() : static_cast<std::size_t>(threads));
-      evaluator.evaluate(std::span(data, n * kGainCount), results);
-    }
+    // On a thread of its own while this one polls for signals, like tune: Ctrl-C sets the
+    // evaluator's stop flag, so the batch ends within one chunk a thread (its results unused)
+    // and KeyboardInterrupt is raised.
+    app::StopSource stop;
+    bool stopped = false;
+    const bool pending = run_interruptible(
+        [&] {
+          core::BatchEvaluator evaluator(problem, threads == 0 ? core::default_thread_count()
+                                                               : static_cast<std::size_t>(threads));
+          evaluator.stop_when(&stop.flag());
+          try {
+            evaluator.evaluate(std::span(data, n * kGainCount), results);
+          } catch (const core::BatchStopped&) {
+            stopped = true;
+          }
+        },
+        stop);
+    if (pending || stopped) raise_interrupt(pending);
     for (std::size_t i = 0; i < n; ++i) {
       ev.mutable_at(static_cast<py::ssize_t>(i)) = results[i].cost;
       diverged.mutable_at(static_cast<py::ssize_t>(i)) = results[i].penalized;
@@ -624,7 +655,9 @@ Returns (Ev, diverged): arrays of shape (N,), float64 and bool; a diverged run's
 penalty (1000). Ev[i] equals simulate(case, kp=gains[i, 6:], kv=gains[i, :6])["Ev"] and the
 "Ev" of `vssga simulate --json` bit for bit.
 Raises ValueError naming "gains" and the shape or dtype found for a wrong array, or the row
-and column of a non-finite or non-positive gain.
+and column of a non-finite or non-positive gain; MemoryError naming "gains" when its float64
+copy does not fit in memory (a broadcast view of 10^9 rows). Ctrl-C stops the batch within
+one simulation a thread and raises KeyboardInterrupt.
 
 For scipy.optimize.differential_evolution(vectorized=True), whose batch is (12, S):
     lambda x: vssga.evaluate(x.T, 1)[0].)doc");
