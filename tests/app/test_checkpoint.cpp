@@ -1,7 +1,12 @@
 // Checkpoints: exact round trip; another configuration, a truncated or corrupted file refused.
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 
+#include <chrono>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -113,4 +118,79 @@ TEST_CASE(
     CHECK(line == canonical.substr(0, canonical.size() - 1) + ",\"cache\":" + cache + "}");
     CHECK(app::read_checkpoint_contents(copy, {hash, 1}).baseline_state == baseline);
   }
+}
+
+TEST_CASE("checkpoint policy: due after the interval and ten times the last write's time") {
+  using std::chrono::milliseconds;
+  using std::chrono::nanoseconds;
+  using std::chrono::seconds;
+  // An interval of zero: after every generation, whatever the write took.
+  CHECK(app::checkpoint_due(nanoseconds(0), seconds(5), milliseconds(0)));
+  // A small checkpoint: the interval decides.
+  CHECK_FALSE(app::checkpoint_due(milliseconds(1999), milliseconds(1), milliseconds(2000)));
+  CHECK(app::checkpoint_due(milliseconds(2000), milliseconds(1), milliseconds(2000)));
+  // A large one (a write of 1 s): ten times its write time.
+  CHECK_FALSE(app::checkpoint_due(milliseconds(9999), seconds(1), milliseconds(2000)));
+  CHECK(app::checkpoint_due(seconds(10), seconds(1), milliseconds(2000)));
+  CHECK(app::checkpoint_due(seconds(10), seconds(1), milliseconds(10000)));
+  CHECK_FALSE(app::checkpoint_due(seconds(10), seconds(1), milliseconds(10001)));
+}
+
+TEST_CASE("checkpoint policy: the bytes written stay linear in the run as its cache grows") {
+  // A model of the run of issue 25 (population 1000, 999 generations): each generation adds
+  // 1000 evaluations (about 800 bytes each) to the checkpoint and takes 50 ms; the disk writes
+  // 200 MB/s. A fixed 2 s interval writes bytes that grow with the square of the run; the
+  // policy keeps the writes' time within a tenth of the run, and the bytes with it.
+  using std::chrono::duration_cast;
+  using std::chrono::nanoseconds;
+  const double bytes_per_generation = 1000 * 800.0, write_speed = 200e6;
+  const nanoseconds generation = std::chrono::milliseconds(50);
+  for (const int generations : {999, 9999}) {
+    INFO("generations " << generations);
+    nanoseconds now{0}, saved_at{0}, last_write{0}, writing{0};
+    double written = 0;
+    for (int g = 1; g <= generations; ++g) {
+      now += generation;
+      if (!app::checkpoint_due(now - saved_at, last_write, app::kCheckpointInterval)) continue;
+      const double bytes = bytes_per_generation * g;
+      last_write = duration_cast<nanoseconds>(std::chrono::duration<double>(bytes / write_speed));
+      now += last_write;
+      writing += last_write;
+      written += bytes;
+      saved_at = now;
+    }
+    // Each write is followed by at least ten times its time of computing, so the writes take
+    // at most a tenth of the computing time, plus the last (the largest) write.
+    const nanoseconds computing = now - writing;
+    CHECK(writing <= computing / app::kCheckpointWriteFactor + last_write);
+    // So the bytes: at most what the disk writes in a tenth of the computing time, plus the
+    // last checkpoint's bytes; a fixed 2 s interval writes several times more.
+    const double seconds_computing = static_cast<double>(computing.count()) * 1e-9;
+    CHECK(written <= write_speed * seconds_computing / app::kCheckpointWriteFactor +
+                         bytes_per_generation * generations);
+    double fixed = 0;
+    for (int g = 40; g <= generations; g += 40) fixed += bytes_per_generation * g;
+    CHECK(fixed > 2 * written);
+  }
+}
+
+TEST_CASE("checkpoint policy: a run's results do not depend on its checkpoints") {
+  // The same run with a checkpoint after every generation and with the default policy: the
+  // same result files, bit for bit.
+  std::map<std::string, std::string> results[2];
+  for (const int interval_ms : {0, 2000}) {
+    test::ScratchDir scratch(fmt::format("checkpoint-policy-{}", interval_ms));
+    app::TuneRunOptions options;
+    options.quiet = true;
+    options.threads = 2;
+    options.checkpoint_interval = std::chrono::milliseconds(interval_ms);
+    REQUIRE(app::run_tuning(test::small_config(), scratch.path(), options) == 0);
+    for (const char* file : {"best.json", "history.csv", "transitions.csv"}) {
+      std::ifstream in(scratch.path() / "case1" / file, std::ios::binary);
+      results[interval_ms == 0 ? 0 : 1][file] = std::string(std::istreambuf_iterator<char>(in), {});
+    }
+    CHECK_FALSE(std::filesystem::exists(scratch.path() / "case1" / "checkpoint.vck"));
+  }
+  CHECK(results[0] == results[1]);
+  CHECK(results[0]["history.csv"].size() > 100);
 }

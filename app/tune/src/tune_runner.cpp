@@ -101,14 +101,18 @@ class CaseDirectory final : public CaseRecorder {
 
   // A checkpoint after the generation that finishes the case (so that a stop in the plots
   // resumes there), and otherwise once options.checkpoint_interval (by default
-  // kCheckpointInterval) has passed since the last one: a checkpoint holds the whole state, so
-  // one per generation would cost about 5 % of a default run. A case that counts evaluations
+  // kCheckpointInterval) and ten times the last write's time have passed since the last one
+  // (checkpoint_due): a checkpoint holds the whole state, so one per generation would cost
+  // about 5 % of a default run, and one every 2 s of a run whose cache grows large bytes that
+  // grow with the square of the run. A case that counts evaluations
   // (WorkUnit) waits besides for a population's worth of them since its last checkpoint: sea
   // makes one offspring a generation, about 20 000 in a default run. A stop writes one too.
   void stepped(const TuningCase& tuning_case) override {
     const bool due = [&] {
       if (tuning_case.finished()) return true;
-      if (std::chrono::steady_clock::now() - saved_at_ < options_.checkpoint_interval) return false;
+      if (!checkpoint_due(std::chrono::steady_clock::now() - saved_at_, save_took_,
+                          options_.checkpoint_interval))
+        return false;
       return unit_ == WorkUnit::Generation ||
              tuning_case.state().evaluations - saved_evaluations_ >=
                  static_cast<std::size_t>(config_.ga.population);
@@ -169,10 +173,12 @@ class CaseDirectory final : public CaseRecorder {
  private:
   void save(const TuningCase& tuning_case) {
     const ga::GaState& s = tuning_case.state();
+    const auto start = std::chrono::steady_clock::now();
     write_checkpoint(checkpoint_, s, owner_, tuning_case.saved_state());
     saved_generation_ = s.next_generation;
     saved_evaluations_ = s.evaluations;
     saved_at_ = std::chrono::steady_clock::now();
+    save_took_ = saved_at_ - start;
   }
 
   const TuneConfig& config_;
@@ -186,6 +192,7 @@ class CaseDirectory final : public CaseRecorder {
   int saved_generation_ = 0;
   std::size_t saved_evaluations_ = 0;
   std::chrono::steady_clock::time_point saved_at_;
+  std::chrono::nanoseconds save_took_{0};  // how long the last checkpoint's write took
 };
 
 /// An in-memory run's cases: the final state of each, nothing written.

@@ -22,6 +22,26 @@ namespace vssga::app {
 /// when it stops; the results are the same bits whichever checkpoint a resume starts from.
 inline constexpr std::chrono::milliseconds kCheckpointInterval{2000};
 
+/// The wait after a checkpoint, in multiples of the time its write took: a checkpoint holds
+/// the whole evaluation cache, which grows with the run, so a fixed interval would write
+/// bytes that grow with the square of the run (10^6 evaluations of a 0.1 s motion: 7.85 GB).
+inline constexpr int kCheckpointWriteFactor = 10;
+
+/// The checkpoint policy of a running case, a pure function: whether the next checkpoint is
+/// due `since_last` after the end of the last one, whose write took `last_write`. Due once
+/// both `interval` and kCheckpointWriteFactor x `last_write` have passed; an interval of zero
+/// is one after every generation (what was asked). So with an interval > 0 each write is
+/// followed by at least ten times its time of computing: the writes of a case take at most a
+/// tenth of its computing time plus its last (largest) write, and the bytes written grow
+/// linearly with the run: at most the disk's write speed times a tenth of the computing time,
+/// plus the last checkpoint's size.
+[[nodiscard]] constexpr bool checkpoint_due(std::chrono::nanoseconds since_last,
+                                            std::chrono::nanoseconds last_write,
+                                            std::chrono::milliseconds interval) noexcept {
+  if (interval.count() <= 0) return true;
+  return since_last >= interval && since_last >= last_write * kCheckpointWriteFactor;
+}
+
 /// What a checkpoint belongs to: one case of one configuration. Reading refuses a checkpoint
 /// of anything else (another configuration, or a file copied from another case).
 struct CheckpointOwner {
