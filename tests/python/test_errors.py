@@ -88,3 +88,50 @@ def test_dynamics_overflow_names_the_fields():
                                          r"double precision, found a non-finite tau, coriolis, "
                                          r"jdot_qd \(the values overflow\)$"):
         vssga.dynamics(np.zeros(6), [1e200, 0, 0, 0, 0, 0])
+
+
+def test_numpy_values_are_accepted_and_bad_ones_named(tmp_path):
+    # numpy scalars and arrays where Python's would do: seeds, cases, threads, config values.
+    config = tiny_config()
+    config["ga"]["population"] = np.int64(config["ga"]["population"])
+    config["run"] = {"cases": np.array([1])}
+    a = vssga.tune(config, seed=np.uint64(3), threads=None, progress=False)
+    b = vssga.tune(tiny_config(), cases=np.array([1]), seed=3, threads=np.int64(1),
+                   progress=False)
+    assert a[1]["Ev"] == b[1]["Ev"]
+    assert vssga.evaluate(GOOD, np.int64(1))[0][0] == vssga.evaluate(GOOD, 1)[0][0]
+    # Out of range or of the wrong type: a ValueError naming the argument, no signature dump.
+    with pytest.raises(ValueError, match=r"^seed: expected an integer in 0\.\.9223372036854775807, "
+                                         r"found 9223372036854775808"):
+        vssga.tune(tiny_config(), seed=2**63, progress=False)
+    with pytest.raises(ValueError, match=r"^seed: expected an integer, found 1\.5"):
+        vssga.tune(tiny_config(), seed=1.5, progress=False)
+    with pytest.raises(ValueError, match=r"^threads: expected an integer, found 'x'"):
+        vssga.tune(tiny_config(), threads="x", progress=False)
+    # A bool is no case number, for evaluate as for tune.
+    with pytest.raises(ValueError, match=r"^case: expected an integer, found True"):
+        vssga.evaluate(GOOD, True)
+    with pytest.raises(ValueError, match=r"^cases: expected an integer, found True"):
+        vssga.tune(tiny_config(), cases=[True], progress=False)
+    # The robot file is robot=, not the command line's --robot.
+    with pytest.raises(ValueError, match=r"^robot"):
+        vssga.simulate(1, robot=str(tmp_path / "missing.json"))
+    with pytest.raises(ValueError, match=r"^robot"):
+        vssga.dynamics("qz", robot=str(tmp_path / "missing.json"))
+
+
+def test_read_run_names_what_it_cannot_read(tmp_path):
+    with pytest.raises(ValueError, match=r"^run_dir: .*config\.toml"):
+        vssga.read_run(tmp_path)  # no config.toml
+    (tmp_path / "config.toml").write_text("[run\n")
+    with pytest.raises(ValueError, match=r"^run_dir: .*config\.toml"):
+        vssga.read_run(tmp_path)  # not TOML
+    # Cases are checked before a path is built from them.
+    (tmp_path / "config.toml").write_text('[run]\ncases = ["../../etc"]\n')
+    with pytest.raises(ValueError, match=r"^run_dir: expected \[run\] cases of case numbers"):
+        vssga.read_run(tmp_path)
+    (tmp_path / "config.toml").write_text("[run]\ncases = [1]\n")
+    with pytest.raises(ValueError, match=r"^run_dir: expected the finished case 1"):
+        vssga.read_run(tmp_path)  # no case1/
+    with pytest.raises(TypeError, match=r"^run_dir: "):
+        vssga.read_run(42)

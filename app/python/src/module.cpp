@@ -576,7 +576,10 @@ PYBIND11_MODULE(_vssga, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const core::InputError& e) {
-      PyErr_SetString(PyExc_ValueError, e.what());
+      // The robot file is the command line's --robot and Python's robot= (load_robot).
+      std::string message = e.what();
+      if (message.starts_with("--robot")) message.erase(0, 2);
+      PyErr_SetString(PyExc_ValueError, message.c_str());
     }
   });
   const auto settings = [](std::string friction, std::string integrator, double servo_period_s,

@@ -22,13 +22,55 @@ import tomllib
 
 import numpy as np
 
-from ._vssga import __version__, _tune, dynamics, evaluate, flavour, simulate
+import functools
+
+from ._vssga import __version__, _tune, dynamics, flavour, simulate
+from ._vssga import evaluate as _evaluate
 
 __all__ = ["simulate", "evaluate", "dynamics", "tune", "read_run", "__version__", "flavour"]
 
 _HISTORY_FLOATS = ["best_ev", "pop_best_ev", "pop_mean_ev", "pop_median_ev", "pop_worst_ev"]
 _HISTORY_INTS = ["evaluations", "cache_hits", "diverged"]
 _GAIN_NAMES = [f"kv{i}" for i in range(1, 7)] + [f"kp{i}" for i in range(1, 7)]
+
+
+_INT64_MAX = 2**63 - 1
+
+
+def _integer(name, value, lo, hi):
+    """`value` (an int or a numpy integer, never a bool) as an int in lo..hi, else ValueError
+    naming the Python argument."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise ValueError(f"{name}: expected an integer, found {value!r} "
+                        f"(a {type(value).__name__})")
+    value = int(value)
+    if not lo <= value <= hi:
+        raise ValueError(f"{name}: expected an integer in {lo}..{hi}, found {value}")
+    return value
+
+
+def _plain(value):
+    """A config dict's values as the TOML types: numpy scalars and arrays become Python's."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, np.ndarray):
+        return _plain(value.tolist())
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.bool_):
+        return bool(value)
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, np.floating):
+        return float(value)
+    return value
+
+
+@functools.wraps(_evaluate)
+def evaluate(gains, case, **kwargs):
+    # A bool is not a case number (pybind11 alone took True for case 1); the range is checked
+    # by the module, in the command line's words.
+    return _evaluate(gains, _integer("case", case, -_INT64_MAX, _INT64_MAX), **kwargs)
 
 
 def _read_case(case_dir, case_number):
@@ -70,10 +112,30 @@ def read_run(run_dir):
 
     Returns a dict {case number: result}; see ``tune`` for the result's keys.
     """
+    if not isinstance(run_dir, (str, os.PathLike)):
+        raise TypeError(f"run_dir: expected a path, found a {type(run_dir).__name__}")
     run_dir = os.fspath(run_dir)
-    with open(os.path.join(run_dir, "config.toml"), "rb") as f:
-        cases = tomllib.load(f)["run"]["cases"]
-    return {c: _read_case(os.path.join(run_dir, f"case{c}"), c) for c in cases}
+    config = os.path.join(run_dir, "config.toml")
+    try:
+        with open(config, "rb") as f:
+            cases = tomllib.load(f).get("run", {}).get("cases", [1, 2, 3, 4])
+    except (OSError, tomllib.TOMLDecodeError, UnicodeDecodeError) as e:
+        raise ValueError(f"run_dir: expected a run directory of vssga tune with its "
+                         f"config.toml, found \"{config}\" ({e})") from None
+    if (not isinstance(cases, list) or not cases
+            or any(isinstance(c, bool) or not isinstance(c, int) or not 1 <= c <= 4
+                   for c in cases)):
+        raise ValueError(f"run_dir: expected [run] cases of case numbers 1-4 in \"{config}\", "
+                         f"found {cases!r}")
+    results = {}
+    for c in cases:
+        case_dir = os.path.join(run_dir, f"case{c}")
+        try:
+            results[c] = _read_case(case_dir, c)
+        except (OSError, ValueError, KeyError, TypeError) as e:
+            raise ValueError(f"run_dir: expected the finished case {c} in \"{case_dir}\", "
+                             f"found {type(e).__name__}: {e}") from None
+    return results
 
 
 def tune(config=None, *, cases=None, seed=None, generations=None, out=None, threads=0,
@@ -91,7 +153,7 @@ def tune(config=None, *, cases=None, seed=None, generations=None, out=None, thre
         refused unless force=True. None: nothing is written.
     resume: a run directory stopped earlier (Ctrl-C, a kill): continues it to the same result
         as the uninterrupted run; its config.toml decides everything (no other setting beside).
-    threads: evaluator threads (0: all cores); lanes: gain sets per SIMD batch (0: widest, 1:
+    threads: evaluator threads (0 or None: all cores); lanes: gain sets per SIMD batch (0: widest, 1:
         scalar, 2, 4, 8; None: the configuration's simulation.lanes, 0 by default). Results
         never depend on either.
     progress: a status line per case on stderr.
@@ -114,15 +176,23 @@ def tune(config=None, *, cases=None, seed=None, generations=None, out=None, thre
         out = os.fspath(out)
     if resume is not None:
         resume = os.fspath(resume)
+    if isinstance(config, dict):
+        config = _plain(config)
     if cases is not None:
-        cases = [cases] if isinstance(cases, int) else list(cases)
-    for name, values in (("cases", cases or []), ("seed", [seed] if seed is not None else []),
-                         ("generations", [generations] if generations is not None else [])):
-        for v in values:
-            if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
-                raise ValueError(f"{name}: expected an integer, found {v!r}")
-    if cases is not None:
-        cases = [int(c) for c in cases]
+        if isinstance(cases, np.ndarray):
+            cases = cases.ravel().tolist()
+        elif isinstance(cases, (list, tuple, range)):
+            cases = list(cases)
+        else:
+            cases = [cases]  # one case number (or a bad value, named below)
+        cases = [_integer("cases", c, 1, 4) for c in cases]
+    if seed is not None:
+        seed = _integer("seed", seed, 0, _INT64_MAX)
+    if generations is not None:
+        generations = _integer("generations", generations, 1, _INT64_MAX)
+    threads = 0 if threads is None else _integer("threads", threads, 0, 1024)
+    if lanes is not None:
+        lanes = _integer("lanes", lanes, 0, 8)
     results = _tune(config, cases, seed, generations, out, resume, force, threads, lanes,
                     progress, _stop_after_generation)
     if results is None:
