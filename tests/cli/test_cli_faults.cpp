@@ -344,10 +344,9 @@ TEST_CASE(
   test::TempTree dir("damaged");
   SUBCASE("tune --resume and tune --force refuse a finished case without one of its files") {
     const fs::path run = reference_run(dir, "run", test::tiny_tune_config(8, 3));
-    // Each file a finished case holds besides best.json, the plots aside; one missing, and
-    // one that is a directory instead of a file.
-    for (const char* name :
-         {"history.csv", "transitions.csv", "timing.csv", "best_trajectory.csv", "history.csv/"}) {
+    // Each file a finished case holds besides best.json, the plots and their data aside; one
+    // missing, and one that is a directory instead of a file.
+    for (const char* name : {"history.csv", "transitions.csv", "timing.csv", "history.csv/"}) {
       const std::string file(name);
       const bool as_directory = file.back() == '/';
       const fs::path path = run / "case1" / (as_directory ? file.substr(0, file.size() - 1) : file);
@@ -371,6 +370,14 @@ TEST_CASE(
       if (as_directory) fs::remove(path);
       std::ofstream(path, std::ios::binary) << bytes;
     }
+    // The plots' data is not a result: without best_trajectory.csv (as in a study committed
+    // under docs/study/) the case is still finished, and a resume leaves it as it is.
+    const fs::path trajectory = run / "case1" / "best_trajectory.csv";
+    fs::remove(trajectory);
+    const std::map<std::string, std::string> kept = contents_of(run);
+    const test::RunResult finished = test::run_vssga(resume_args(run));
+    CHECK_MESSAGE(finished.status == 0, finished.err);
+    CHECK(contents_of(run) == kept);
     // Once the damaged case is removed, a resume runs it again, to the same files.
     fs::remove_all(run / "case1");
     const fs::path whole = reference_run(dir, "whole", test::tiny_tune_config(8, 3));

@@ -241,8 +241,10 @@ CaseRun case_run(const TuneConfig& config, const sim::RobotModel& robot,
 }  // namespace
 
 std::optional<std::filesystem::path> missing_case_file(const std::filesystem::path& case_dir) {
-  for (const char* name :
-       {layout::kHistory, layout::kTransitions, layout::kTiming, layout::kBestTrajectory}) {
+  // best_trajectory.csv is left out with the plots it feeds: it is regenerated from best.json's
+  // gains, and the studies under docs/study/ do not keep it (their .gitignore), so that a
+  // committed sweep stays finished in a clone.
+  for (const char* name : {layout::kHistory, layout::kTransitions, layout::kTiming}) {
     std::error_code ec;
     const std::filesystem::path path = case_dir / name;
     if (!std::filesystem::is_regular_file(std::filesystem::symlink_status(path, ec))) return path;
