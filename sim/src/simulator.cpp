@@ -86,6 +86,20 @@ bool same_kinematics(const detail::KernelModel& x, const detail::KernelModel& y)
 
 using core::InputError;
 
+/// The desired motion at t = step * period as the kernels read it: the table's entries and a
+/// long run's per-step values come from here, so both are the same numbers.
+detail::DesiredPoint desired_point_at(const CaseTrajectory& trajectory, double period_s,
+                                      std::size_t step) {
+  const DesiredMotion m = trajectory.at(static_cast<double>(step) * period_s);
+  detail::DesiredPoint point;
+  for (int i = 0; i < 3; ++i) {
+    point.position[i] = m.position_m[i];
+    point.velocity[i] = m.velocity_mps[i];
+    point.acceleration[i] = m.acceleration_mps2[i];
+  }
+  return point;
+}
+
 /// The stream purpose of the sensor noise (core::RngStreams under simulation.noise_seed).
 constexpr std::uint64_t kNoisePurpose = 0x6e6f697365;  // "noise"
 
@@ -227,24 +241,14 @@ Simulator::Simulator(RobotModel plant, RobotModel controller_model, TrajectoryCo
   if (servo_steps_ < kMaxTabulatedSteps) {
     kernels->desired.resize(servo_steps_ + 1);
     for (std::size_t step = 0; step <= servo_steps_; ++step) {
-      const DesiredMotion m = trajectory_.at(static_cast<double>(step) * config.servo_period_s);
-      for (int i = 0; i < 3; ++i) {
-        kernels->desired[step].position[i] = m.position_m[i];
-        kernels->desired[step].velocity[i] = m.velocity_mps[i];
-        kernels->desired[step].acceleration[i] = m.acceleration_mps2[i];
-      }
+      kernels->desired[step] = desired_point_at(trajectory_, config.servo_period_s, step);
     }
   }
   // An empty table (a run too long to tabulate): the kernels ask desired_at_step instead.
   in.desired = kernels->desired.empty() ? nullptr : kernels->desired.data();
   in.desired_at = [](const void* context, std::size_t step, detail::DesiredPoint& point) {
-    const DesiredMotion m = static_cast<const Simulator*>(context)->trajectory_.at(
-        static_cast<double>(step) * static_cast<const Simulator*>(context)->config_.servo_period_s);
-    for (int i = 0; i < 3; ++i) {
-      point.position[i] = m.position_m[i];
-      point.velocity[i] = m.velocity_mps[i];
-      point.acceleration[i] = m.acceleration_mps2[i];
-    }
+    const auto& simulator = *static_cast<const Simulator*>(context);
+    point = desired_point_at(simulator.trajectory_, simulator.config_.servo_period_s, step);
   };
   in.desired_context = this;
   for (int r = 0; r < 3; ++r)

@@ -131,7 +131,7 @@ const ScanPoint& Landscape::optimum() const {
 Landscape scan_landscape(std::shared_ptr<const sim::Simulator> simulator, const sim::Gains& base,
                          const ScanAxis& x, const ScanAxis& y, std::size_t threads, int lanes,
                          StopToken stop) {
-  if (x.moves_kp() == y.moves_kp() && x.kind == y.kind && x.joint == y.joint) {
+  if (x.kind == y.kind && x.joint == y.joint) {
     throw InputError("--y", fmt::format("an axis other than --x ({})", x.name()), y.name());
   }
   Landscape landscape{x, y, base, {}};
@@ -181,9 +181,7 @@ void write_landscape(const std::filesystem::path& dir, const Landscape& landscap
   // The heat map's coordinates: one gain of each axis (joint 1's for a scale), as log10 on a
   // log-spaced axis, so that the image's pixels are uniform; diverged points are NaN (blank).
   const auto gain_of = [](const ScanAxis& axis, const sim::Gains& g) {
-    const int joint =
-        axis.kind == ScanAxis::Kind::Kp || axis.kind == ScanAxis::Kind::Kv ? axis.joint : 0;
-    return axis.moves_kp() ? g.kp[joint] : g.kv[joint];
+    return axis.moves_kp() ? g.kp[axis.plotted_joint()] : g.kv[axis.plotted_joint()];
   };
   const auto coordinate = [](const ScanAxis& axis, double value) {
     return axis.log ? std::log10(value) : value;
@@ -201,8 +199,7 @@ void write_landscape(const std::filesystem::path& dir, const Landscape& landscap
   }
   core::write_file_atomically(dir / "scan_grid.dat", grid);
   const auto label = [](const ScanAxis& axis) {
-    const int joint =
-        axis.kind == ScanAxis::Kind::Kp || axis.kind == ScanAxis::Kind::Kv ? axis.joint + 1 : 1;
+    const int joint = axis.plotted_joint() + 1;
     const std::string gain =
         axis.moves_kp() ? fmt::format("Kp_{} [1/s^2]", joint) : fmt::format("Kv_{} [1/s]", joint);
     return axis.log ? "log10 " + gain : gain;

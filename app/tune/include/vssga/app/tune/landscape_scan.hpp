@@ -40,6 +40,10 @@ struct ScanAxis {
   [[nodiscard]] sim::Gains apply(const sim::Gains& base, double value) const;
   /// Whether the axis moves Kp (else Kv).
   [[nodiscard]] bool moves_kp() const noexcept { return kind == Kind::KpScale || kind == Kind::Kp; }
+  /// The joint whose gain the heat map shows: the axis's own, joint 1 (0) for a scale.
+  [[nodiscard]] int plotted_joint() const noexcept {
+    return kind == Kind::Kp || kind == Kind::Kv ? joint : 0;
+  }
 };
 
 /// One grid point: its indices, gains and outcome.
