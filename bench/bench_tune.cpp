@@ -5,11 +5,14 @@
 // BM_ScenarioGeneration: the same generation over S scenarios (issue 24: cases 1-4 x payload
 // 0 and 2 kg, the first S of them), items/s = simulations/s (evaluations x S), so that S = 8
 // against S = 1 is the cost of a simulation inside a run over scenarios against a plain one.
+// BM_ScenarioBatch: issue 24's target as worded, 100 fixed gain sets over the robust study's
+// eight scenarios in one problem against the sum of the eight alone (bench/README.md).
 // Run: build/default/bench/bench_tune --benchmark_repetitions=3
 // --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <vector>
 
 #include "vssga/app/tune/case_simulator.hpp"
 #include "vssga/app/tune/gain_tuning_problem.hpp"
@@ -81,6 +84,65 @@ BENCHMARK(BM_ScenarioGeneration)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond)
     ->MinTime(5.0);
+
+/// Issue 24's scenario set as the robust study has it: cases 1-4 x carried payload {0, 2} kg.
+std::vector<app::Scenario> robust_study_scenarios() {
+  std::vector<app::Scenario> list;
+  for (std::size_t k = 0; k < 8; ++k) {
+    app::Scenario s;
+    s.settings.insert("case", static_cast<std::int64_t>(k % 4 + 1));
+    s.settings.insert("plant_payload_kg", k < 4 ? 0.0 : 2.0);
+    list.push_back(std::move(s));
+  }
+  return list;
+}
+
+/// 100 fixed gain sets spread over Table 1's box (Kv [50, 220], Kp [1000, 35000]) by an
+/// additive golden-ratio sequence: the same points for every argument, no RNG, no GA.
+std::vector<double> fixed_gain_sets(std::size_t count) {
+  std::vector<double> points(count * app::kGainCount);
+  double u = 0.5;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    u += 0.6180339887498949;
+    u -= static_cast<double>(static_cast<long>(u));
+    const bool is_kv = i % app::kGainCount < app::kGainCount / 2;
+    points[i] = is_kv ? 50.0 + 170.0 * u : 1000.0 + 34000.0 * u;
+  }
+  return points;
+}
+
+/// One batch of 100 gain sets through the batch evaluator on 2 threads over scenario
+/// `range(0)` of the robust study's eight alone (0-7), or over all eight in one ScenarioProblem
+/// (8), under the ideal plant (`range(1)` 0) or the puma servo loop (1). Issue 24's
+/// target compares the whole-set time with the sum of the eight single-scenario times
+/// (bench/README.md): the points are fixed, so every argument simulates the same gain sets and
+/// the difference is the cost of running the scenarios inside one problem.
+void BM_ScenarioBatch(benchmark::State& st) {
+  app::TuneConfig config;  // the method's defaults
+  if (st.range(1) == 1) config.simulation.servo.plant = sim::ServoPlant::Puma;
+  std::vector<app::Scenario> list = robust_study_scenarios();
+  const auto which = static_cast<std::size_t>(st.range(0));
+  if (which < list.size()) list = {list[which]};
+  const app::ScenarioProblem problem(
+      app::make_scenario_simulators(config, list, app::tuning_robot(config)),
+      app::make_scenario_objective(config, list), 0);
+  core::BatchEvaluator evaluator(problem, 2);
+  constexpr std::size_t kGainSets = 100;
+  const std::vector<double> points = fixed_gain_sets(kGainSets);
+  std::vector<core::EvaluationResult> out(kGainSets);
+  for (auto _ : st) {
+    evaluator.evaluate(points, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations() * kGainSets * list.size()));
+}
+// Arguments: scenario (0-7 alone, 8 = all eight), plant (0 ideal, 1 puma); automatic SIMD lanes.
+BENCHMARK(BM_ScenarioBatch)
+    ->ArgNames({"scenario", "plant"})
+    ->ArgsProduct({{0, 1, 2, 3, 4, 5, 6, 7, 8}, {0, 1}})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(3.0);
 
 }  // namespace
 
