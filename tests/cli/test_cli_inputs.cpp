@@ -500,6 +500,18 @@ std::vector<BadInput> catalogue() {
       config("a bad validation scenario",
              "[[scenarios]]\ncase = 1\n[[validation]]\ncase = 1\nmass_scale = 0\n",
              "validation[0].mass_scale: expected ..."),
+      config("a scenario listed twice",
+             "[[scenarios]]\ncase = 1\n[[scenarios]]\ncase = 2\n[[scenarios]]\ncase = 1\n",
+             "scenarios[2]: expected a scenario whose settings differ from every other's (to "
+             "count one twice: weight = 2), found the settings of scenarios[0]"),
+      config("a validation scenario that is a tuning scenario",
+             "[[scenarios]]\ncase = 1\n[[scenarios]]\ncase = 2\n[[validation]]\ncase = 2\n",
+             "validation[0]: expected a scenario whose settings differ from every other's (to "
+             "count one twice: weight = 2), found the settings of scenarios[1]"),
+      config("two scenarios of one name",
+             "[[scenarios]]\nname = \"a\"\ncase = 1\n[[validation]]\nname = \"a\"\ncase = 2\n",
+             "validation[0]: expected a label unlike every other scenario's (set name), found "
+             "\"a\", the label of scenarios[0]"),
       {"--case beside scenarios",
        {"tune", "--config", "{dir}/c.toml", "--case", "2", "--print-config"},
        {{"c.toml", "[[scenarios]]\ncase = 1\n"}},
@@ -513,6 +525,24 @@ std::vector<BadInput> catalogue() {
        2,
        "{dir}/g.toml: gains[0].kp: expected one number, or an array of 6 (axes 1-6), found 5 "
        "items"},
+      {"a cross-eval gain set named by a number",
+       {"cross-eval", "--gains", "{dir}/g.toml", "--config", "{dir}/c.toml", "--out", "{dir}/o"},
+       {{"g.toml", "[[gains]]\nname = 5\nkp = 1000\nkv = 200\n"},
+        {"c.toml", "[run]\ncases = [1]\n"}},
+       2,
+       "{dir}/g.toml: gains[0].name: expected a non-empty string (the row's name in matrix.csv), "
+       "found an integer"},
+      {"two cross-eval gain sets of one name",
+       {"cross-eval", "--gains", "{dir}/g.toml", "{dir}/h.toml", "--config", "{dir}/c.toml",
+        "--out", "{dir}/o"},
+       {{"g.toml", "[[gains]]\nname = \"a\"\nkp = 1000\nkv = 200\n"},
+        {"h.toml",
+         "[[gains]]\nname = \"b\"\nkp = 1000\nkv = 200\n"
+         "[[gains]]\nname = \"a\"\nkp = 2000\nkv = 100\n"},
+        {"c.toml", "[run]\ncases = [1]\n"}},
+       2,
+       "--gains: expected gain sets of distinct names (the rows of matrix.csv), found \"a\" twice, "
+       "from {dir}/g.toml and {dir}/h.toml"},
       {"a cross-eval gain of 0",
        {"cross-eval", "--gains", "{dir}/g.toml", "--config", "{dir}/c.toml", "--out", "{dir}/o"},
        {{"g.toml", "[[gains]]\nkp = 0\nkv = 200\n"}, {"c.toml", "[run]\ncases = [1]\n"}},

@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "vssga/app/cli/cli_values.hpp"
 #include "vssga/app/cli/option_checks.hpp"
@@ -13,6 +16,7 @@
 #include "vssga/app/tune/cross_evaluation.hpp"
 #include "vssga/app/tune/tune_config.hpp"
 #include "vssga/app/tune/tune_runner.hpp"
+#include "vssga/core/error.hpp"
 
 namespace vssga::app {
 namespace {
@@ -29,9 +33,21 @@ int run_cross_eval(const CrossEvalArguments& args) {
   const TuneConfig config = parse_tune_config(
       read_text_file(args.config_file, "--config", kMaxInputFileBytes), args.config_file);
   std::vector<NamedGains> gains;
+  std::vector<std::string> source;  // the file of each gain set, for the refusal below
   for (const std::string& file : args.gains) {
-    std::vector<NamedGains> more = read_gain_sets(file);
-    gains.insert(gains.end(), more.begin(), more.end());
+    for (NamedGains& g : read_gain_sets(file)) {
+      // The names are matrix.csv's rows: two rows of one name could not be told apart.
+      const auto same = std::find_if(gains.begin(), gains.end(),
+                                     [&g](const NamedGains& h) { return h.name == g.name; });
+      if (same != gains.end()) {
+        throw core::InputError(
+            "--gains", "gain sets of distinct names (the rows of matrix.csv)",
+            fmt::format("\"{}\" twice, from {} and {}", g.name,
+                        source[static_cast<std::size_t>(same - gains.begin())], file));
+      }
+      gains.push_back(std::move(g));
+      source.push_back(file);
+    }
   }
   const int lanes = run_lanes(config, args.lanes, "--lanes");
   // Created only once everything is known to be valid: a refused run leaves nothing behind.

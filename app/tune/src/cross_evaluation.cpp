@@ -100,7 +100,14 @@ std::vector<NamedGains> read_gain_sets(const std::filesystem::path& file) {
         throw InputError(where + "." + key, "name, kp or kv", "an unknown key");
     }
     NamedGains g;
-    g.name = entry["name"].value_or(fmt::format("gains{}", i + 1));
+    g.name = fmt::format("gains{}", i + 1);
+    if (const toml::node* name = entry.get("name")) {
+      const std::optional<std::string> text = name->value<std::string>();
+      if (!text || text->empty())
+        throw InputError(where + ".name", "a non-empty string (the row's name in matrix.csv)",
+                         text ? "an empty string" : toml_type_name(*name));
+      g.name = *text;
+    }
     g.gains.kp = read_six(entry, "kp", where);
     g.gains.kv = read_six(entry, "kv", where);
     out.push_back(std::move(g));

@@ -633,6 +633,27 @@ void TuneConfig::validate() const {
     require(run.quantile > 0 && run.quantile <= 1, "run.quantile", "a level in (0, 1]",
             core::format_number(run.quantile));
   }
+  // A scenario listed twice would count twice in the aggregate (weight says that openly) or
+  // validate on what was tuned; a label twice could not be told apart in summary.md, the
+  // convergence plot's key or cross-eval's columns. Both lists together, in order.
+  std::vector<std::pair<std::string, const Scenario*>> seen;
+  for (const auto* list : {&scenarios, &validation}) {
+    const std::string key = list == &scenarios ? "scenarios" : "validation";
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const Scenario& s = (*list)[i];
+      const std::string here = fmt::format("{}[{}]", key, i);
+      for (const auto& [there, other] : seen) {
+        require(!(s.settings == other->settings), here,
+                "a scenario whose settings differ from every other's (to count one twice: "
+                "weight = 2)",
+                fmt::format("the settings of {}", there));
+        require(scenario_label(s) != scenario_label(*other), here,
+                "a label unlike every other scenario's (set name)",
+                fmt::format("\"{}\", the label of {}", scenario_label(s), there));
+      }
+      seen.emplace_back(here, &s);
+    }
+  }
   for (const auto* list : {&scenarios, &validation}) {
     const std::string key = list == &scenarios ? "scenarios" : "validation";
     double total = 0;
