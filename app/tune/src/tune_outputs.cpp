@@ -70,19 +70,29 @@ std::vector<std::string> genes_outside(std::span<const double> x, const ga::Sear
   return out;
 }
 
+namespace {
+
+/// history.csv's header line (no newline); `validation_ev` is the last column when present.
+std::string history_header(bool with_validation) {
+  std::string header =
+      "generation,best_ev,pop_best_ev,pop_mean_ev,pop_median_ev,pop_worst_ev,vss_state";
+  for (const char* kind : {"kv", "kp"}) {
+    for (const char* axis : kAxes) header += fmt::format(",{}{}", kind, axis);
+  }
+  header += ",evaluations,cache_hits,diverged";
+  for (const char* kind : {"kv", "kp"}) {
+    for (const char* axis : kAxes) header += fmt::format(",{0}{1}_lo,{0}{1}_hi", kind, axis);
+  }
+  header += with_validation ? ",best_outside,validation_ev" : ",best_outside";
+  return header;
+}
+
+}  // namespace
+
 void write_history_files(const std::filesystem::path& case_dir, const ga::GaState& state,
                          const ga::SearchSpace& original, std::span<const double> validation_ev) {
   assert(validation_ev.empty() || validation_ev.size() == state.history.size());
-  std::string history =
-      "generation,best_ev,pop_best_ev,pop_mean_ev,pop_median_ev,pop_worst_ev,vss_state";
-  for (const char* kind : {"kv", "kp"}) {
-    for (const char* axis : kAxes) history += fmt::format(",{}{}", kind, axis);
-  }
-  history += ",evaluations,cache_hits,diverged";
-  for (const char* kind : {"kv", "kp"}) {
-    for (const char* axis : kAxes) history += fmt::format(",{0}{1}_lo,{0}{1}_hi", kind, axis);
-  }
-  history += validation_ev.empty() ? ",best_outside\n" : ",best_outside,validation_ev\n";
+  std::string history = history_header(!validation_ev.empty()) + "\n";
   std::string timing = "generation,wall_time_s,evaluations_per_s\n";
   for (std::size_t row = 0; row < state.history.size(); ++row) {
     const ga::GenerationRecord& r = state.history[row];
@@ -143,11 +153,16 @@ void write_tune_plots(const std::filesystem::path& case_dir, const ga::GaState& 
   const double margin = std::max(1e-12, (hi - lo) * 0.05);
   // Relative to case_dir, gnuplot's working directory: no path of the user's enters the script.
   const std::string data = gnuplot_file(layout::kHistory);
-  // The validation aggregate is history.csv's last column, the 48th (after best_outside).
+  // The validation aggregate is history.csv's last column: its number is read off the header
+  // that write_history_files writes, so the two cannot drift apart.
+  const std::string header = history_header(true);
+  const auto validation_column = std::count(header.begin(), header.end(), ',') + 1;
   const std::string validation_curve =
       validation_ev.empty() ? std::string()
-                            : ", '' every ::1 using 1:48 axes x1y2 with steps lw 2 lc rgb "
-                              "'#008800' title 'validation Ev of the best (right axis)'";
+                            : fmt::format(
+                                  ", '' every ::1 using 1:{} axes x1y2 with steps lw 2 lc rgb "
+                                  "'#008800' title 'validation Ev of the best (right axis)'",
+                                  validation_column);
   render_plot(
       case_dir, "convergence",
       fmt::format("set datafile separator ','\nset title '{}: best Ev per generation "
