@@ -125,6 +125,21 @@ void append_sweep_and_report_inputs(std::vector<BadInput>& c) {
         {history, "generation,best_ev,evaluations\n0,0.1,16\n"}},
        2,
        "--arms: expected an axis of the sweep other than seed and case: vss, found \"algorithm\""});
+  {
+    // An axis of the problem (here friction) changes what Ev measures: never an arm.
+    std::string with_axis = header;
+    with_axis.replace(with_axis.find(",config_hash"), 0, ",friction");
+    std::string friction_row = row("true", "0.1", "0");
+    friction_row.replace(friction_row.find(",0123456789abcdef"), 0, ",full");
+    c.push_back({"a report --arms by an axis of the problem",
+                 {"report", "{dir}", "--arms", "friction"},
+                 {{"results.csv", with_axis + friction_row},
+                  {history, "generation,best_ev,evaluations\n0,0.1,16\n"}},
+                 2,
+                 "--arms: expected an axis of the optimiser ([ga], [vss] or [gains] settings, vss "
+                 "or arm): arms are compared on one problem, found \"friction\", a setting of the "
+                 "problem (vssga report without --arms gives each of its values a group)"});
+  }
   for (const char* axis : {"seed", "case"}) {
     c.push_back({"a report --arms by seed or case, axes that are never arms",
                  {"report", "{dir}", "--arms", axis},

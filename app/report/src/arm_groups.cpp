@@ -62,6 +62,17 @@ SweepArms split_into_arms(const SweepResults& sweep, const ReportArms& options) 
                                        fmt::join(axis_names, ", ")),
                      found);
   }
+  // Arms are optimisers on one problem: an axis of the problem (objective, friction, plant,
+  // path, scenarios...) would make the arms' Ev measure different things, so no test or target
+  // could compare them. The default report already gives each of its values a group.
+  if (options.axis != "vss" && options.axis != "arm" && !is_optimiser_setting(options.axis)) {
+    throw InputError("--arms",
+                     "an axis of the optimiser ([ga], [vss] or [gains] settings, vss or arm): "
+                     "arms are compared on one problem",
+                     fmt::format("\"{}\", a setting of the problem (vssga report without "
+                                 "--arms gives each of its values a group)",
+                                 options.axis));
+  }
   const std::size_t c_axis = results.column(options.axis);
   SweepArms out;
   // Rows and runs correspond one to one, in the same order (read_sweep_results built them so).
