@@ -1,5 +1,8 @@
 #!/usr/bin/env python3
 """Writes the sweep files of the comparison in one box (issue 23): python3 make_sweeps.py.
+With --lane-arms DIR it writes instead, into DIR, each file with only its lane-evaluated arms
+(the VSS-GA, pso_gen, gaco): the sub-sweeps that README.md's "The cheap arms first" runs before
+the full files (their runs are the full files' runs, the same configurations).
 
 Each file is seed x arm explicit runs (seed outermost, so that a sweep stopped part-way holds
 every arm for its first seeds) crossed with case = [1, 4]; [sweep] box gives every arm the
@@ -46,8 +49,19 @@ HOW = """#
 """
 
 
+import os
+import sys
+
+LANE_DIR = sys.argv[sys.argv.index("--lane-arms") + 1] if "--lane-arms" in sys.argv else None
+LANE_ARMS = {"recentred", "confined", "vss-off", "pso_gen", "gaco"}
+
+
 def sweep(name, dirname, title, box, plant, seeds, arms, note="", with_=""):
     kp, kv, box_words = box
+    if LANE_DIR is not None:
+        arms = [(arm, keys) for arm, keys in arms if arm in LANE_ARMS]
+        note += (f" Only the lane-evaluated arms of {name}.toml (make_sweeps.py --lane-arms):"
+                 f"\n# copy its runs into {dirname}/ with copy_matching_runs.py --from.")
     out = [f"# {title}: every arm searches {box_words}, plant {plant}.{note}"]
     out.append(HOW.format(name=name, dir=dirname, with_=with_).rstrip("\n"))
     out.append("")
@@ -68,7 +82,8 @@ def sweep(name, dirname, title, box, plant, seeds, arms, note="", with_=""):
             out.append(f'arm = "{arm}"')
             out.extend(f"{k} = {v}" for k, v in keys.items())
             out.append(f"seed = {seed}\n")
-    with open(f"{name}.toml", "w") as f:
+    path = f"{name}.toml" if LANE_DIR is None else os.path.join(LANE_DIR, f"{name}.toml")
+    with open(path, "w") as f:
         f.write("\n".join(out))
 
 
