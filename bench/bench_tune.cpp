@@ -26,6 +26,20 @@ namespace {
 
 using namespace vssga;
 
+/// Issue 24's eight scenarios: cases 1-4 with 0 kg, then with 2 kg of `payload_key`
+/// ("payload_kg": a load the model assumes; "plant_payload_kg": one the plant carries, as the
+/// robust study has it).
+std::vector<app::Scenario> cases_and_payloads(const char* payload_key) {
+  std::vector<app::Scenario> list;
+  for (std::size_t k = 0; k < 8; ++k) {
+    app::Scenario s;
+    s.settings.insert("case", static_cast<std::int64_t>(k % 4 + 1));
+    s.settings.insert(payload_key, k < 4 ? 0.0 : 2.0);
+    list.push_back(std::move(s));
+  }
+  return list;
+}
+
 /// Steps generation 1 from the same initial state in every iteration; items: evaluations times
 /// `simulations_per_evaluation` (the scenarios), per second.
 void step_generation(benchmark::State& st, const ga::GeneticAlgorithm& algorithm,
@@ -64,12 +78,8 @@ BENCHMARK(BM_TuneGeneration)
 void BM_ScenarioGeneration(benchmark::State& st) {
   app::TuneConfig config;  // the method's defaults
   const auto count = static_cast<std::size_t>(st.range(2));
-  for (std::size_t k = 0; k < count; ++k) {
-    app::Scenario s;
-    s.settings.insert("case", static_cast<std::int64_t>(k % 4 + 1));
-    s.settings.insert("payload_kg", k < 4 ? 0.0 : 2.0);
-    config.scenarios.push_back(std::move(s));
-  }
+  config.scenarios = cases_and_payloads("payload_kg");
+  config.scenarios.resize(count);
   const app::ScenarioProblem problem(
       app::make_scenario_simulators(config, config.scenarios, app::tuning_robot(config)),
       app::make_scenario_objective(config, config.scenarios), static_cast<int>(st.range(1)));
@@ -84,18 +94,6 @@ BENCHMARK(BM_ScenarioGeneration)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond)
     ->MinTime(5.0);
-
-/// Issue 24's scenario set as the robust study has it: cases 1-4 x carried payload {0, 2} kg.
-std::vector<app::Scenario> robust_study_scenarios() {
-  std::vector<app::Scenario> list;
-  for (std::size_t k = 0; k < 8; ++k) {
-    app::Scenario s;
-    s.settings.insert("case", static_cast<std::int64_t>(k % 4 + 1));
-    s.settings.insert("plant_payload_kg", k < 4 ? 0.0 : 2.0);
-    list.push_back(std::move(s));
-  }
-  return list;
-}
 
 /// 100 fixed gain sets spread over Table 1's box (Kv [50, 220], Kp [1000, 35000]) by an
 /// additive golden-ratio sequence: the same points for every argument, no RNG, no GA.
@@ -120,7 +118,7 @@ std::vector<double> fixed_gain_sets(std::size_t count) {
 void BM_ScenarioBatch(benchmark::State& st) {
   app::TuneConfig config;  // the method's defaults
   if (st.range(1) == 1) config.simulation.servo.plant = sim::ServoPlant::Puma;
-  std::vector<app::Scenario> list = robust_study_scenarios();
+  std::vector<app::Scenario> list = cases_and_payloads("plant_payload_kg");
   const auto which = static_cast<std::size_t>(st.range(0));
   if (which < list.size()) list = {list[which]};
   const app::ScenarioProblem problem(

@@ -636,22 +636,27 @@ void TuneConfig::validate() const {
   // A scenario listed twice would count twice in the aggregate (weight says that openly) or
   // validate on what was tuned; a label twice could not be told apart in summary.md, the
   // convergence plot's key or cross-eval's columns. Both lists together, in order.
-  std::vector<std::pair<std::string, const Scenario*>> seen;
+  struct Seen {
+    std::string where;
+    const toml::table* settings;
+    std::string label;
+  };
+  std::vector<Seen> seen;
   for (const auto* list : {&scenarios, &validation}) {
     const std::string key = list == &scenarios ? "scenarios" : "validation";
     for (std::size_t i = 0; i < list->size(); ++i) {
-      const Scenario& s = (*list)[i];
-      const std::string here = fmt::format("{}[{}]", key, i);
-      for (const auto& [there, other] : seen) {
-        require(!(s.settings == other->settings), here,
+      const Seen here{fmt::format("{}[{}]", key, i), &(*list)[i].settings,
+                      scenario_label((*list)[i])};
+      for (const Seen& other : seen) {
+        require(!(*here.settings == *other.settings), here.where,
                 "a scenario whose settings differ from every other's (to count one twice: "
                 "weight = 2)",
-                fmt::format("the settings of {}", there));
-        require(scenario_label(s) != scenario_label(*other), here,
+                fmt::format("the settings of {}", other.where));
+        require(here.label != other.label, here.where,
                 "a label unlike every other scenario's (set name)",
-                fmt::format("\"{}\", the label of {}", scenario_label(s), there));
+                fmt::format("\"{}\", the label of {}", here.label, other.where));
       }
-      seen.emplace_back(here, &s);
+      seen.push_back(here);
     }
   }
   for (const auto* list : {&scenarios, &validation}) {
