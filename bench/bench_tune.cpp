@@ -7,11 +7,15 @@
 // against S = 1 is the cost of a simulation inside a run over scenarios against a plain one.
 // BM_ScenarioBatch: issue 24's target as worded, 100 fixed gain sets over the robust study's
 // eight scenarios in one problem against the sum of the eight alone (bench/README.md).
+// BM_SerialCallers: optimiser runs that ask for one gain set at a time (pagmo's de, sade, sga,
+// cmaes, xnes), each on its own thread, evaluating alone or meeting at a
+// core::EvaluationRendezvous (`vssga sweep --lockstep`), in evaluations/s of all runs together.
 // Run: build/default/bench/bench_tune --benchmark_repetitions=3
 // --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include "vssga/app/tune/case_simulator.hpp"
@@ -19,6 +23,8 @@
 #include "vssga/app/tune/scenario_problem.hpp"
 #include "vssga/app/tune/tune_config.hpp"
 #include "vssga/core/batch_evaluator.hpp"
+#include "vssga/core/contained_problem.hpp"
+#include "vssga/core/evaluation_rendezvous.hpp"
 #include "vssga/ga/genetic_algorithm.hpp"
 #include "vssga/sim/puma560.hpp"
 
@@ -95,7 +101,7 @@ BENCHMARK(BM_ScenarioGeneration)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(5.0);
 
-/// 100 fixed gain sets spread over Table 1's box (Kv [50, 220], Kp [1000, 35000]) by an
+/// `count` fixed gain sets spread over Table 1's box (Kv [50, 220], Kp [1000, 35000]) by an
 /// additive golden-ratio sequence: the same points for every argument, no RNG, no GA.
 std::vector<double> fixed_gain_sets(std::size_t count) {
   std::vector<double> points(count * app::kGainCount);
@@ -141,6 +147,63 @@ BENCHMARK(BM_ScenarioBatch)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond)
     ->MinTime(3.0);
+
+/// `range(1)` runs on their own threads, each asking for 24 gain sets of Table 1's box (all
+/// stable: whole simulations, where the runs of a study spend their time) one at a time, case 1
+/// of the method's defaults, automatic lanes. `range(0)` 0: each run
+/// evaluates its own points (the path without --lockstep: two runs keep two cores busy);
+/// 1: the runs meet at a rendezvous, seated from the start, a batch led on 2 threads.
+void BM_SerialCallers(benchmark::State& st) {
+  const app::TuneConfig config;  // the method's defaults
+  auto simulator = std::make_shared<const sim::Simulator>(sim::puma560(), sim::puma560(),
+                                                          app::make_trajectory_config(config, 1),
+                                                          app::make_simulation_config(config));
+  const app::GainTuningProblem problem(simulator, 0);
+  const bool lockstep = st.range(0) == 1;
+  const auto runs = static_cast<std::size_t>(st.range(1));
+  constexpr std::size_t kPointsPerRun = 24;
+  const std::vector<double> points = fixed_gain_sets(runs * kPointsPerRun);
+  core::EvaluationRendezvous rendezvous;
+  std::vector<std::unique_ptr<core::ContainedProblem>> contained;
+  std::vector<std::unique_ptr<core::RendezvousProblem>> seats;
+  for (std::size_t r = 0; r < runs; ++r) {
+    contained.push_back(std::make_unique<core::ContainedProblem>(problem, 1e3));
+    if (lockstep) {
+      seats.push_back(
+          std::make_unique<core::RendezvousProblem>(rendezvous, "case1", *contained[r], 2));
+    }
+  }
+  for (auto _ : st) {
+    std::vector<std::jthread> threads;
+    for (std::size_t r = 0; r < runs; ++r) {
+      if (lockstep) seats[r]->join();
+      threads.emplace_back([&, r] {
+        const core::EvaluationProblem& own =
+            lockstep ? static_cast<const core::EvaluationProblem&>(*seats[r]) : *contained[r];
+        auto ws = own.make_workspace();
+        double sum = 0;
+        for (std::size_t k = 0; k < kPointsPerRun; ++k) {
+          const std::size_t i = r * kPointsPerRun + k;
+          sum += own.evaluate(std::span(points).subspan(i * app::kGainCount, app::kGainCount), *ws)
+                     .cost;
+        }
+        benchmark::DoNotOptimize(sum);
+        if (lockstep) seats[r]->leave();
+      });
+    }
+  }
+  st.SetItemsProcessed(static_cast<std::int64_t>(st.iterations() * runs * kPointsPerRun));
+}
+// Arguments: lockstep (0 alone, 1 at a rendezvous), runs in flight.
+BENCHMARK(BM_SerialCallers)
+    ->ArgNames({"lockstep", "runs"})
+    ->Args({0, 2})
+    ->Args({1, 8})
+    ->Args({1, 16})
+    ->Args({1, 32})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(5.0);
 
 }  // namespace
 

@@ -3,6 +3,7 @@ add_library(vssga_core STATIC
   src/batch_evaluator.cpp
   src/contained_problem.cpp
   src/error.cpp
+  src/evaluation_rendezvous.cpp
   src/rng_streams.cpp
   src/statistics.cpp
 )

@@ -10,12 +10,15 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "vssga/app/baselines/pagmo_baselines.hpp"
 #include "vssga/app/tune/algorithm_choice.hpp"
+#include "vssga/app/tune/case_simulator.hpp"
 #include "vssga/app/tune/checkpoint.hpp"
 #include "vssga/app/tune/gain_tuning_problem.hpp"
 #include "vssga/app/tune/search_box.hpp"
@@ -24,6 +27,7 @@
 #include "vssga/core/batch_evaluator.hpp"
 #include "vssga/core/contained_problem.hpp"
 #include "vssga/core/error.hpp"
+#include "vssga/core/evaluation_rendezvous.hpp"
 #include "vssga/core/rng_streams.hpp"
 #include "vssga/sim/puma560.hpp"
 
@@ -614,4 +618,95 @@ TEST_CASE(
   CHECK(a.vss.kp_limits == wide.kp);
   CHECK(b.gains.kp_max == 1e6);
   CHECK(app::searched_box(a) == app::searched_box(b));
+}
+
+TEST_CASE(
+    "lockstep: pagmo runs that meet at a rendezvous (two cases each, one stopped and resumed) "
+    "write the files of the runs alone, byte for byte, and did meet") {
+  app::register_pagmo_baselines();
+  Scratch scratch("lockstep");
+  // The serial ones meet; pso_gen evaluates in batches of its own and never sits down.
+  const std::vector<std::string> algorithms = {"de",        "sade",  "sga",
+                                               "xnes-ipop", "cmaes", "pso_gen"};
+  const auto config_of = [](const std::string& algorithm, std::uint64_t seed) {
+    app::TuneConfig config = tiny_config(algorithm);
+    config.ga.population = 10;
+    config.ga.generations = 8;
+    config.run.seed = seed;
+    return config;
+  };
+  struct Run {
+    app::TuneConfig config;
+    fs::path alone, together;
+  };
+  std::vector<Run> runs;
+  for (const std::string& algorithm : algorithms) {
+    for (const std::uint64_t seed : {7, 8}) {
+      const std::string name = fmt::format("{}-{}", algorithm, seed);
+      runs.push_back({config_of(algorithm, seed), scratch.path() / "alone" / name,
+                      scratch.path() / "together" / name});
+      REQUIRE(run(runs.back().config, runs.back().alone, 1) == 0);
+    }
+  }
+  core::EvaluationRendezvous rendezvous;
+  const auto run_together = [&](const Run& r, std::optional<int> stop_after) {
+    app::TuneRunOptions options;
+    options.threads = 1;
+    options.lanes = 2;  // SSE2: lanes on every x86-64 (the scalar path never sits down)
+    options.quiet = true;
+    options.rendezvous = &rendezvous;
+    options.stop_after_generation = stop_after;
+    return app::run_tuning(r.config, r.together, options);
+  };
+  std::vector<int> status(runs.size(), -1);
+  {
+    std::vector<std::jthread> threads;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      // The first run (de, seed 7) stops after generation 3 of case 1 while the others go on.
+      threads.emplace_back([&, i] {
+        status[i] = run_together(runs[i], i == 0 ? std::optional<int>{3} : std::nullopt);
+      });
+    }
+  }
+  CHECK(status[0] == 130);
+  for (std::size_t i = 1; i < runs.size(); ++i) CHECK(status[i] == 0);
+  CHECK(fs::exists(runs[0].together / "case1" / "checkpoint.vck"));
+  CHECK(run_together(runs[0], std::nullopt) == 0);  // resumed, at the rendezvous alone
+  // They met: more points than batches (10 runs of de, sade, sga, xnes, cmaes ask for single
+  // points of the same two cases at the same time).
+  CHECK(rendezvous.batches() > 0);
+  CHECK(rendezvous.points() > rendezvous.batches());
+  for (const Run& r : runs) {
+    INFO("run " << r.alone.filename().string());
+    const std::vector<std::string> files = files_under(r.alone);
+    CHECK(files == files_under(r.together));
+    for (const std::string& f : files) {
+      if (!deterministic(f)) continue;
+      INFO("file " << f);
+      CHECK(text_of(r.alone / f) == text_of(r.together / f));
+    }
+  }
+}
+
+TEST_CASE("lockstep: the evaluation key names the function, not the optimiser") {
+  app::TuneConfig base = tiny_config("de");
+  const std::string key = app::evaluation_key(base, 1);
+  app::TuneConfig other = base;
+  other.ga.algorithm = "xnes";
+  other.run.seed = 99;
+  other.ga.population = 50;
+  other.gains.kp_max = 1e6;
+  other.vss.enabled = false;
+  other.run.cases = {3, 1};
+  CHECK(app::evaluation_key(other, 1) == key);
+  CHECK(app::evaluation_key(base, 3) != key);
+  app::TuneConfig friction = base;
+  friction.simulation.friction = sim::FrictionMode::Viscous;
+  CHECK(app::evaluation_key(friction, 1) != key);
+  app::TuneConfig payload = base;
+  payload.simulation.plant_payload_kg = 2.0;
+  CHECK(app::evaluation_key(payload, 1) != key);
+  app::TuneConfig plant = base;
+  plant.simulation.servo.plant = sim::ServoPlant::Puma;
+  CHECK(app::evaluation_key(plant, 1) != key);
 }

@@ -5,6 +5,7 @@ vssga_add_test_suite(test_core
     test_batch_evaluator.cpp
     test_contained_problem.cpp
     test_error.cpp
+    test_evaluation_rendezvous.cpp
     test_rng_streams.cpp
     test_statistics.cpp
     test_tsan_canary.cpp

@@ -32,7 +32,7 @@ namespace {
 struct SweepArguments {
   std::string config, out, shard, mpi = "auto";
   std::int64_t threads = 0, jobs = 0;
-  bool quiet = false, force = false, print_plan = false;
+  bool quiet = false, force = false, print_plan = false, lockstep = false;
   std::string merge_out;
   std::vector<std::string> merge_inputs;
 };
@@ -55,6 +55,7 @@ int run_sweep_command(const SweepArguments& args) {
   options.threads = static_cast<std::size_t>(args.threads);
   options.quiet = args.quiet;
   options.force = args.force;
+  options.lockstep = args.lockstep;
   if (!args.shard.empty()) options.shard = parse_shard(args.shard, "--shard");
   if (args.mpi != "auto" && args.mpi != "on" && args.mpi != "off") {
     throw core::InputError("--mpi", "auto, on or off", fmt::format("\"{}\"", args.mpi));
@@ -73,6 +74,11 @@ int run_sweep_command(const SweepArguments& args) {
       "rerun the same command to resume the sweep (finished runs are kept, the runs in flight "
       "continue from their last checkpoint)");
   const bool mpi = args.mpi == "on" || (args.mpi == "auto" && launched_by_mpi());
+  if (mpi && args.lockstep) {
+    // Each rank runs one run at a time: there is nobody to meet.
+    throw core::InputError("--lockstep", "a sweep in one process (without MPI, --jobs > 1)",
+                           "a sweep under MPI, one run at a time per rank");
+  }
   if (mpi) {
 #ifdef VSSGA_HAVE_MPI
     return run_sweep_mpi(args.config, args.out, options);
@@ -134,6 +140,10 @@ void register_sweep_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--force", args->force,
                 "discard run directories of another configuration (changed sweep file)");
+  cmd->add_flag("--lockstep", args->lockstep,
+                "pagmo runs that evaluate one point at a time (de, sade, sga, cmaes, xnes) wait "
+                "for the runs in flight of the same case and share SIMD lanes with them: the "
+                "same results, faster with many --jobs (docs/SWEEPS.md)");
   cmd->add_flag("--print-plan", args->print_plan,
                 "print run_index,run_id,config_hash of every run and exit");
   cmd->add_flag("--quiet", args->quiet, "warnings and errors only");

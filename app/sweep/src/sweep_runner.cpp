@@ -23,6 +23,7 @@
 #include "vssga/app/tune/tune_runner.hpp"
 #include "vssga/core/batch_evaluator.hpp"
 #include "vssga/core/error.hpp"
+#include "vssga/core/evaluation_rendezvous.hpp"
 #include "vssga/sim/simulator.hpp"
 
 namespace vssga::app {
@@ -57,8 +58,10 @@ RunFailure describe_run_failure(const std::exception_ptr& error) {
 }  // namespace
 
 int execute_sweep_run(const SweepRun& run, const fs::path& run_dir, std::size_t threads,
-                      std::optional<int> stop_after_generation, StopToken stop) {
+                      std::optional<int> stop_after_generation, StopToken stop,
+                      core::EvaluationRendezvous* rendezvous) {
   TuneRunOptions options;
+  options.rendezvous = rendezvous;
   options.stop = stop;
   options.threads = threads;
   options.quiet = true;
@@ -110,6 +113,8 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, con
         dir.string());
   }
 
+  core::EvaluationRendezvous rendezvous;  // outlives the workers, and so every seat
+  core::EvaluationRendezvous* const meeting = options.lockstep ? &rendezvous : nullptr;
   std::atomic<std::size_t> next{0};
   std::atomic<bool> halt{false};
   std::mutex mutex;  // guards the counters and failures below
@@ -134,7 +139,7 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, con
       const auto run_start = std::chrono::steady_clock::now();
       try {
         const fs::path run_dir = directory.run_dir(run);
-        const int status = execute_sweep_run(run, run_dir, threads, hook, options.stop);
+        const int status = execute_sweep_run(run, run_dir, threads, hook, options.stop, meeting);
         if (status != 0) {
           halt.store(true);  // stopped with a checkpoint (signal or test hook)
           continue;
@@ -186,6 +191,14 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, con
   if (out_of_memory.load()) throw std::bad_alloc();
   outcome.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  outcome.lockstep_points = rendezvous.points();
+  outcome.lockstep_batches = rendezvous.batches();
+  if (options.lockstep && !options.quiet && outcome.lockstep_batches > 0) {
+    spdlog::info("sweep --lockstep: {} single evaluations in {} batches ({:.2f} points a batch)",
+                 outcome.lockstep_points, outcome.lockstep_batches,
+                 static_cast<double>(outcome.lockstep_points) /
+                     static_cast<double>(outcome.lockstep_batches));
+  }
   if (!failures.empty()) {
     const std::string message =
         fmt::format("sweep: {} run(s) failed ({} finished, results written): {}", failures.size(),

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <memory>
+#include <optional>
 
 #include "vssga/app/io/run_layout.hpp"
 #include "vssga/app/tune/algorithm_choice.hpp"
@@ -13,6 +14,7 @@
 #include "vssga/app/tune/scenario_problem.hpp"
 #include "vssga/core/batch_evaluator.hpp"
 #include "vssga/core/contained_problem.hpp"
+#include "vssga/core/evaluation_rendezvous.hpp"
 
 namespace vssga::app {
 
@@ -35,7 +37,22 @@ CaseEnd run_case(const CaseRun& run, CaseRecorder& recorder) {
   // diverged) instead of ending the run; the first one is logged with its gains.
   const core::ContainedProblem problem(*simulation_problem, config.simulation.penalty,
                                        log_first_failure(run.case_number));
-  core::BatchEvaluator evaluator(problem, run.threads);
+  // A pagmo baseline asks for one point at a time (de, sade, sga, cmaes, xnes): given a
+  // rendezvous, it waits there for the other runs of the same function, and their points go
+  // to the lanes together (of no use on the scalar path). Its batches (generation 0, restarts,
+  // pso_gen's and gaco's generations) go to the lanes through `evaluator` as before, and a run
+  // that never asks for a single point never takes a seat.
+  std::optional<core::RendezvousProblem> seat;
+  if (run.rendezvous != nullptr && is_baseline(config) && problem.batch_width() > 1) {
+    seat.emplace(*run.rendezvous, evaluation_key(config, run.case_number), problem, run.threads);
+  }
+  const core::EvaluationProblem& case_problem =
+      seat ? static_cast<const core::EvaluationProblem&>(*seat) : problem;
+  // Once the case asks for no more points, the others stop waiting for it.
+  const auto leave_rendezvous = [&seat] {
+    if (seat) seat->leave();
+  };
+  core::BatchEvaluator evaluator(case_problem, run.threads);
   // A stop gives up the VSS-GA's generation in hand (the step's strong guarantee keeps the
   // state before it); pagmo's state cannot be rolled back, so a baseline ends its generation.
   if (!is_baseline(config)) evaluator.stop_when(run.stop.flag());
@@ -48,9 +65,10 @@ CaseEnd run_case(const CaseRun& run, CaseRecorder& recorder) {
   std::optional<ResumePoint> resume = recorder.resume_point();
   std::unique_ptr<TuningCase> tuning_case;
   try {
-    tuning_case = resume ? start_tuning_case(config, problem, evaluator, &resume->contents,
-                                             resume->name, observer)
-                         : start_tuning_case(config, problem, evaluator, nullptr, {}, observer);
+    tuning_case = resume
+                      ? start_tuning_case(config, case_problem, evaluator, &resume->contents,
+                                          resume->name, observer)
+                      : start_tuning_case(config, case_problem, evaluator, nullptr, {}, observer);
   } catch (const core::BatchStopped&) {  // in generation 0: no state yet
     run.display.close_line();
     recorder.stopped_before_start();
@@ -64,6 +82,7 @@ CaseEnd run_case(const CaseRun& run, CaseRecorder& recorder) {
     const bool hook = run.stop_after_generation &&
                       tuning_case->state().next_generation - 1 >= *run.stop_after_generation;
     if (run.stop.stop_requested() || hook) {
+      leave_rendezvous();
       run.display.close_line();
       recorder.stopped(*tuning_case, problem.failures());
       return CaseEnd::Stopped;
@@ -76,6 +95,7 @@ CaseEnd run_case(const CaseRun& run, CaseRecorder& recorder) {
     }
     recorder.stepped(*tuning_case);
   }
+  leave_rendezvous();
   // The live line stays open through what the recorder does (the plots): finish_case replaces
   // it with the case's final line, and anything logged meanwhile ends it first.
   if (!recorder.finished(*tuning_case, *simulator)) return CaseEnd::Stopped;

@@ -27,4 +27,14 @@ std::shared_ptr<const sim::Simulator> make_case_simulator(const TuneConfig& conf
       make_trajectory_config(config, case_number), make_simulation_config(config));
 }
 
+std::string evaluation_key(const TuneConfig& config, int case_number) {
+  TuneConfig function = config;
+  function.ga = GaSettings{};
+  function.gains = GainSettings{};
+  function.vss = VssSettings{};
+  function.run.seed = 0;
+  function.run.cases = {case_number};
+  return to_toml(function);
+}
+
 }  // namespace vssga::app

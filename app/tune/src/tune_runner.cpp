@@ -242,7 +242,8 @@ CaseRun case_run(const TuneConfig& config, const sim::RobotModel& robot,
           lanes,
           options.stop,
           options.stop_after_generation,
-          display};
+          display,
+          options.rendezvous};
 }
 
 }  // namespace

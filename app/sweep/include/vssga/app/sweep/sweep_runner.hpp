@@ -10,6 +10,7 @@
 
 #include "vssga/app/io/stop_token.hpp"
 #include "vssga/app/sweep/sweep_spec.hpp"
+#include "vssga/core/evaluation_rendezvous.hpp"
 
 namespace vssga::app {
 
@@ -27,6 +28,12 @@ struct SweepOptions {
   /// Polled between generations of every run in flight and before a run starts: the runs in
   /// flight checkpoint and the sweep returns 130.
   StopToken stop;
+  /// `--lockstep`: the pagmo runs in flight that ask for one point at a time (de, sade, sga,
+  /// cmaes, xnes) and evaluate the same function (a case's evaluation_key) wait for each other
+  /// and have their points evaluated together in SIMD lanes (core::EvaluationRendezvous). The
+  /// same bits as without; worth it with many jobs (--jobs 16 on two cores: a batch is the
+  /// points of the runs of one case).
+  bool lockstep = false;
 };
 
 struct SweepOutcome {
@@ -36,13 +43,15 @@ struct SweepOutcome {
   /// Evaluations of the runs finished by this invocation, and its wall time.
   std::size_t evaluations = 0;
   double wall_time_s = 0;
+  /// With lockstep: the single points evaluated at the rendezvous, and in how many batches.
+  std::size_t lockstep_points = 0, lockstep_batches = 0;
 };
 
-/// Runs one run of the plan into `run_dir` (quiet, resuming from its checkpoint); returns
-/// run_tuning's status.
+/// Runs one run of the plan into `run_dir` (quiet, resuming from its checkpoint), its single
+/// evaluations at `rendezvous` when one is given; returns run_tuning's status.
 int execute_sweep_run(const SweepRun& run, const std::filesystem::path& run_dir,
-                      std::size_t threads, std::optional<int> stop_after_generation,
-                      StopToken stop);
+                      std::size_t threads, std::optional<int> stop_after_generation, StopToken stop,
+                      core::EvaluationRendezvous* rendezvous = nullptr);
 
 /// Runs the selected runs of `plan` that are not finished, `options.jobs` at a time. A run
 /// that fails (a damaged checkpoint, an unreadable file, memory) is reported by name and the

@@ -13,6 +13,7 @@
 #include "vssga/app/tune/progress_display.hpp"
 #include "vssga/app/tune/tune_config.hpp"
 #include "vssga/app/tune/tuning_case.hpp"
+#include "vssga/core/evaluation_rendezvous.hpp"
 #include "vssga/sim/robot_model.hpp"
 #include "vssga/sim/simulator.hpp"
 
@@ -64,6 +65,8 @@ struct CaseRun {
   StopToken stop;
   std::optional<int> stop_after_generation;
   ProgressDisplay& display;
+  /// Where a pagmo baseline's single evaluations meet other runs' (TuneRunOptions); null: none.
+  core::EvaluationRendezvous* rendezvous = nullptr;
 };
 
 enum class CaseEnd { Finished, Stopped };

@@ -4,6 +4,7 @@
 /// a configuration, `vssga tune` and Python's tune.
 
 #include <memory>
+#include <string>
 
 #include "vssga/app/tune/tune_config.hpp"
 #include "vssga/sim/robot_model.hpp"
@@ -32,5 +33,12 @@ namespace vssga::app {
 /// arm cannot follow, a settings field) and as controller_model.
 [[nodiscard]] std::shared_ptr<const sim::Simulator> make_case_simulator(
     const TuneConfig& config, const sim::RobotModel& robot, int case_number);
+
+/// What the function case `case_number` of `config` evaluates depends on: the configuration
+/// without what only the optimiser reads ([ga], [gains], [vss], run.seed) and with that one
+/// case, as TOML. Two cases with the same key give every gain set the same Ev, bit for bit
+/// (the robot is the built-in one, the lane width changes no bit), so their runs may evaluate
+/// their points in one batch (core::EvaluationRendezvous, `vssga sweep --lockstep`).
+[[nodiscard]] std::string evaluation_key(const TuneConfig& config, int case_number);
 
 }  // namespace vssga::app

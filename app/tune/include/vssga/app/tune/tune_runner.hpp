@@ -12,6 +12,7 @@
 #include "vssga/app/io/stop_token.hpp"
 #include "vssga/app/tune/checkpoint.hpp"
 #include "vssga/app/tune/tune_config.hpp"
+#include "vssga/core/evaluation_rendezvous.hpp"
 #include "vssga/ga/ga_state.hpp"
 
 namespace vssga::app {
@@ -41,6 +42,10 @@ struct TuneRunOptions {
   std::chrono::milliseconds checkpoint_interval = kCheckpointInterval;
   /// Test hook: stop (as on SIGINT) after this generation of the first unfinished case.
   std::optional<int> stop_after_generation;
+  /// Where a pagmo baseline's one-at-a-time evaluations meet those of the other runs of the
+  /// process with the same function (evaluation_key), to be evaluated in lanes together; null:
+  /// each run evaluates its own. Not part of the configuration: the same bits either way.
+  core::EvaluationRendezvous* rendezvous = nullptr;
 };
 
 /// The lane width a run uses: `lanes` when given (a run option), else the configuration's

@@ -1,0 +1,128 @@
+#include "vssga/core/evaluation_rendezvous.hpp"
+
+#include <algorithm>
+#include <exception>
+#include <new>
+#include <stdexcept>
+#include <utility>
+
+namespace vssga::core {
+
+/// One point a run waits for, on its own stack while it waits.
+struct EvaluationRendezvous::Request {
+  std::span<const double> x;
+  EvaluationResult result;
+  enum class State { Waiting, Evaluating, Done, OnItsOwn } state = State::Waiting;
+  std::exception_ptr error;  // std::bad_alloc of the batch: rethrown to every run in it
+};
+
+std::size_t EvaluationRendezvous::points() const {
+  const std::lock_guard lock(mutex_);
+  return points_;
+}
+
+std::size_t EvaluationRendezvous::batches() const {
+  const std::lock_guard lock(mutex_);
+  return batches_;
+}
+
+RendezvousProblem::RendezvousProblem(EvaluationRendezvous& rendezvous, std::string key,
+                                     const ContainedProblem& own, std::size_t threads)
+    : rendezvous_(&rendezvous),
+      key_(std::move(key)),
+      own_(&own),
+      evaluator_(own.inner(), threads) {}
+
+RendezvousProblem::~RendezvousProblem() { leave(); }
+
+void RendezvousProblem::join() const {
+  const std::lock_guard lock(rendezvous_->mutex_);
+  if (seated_) return;
+  ++rendezvous_->tables_[key_].seated;
+  seated_ = true;
+}
+
+void RendezvousProblem::leave() const {
+  const std::lock_guard lock(rendezvous_->mutex_);
+  if (!seated_) return;
+  seated_ = false;
+  const auto table = rendezvous_->tables_.find(key_);
+  if (--table->second.seated == 0) {
+    rendezvous_->tables_.erase(table);  // nobody waits at it: the leaver was not waiting
+  } else {
+    rendezvous_->changed_.notify_all();  // the others may all be waiting now
+  }
+}
+
+EvaluationResult RendezvousProblem::evaluate(std::span<const double> x,
+                                             EvaluationWorkspace& ws) const {
+  using State = EvaluationRendezvous::Request::State;
+  if (asking_.exchange(true)) {
+    throw std::logic_error("RendezvousProblem::evaluate: one evaluation at a time per seat");
+  }
+  struct Asked {
+    std::atomic<bool>& flag;
+    ~Asked() { flag.store(false); }
+  } asked{asking_};
+  EvaluationRendezvous::Request request;
+  request.x = x;
+  {
+    std::unique_lock lock(rendezvous_->mutex_);
+    EvaluationRendezvous::Table& table = rendezvous_->tables_[key_];
+    if (!seated_) {
+      ++table.seated;
+      seated_ = true;
+    }
+    table.waiting.push_back(&request);
+    while (request.state == State::Waiting || request.state == State::Evaluating) {
+      if (request.state == State::Waiting && !table.evaluating &&
+          table.waiting.size() == table.seated) {
+        // Everyone seated is waiting: this thread evaluates them all, the lock released (the
+        // others are blocked here, so the points they asked for stay put).
+        batch_.assign(table.waiting.begin(), table.waiting.end());  // capacity kept: no
+        table.waiting.clear();                                      // allocation per batch
+        for (EvaluationRendezvous::Request* r : batch_) r->state = State::Evaluating;
+        table.evaluating = true;
+        lock.unlock();
+        const Outcome outcome = lead();
+        lock.lock();
+        for (std::size_t i = 0; i < batch_.size(); ++i) {
+          if (!outcome.each_on_its_own && !outcome.error) batch_[i]->result = results_[i];
+          batch_[i]->error = outcome.error;
+          batch_[i]->state = outcome.each_on_its_own ? State::OnItsOwn : State::Done;
+        }
+        table.evaluating = false;
+        rendezvous_->points_ += batch_.size();
+        ++rendezvous_->batches_;
+        rendezvous_->changed_.notify_all();
+      } else {
+        rendezvous_->changed_.wait(lock);
+      }
+    }
+  }
+  if (request.error) std::rethrow_exception(request.error);
+  if (request.state == State::OnItsOwn) return own_->evaluate(x, ws);
+  return request.result;
+}
+
+RendezvousProblem::Outcome RendezvousProblem::lead() const {
+  const std::size_t dim = own_->dimension();
+  try {
+    points_.resize(batch_.size() * dim);
+    results_.resize(batch_.size());
+    for (std::size_t i = 0; i < batch_.size(); ++i) {
+      std::copy(batch_[i]->x.begin(), batch_[i]->x.end(),
+                points_.begin() + static_cast<std::ptrdiff_t>(i * dim));
+    }
+    evaluator_.evaluate(points_, results_);
+  } catch (const std::bad_alloc&) {
+    return {false, std::current_exception()};  // not a property of the points: all fail
+  } catch (...) {
+    // A point threw or gave a non-finite cost (BatchEvaluationError): each run evaluates its
+    // own point again through its contained problem, which deals with it as it would alone.
+    return {true, nullptr};
+  }
+  return {};
+}
+
+}  // namespace vssga::core
