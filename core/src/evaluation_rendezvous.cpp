@@ -33,7 +33,9 @@ RendezvousProblem::RendezvousProblem(EvaluationRendezvous& rendezvous, std::stri
       own_(&own),
       evaluator_(own.inner(), threads) {}
 
-RendezvousProblem::~RendezvousProblem() { leave(); }
+RendezvousProblem::~RendezvousProblem() {
+  leave();
+}
 
 void RendezvousProblem::join() const {
   const std::lock_guard lock(rendezvous_->mutex_);

@@ -321,13 +321,13 @@ void append_number_inputs(std::vector<BadInput>& c) {
                    std::string(flag) + ": expected an integer in 0..1024, found " + count});
     }
   }
-  c.push_back({"--lockstep under MPI, where each rank runs one run at a time",
-               {"sweep", "--config", "{dir}/s.toml", "--out", "{dir}/out", "--lockstep", "--mpi",
-                "on"},
-               {{"s.toml", sweep_file}},
-               2,
-               "--lockstep: expected a sweep in one process (without MPI, --jobs > 1), found a "
-               "sweep under MPI, one run at a time per rank"});
+  c.push_back(
+      {"--lockstep under MPI, where each rank runs one run at a time",
+       {"sweep", "--config", "{dir}/s.toml", "--out", "{dir}/out", "--lockstep", "--mpi", "on"},
+       {{"s.toml", sweep_file}},
+       2,
+       "--lockstep: expected a sweep in one process (without MPI, --jobs > 1), found a "
+       "sweep under MPI, one run at a time per rank"});
   c.push_back({"a case beyond 64 bits",
                {"simulate", "--case", "99999999999999999999"},
                {},

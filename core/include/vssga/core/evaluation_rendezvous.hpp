@@ -71,8 +71,8 @@ class RendezvousProblem final : public EvaluationProblem {
  public:
   /// `threads` (>= 1): the threads a batch led by this run is evaluated on. `rendezvous` and
   /// `own` must outlive the seat.
-  RendezvousProblem(EvaluationRendezvous& rendezvous, std::string key,
-                    const ContainedProblem& own, std::size_t threads);
+  RendezvousProblem(EvaluationRendezvous& rendezvous, std::string key, const ContainedProblem& own,
+                    std::size_t threads);
   ~RendezvousProblem() override;
   RendezvousProblem(const RendezvousProblem&) = delete;
   RendezvousProblem& operator=(const RendezvousProblem&) = delete;
