@@ -115,6 +115,14 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& sweep_text, con
 
   core::EvaluationRendezvous rendezvous;  // outlives the workers, and so every seat
   core::EvaluationRendezvous* const meeting = options.lockstep ? &rendezvous : nullptr;
+  // Asked for, not `jobs`: a sweep with few runs left has few in flight whatever it is given.
+  const std::size_t asked = options.jobs == 0 ? cores : options.jobs;
+  if (options.lockstep && asked < 16 && !options.quiet) {
+    spdlog::warn(
+        "sweep --lockstep with --jobs {}: a batch holds one point of each waiting run "
+        "of a case, so it pays with many (--jobs 32 --threads 2 on two cores; docs/SWEEPS.md)",
+        asked);
+  }
   std::atomic<std::size_t> next{0};
   std::atomic<bool> halt{false};
   std::mutex mutex;  // guards the counters and failures below
