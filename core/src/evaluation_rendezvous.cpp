@@ -52,7 +52,7 @@ void RendezvousProblem::leave() const {
   if (--table->second.seated == 0) {
     rendezvous_->tables_.erase(table);  // nobody waits at it: the leaver was not waiting
   } else {
-    rendezvous_->changed_.notify_all();  // the others may all be waiting now
+    table->second.changed.notify_all();  // the others may all be waiting now
   }
 }
 
@@ -96,9 +96,9 @@ EvaluationResult RendezvousProblem::evaluate(std::span<const double> x,
         table.evaluating = false;
         rendezvous_->points_ += batch_.size();
         ++rendezvous_->batches_;
-        rendezvous_->changed_.notify_all();
+        table.changed.notify_all();
       } else {
-        rendezvous_->changed_.wait(lock);
+        table.changed.wait(lock);
       }
     }
   }

@@ -51,10 +51,11 @@ class EvaluationRendezvous {
     std::size_t seated = 0;
     std::vector<Request*> waiting;
     bool evaluating = false;  // one batch of a table at a time
+    /// Its runs' wake-up: a batch done, or a run gone; the other tables' runs sleep on.
+    std::condition_variable changed;
   };
 
   mutable std::mutex mutex_;
-  std::condition_variable changed_;
   std::map<std::string, Table, std::less<>> tables_;
   std::size_t points_ = 0, batches_ = 0;
 };
