@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <exception>
 #include <new>
-#include <stdexcept>
 #include <utility>
 
 namespace vssga::core {
@@ -60,7 +59,9 @@ EvaluationResult RendezvousProblem::evaluate(std::span<const double> x,
                                              EvaluationWorkspace& ws) const {
   using State = EvaluationRendezvous::Request::State;
   if (asking_.exchange(true)) {
-    throw std::logic_error("RendezvousProblem::evaluate: one evaluation at a time per seat");
+    // A second caller meanwhile is not the serial one a seat is for (a batch evaluator's
+    // threads retrying a failed chunk point by point): it evaluates on its own.
+    return own_->evaluate(x, ws);
   }
   struct Asked {
     std::atomic<bool>& flag;
@@ -81,8 +82,8 @@ EvaluationResult RendezvousProblem::evaluate(std::span<const double> x,
           table.waiting.size() == table.seated) {
         // Everyone seated is waiting: this thread evaluates them all, the lock released (the
         // others are blocked here, so the points they asked for stay put).
-        batch_.assign(table.waiting.begin(), table.waiting.end());  // capacity kept: no
-        table.waiting.clear();                                      // allocation per batch
+        batch_.clear();
+        batch_.swap(table.waiting);  // cannot throw; both keep their capacity
         for (EvaluationRendezvous::Request* r : batch_) r->state = State::Evaluating;
         table.evaluating = true;
         lock.unlock();
@@ -105,6 +106,19 @@ EvaluationResult RendezvousProblem::evaluate(std::span<const double> x,
   if (request.error) std::rethrow_exception(request.error);
   if (request.state == State::OnItsOwn) return own_->evaluate(x, ws);
   return request.result;
+}
+
+void RendezvousProblem::evaluate_batch(std::span<const double> points,
+                                       std::span<EvaluationResult> out,
+                                       EvaluationWorkspace& ws) const {
+  leave();  // a batch of the run's own (an IPOP restart): the others need not wait for it
+  own_->evaluate_batch(points, out, ws);
+}
+
+std::size_t EvaluationRendezvous::waiting(std::string_view key) const {
+  const std::lock_guard lock(mutex_);
+  const auto table = tables_.find(key);
+  return table == tables_.end() ? 0 : table->second.waiting.size();
 }
 
 RendezvousProblem::Outcome RendezvousProblem::lead() const {

@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "vssga/app/baselines/pagmo_baselines.hpp"
+#include "vssga/app/sweep/sweep_runner.hpp"
+#include "vssga/app/sweep/sweep_spec.hpp"
 #include "vssga/app/tune/algorithm_choice.hpp"
 #include "vssga/app/tune/case_simulator.hpp"
 #include "vssga/app/tune/checkpoint.hpp"
@@ -709,4 +711,43 @@ TEST_CASE("lockstep: the evaluation key names the function, not the optimiser") 
   app::TuneConfig plant = base;
   plant.simulation.servo.plant = sim::ServoPlant::Puma;
   CHECK(app::evaluation_key(plant, 1) != key);
+}
+
+TEST_CASE("lockstep: sweep --lockstep meets and writes the results of the sweep without it") {
+  app::register_pagmo_baselines();
+  Scratch scratch("lockstep-sweep");
+  const std::string text =
+      "[base.ga]\npopulation = 10\ngenerations = 4\n[base.trajectory]\ntotal_time_s = 0.5\n"
+      "ramp_time_s = 0.125\n[base.simulation]\nlanes = 2\n[axes]\ncase = [1, 3]\n"
+      "seed = [7, 8]\nalgorithm = [\"de\", \"sade\"]\n";
+  const app::SweepPlan plan = app::parse_sweep(text, "lockstep.toml");
+  REQUIRE(plan.runs.size() == 8);
+  const auto sweep = [&](const fs::path& dir, bool lockstep, std::size_t jobs) {
+    app::SweepOptions options;
+    options.jobs = jobs;
+    options.threads = 1;
+    options.quiet = true;
+    options.lockstep = lockstep;
+    return app::run_sweep(plan, text, dir, options);
+  };
+  const app::SweepOutcome alone = sweep(scratch.path() / "alone", false, 2);
+  const app::SweepOutcome together = sweep(scratch.path() / "together", true, 8);
+  REQUIRE(alone.status == 0);
+  REQUIRE(together.status == 0);
+  CHECK(alone.lockstep_batches == 0);
+  CHECK(together.lockstep_batches > 0);
+  CHECK(together.lockstep_points > together.lockstep_batches);
+  CHECK(text_of(scratch.path() / "alone" / "results_deterministic.csv") ==
+        text_of(scratch.path() / "together" / "results_deterministic.csv"));
+  // pso_gen and gaco evaluate their generations in batches: they never sit down.
+  core::EvaluationRendezvous rendezvous;
+  for (const char* algorithm : {"pso_gen", "gaco"}) {
+    app::TuneRunOptions options;
+    options.threads = 1;
+    options.lanes = 2;
+    options.quiet = true;
+    options.rendezvous = &rendezvous;
+    REQUIRE(app::run_tuning(resume_config(algorithm), scratch.path() / algorithm, options) == 0);
+  }
+  CHECK(rendezvous.points() == 0);
 }

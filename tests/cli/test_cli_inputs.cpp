@@ -326,8 +326,8 @@ void append_number_inputs(std::vector<BadInput>& c) {
        {"sweep", "--config", "{dir}/s.toml", "--out", "{dir}/out", "--lockstep", "--mpi", "on"},
        {{"s.toml", sweep_file}},
        2,
-       "--lockstep: expected a sweep in one process (without MPI, --jobs > 1), found a "
-       "sweep under MPI, one run at a time per rank"});
+       "--lockstep: expected a sweep in one process (without MPI), found a sweep under MPI, one "
+       "run at a time per rank"});
   c.push_back({"a case beyond 64 bits",
                {"simulate", "--case", "99999999999999999999"},
                {},

@@ -128,8 +128,45 @@ TEST_CASE("rendezvous: a seat that leaves no longer holds up the others") {
     auto ws = busy.make_workspace();
     r = busy.evaluate(std::vector<double>{0.2, 1}, *ws);  // waits for `idle` until it leaves
   });
+  // Only once `busy` waits: a leave() that did not wake it would leave it waiting (a hang, which
+  // ctest's timeout reports).
+  while (rendezvous.waiting("k") == 0) std::this_thread::yield();
   idle.leave();
   t.join();
   CHECK(r == EvaluationResult{0.5 + std::sin(0.2), false});
   idle.leave();  // idempotent
+}
+
+TEST_CASE("rendezvous: a run's own batch gives up its seat; a second caller evaluates alone") {
+  const LanedProblem problem(0.5);
+  EvaluationRendezvous rendezvous;
+  const ContainedProblem pa(problem, 1e3), pb(problem, 1e3);
+  const RendezvousProblem restarting(rendezvous, "k", pa, 1), other(rendezvous, "k", pb, 1);
+  restarting.join();
+  other.join();
+  // `restarting` evaluates a batch of its own (as an IPOP restart does): `other` must not wait
+  // for it meanwhile, so its evaluate returns even though `restarting` never asks for a point.
+  auto ws = restarting.make_workspace();
+  const std::vector<double> four = {0.1, 1, 0.2, 1, 0.3, 1, 0.4, 1};
+  std::vector<EvaluationResult> out(4);
+  restarting.evaluate_batch(four, out, *ws);
+  CHECK(out[2] == EvaluationResult{0.5 + std::sin(0.3), false});
+  auto other_ws = other.make_workspace();
+  CHECK(other.evaluate(std::vector<double>{0.2, 1}, *other_ws) ==
+        EvaluationResult{0.5 + std::sin(0.2), false});
+  // A second evaluate while the first one waits at the table goes to the own problem directly.
+  const RendezvousProblem held(rendezvous, "h", pa, 1), holder(rendezvous, "h", pb, 1);
+  holder.join();  // never asks: `held`'s first evaluate waits until it leaves
+  EvaluationResult first;
+  std::jthread t([&] {
+    auto tws = held.make_workspace();
+    first = held.evaluate(std::vector<double>{0.6, 1}, *tws);
+  });
+  while (rendezvous.waiting("h") == 0) std::this_thread::yield();
+  auto second_ws = held.make_workspace();
+  CHECK(held.evaluate(std::vector<double>{0.7, 2}, *second_ws) ==
+        EvaluationResult{0.5 + std::sin(0.7) * 2, false});
+  holder.leave();
+  t.join();
+  CHECK(first == EvaluationResult{0.5 + std::sin(0.6), false});
 }

@@ -76,7 +76,7 @@ int run_sweep_command(const SweepArguments& args) {
   const bool mpi = args.mpi == "on" || (args.mpi == "auto" && launched_by_mpi());
   if (mpi && args.lockstep) {
     // Each rank runs one run at a time: there is nobody to meet.
-    throw core::InputError("--lockstep", "a sweep in one process (without MPI, --jobs > 1)",
+    throw core::InputError("--lockstep", "a sweep in one process (without MPI)",
                            "a sweep under MPI, one run at a time per rank");
   }
   if (mpi) {

@@ -15,6 +15,7 @@
 #include <mutex>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "vssga/core/batch_evaluator.hpp"
@@ -43,6 +44,8 @@ class EvaluationRendezvous {
   /// (1: nobody met).
   [[nodiscard]] std::size_t points() const;
   [[nodiscard]] std::size_t batches() const;
+  /// The runs waiting at the table of `key` now, their batch not yet begun.
+  [[nodiscard]] std::size_t waiting(std::string_view key) const;
 
  private:
   friend class RendezvousProblem;
@@ -65,9 +68,9 @@ class EvaluationRendezvous {
 /// batch threw or gave a non-finite cost is evaluated again by `own` in the asking thread, so
 /// containment (the penalty, the failure count and its log) stays the run's own.
 ///
-/// Thread-safety: one evaluate() at a time (the serial caller it is made for; a second one
-/// meanwhile throws std::logic_error). evaluate_batch() goes to `own` directly and may run
-/// concurrently.
+/// Thread-safety: made for one serial caller of evaluate(); a second evaluate() meanwhile
+/// (a batch evaluator retrying a failed chunk point by point) evaluates on `own`, without the
+/// rendezvous. evaluate_batch() may run concurrently.
 class RendezvousProblem final : public EvaluationProblem {
  public:
   /// `threads` (>= 1): the threads a batch led by this run is evaluated on. `rendezvous` and
@@ -85,10 +88,10 @@ class RendezvousProblem final : public EvaluationProblem {
   [[nodiscard]] std::size_t batch_width() const override { return own_->batch_width(); }
   [[nodiscard]] EvaluationResult evaluate(std::span<const double> x,
                                           EvaluationWorkspace& ws) const override;
+  /// `own`'s batch; the seat is given up first (the next evaluate() takes it again), so the
+  /// others do not wait while this run evaluates a batch of its own (an IPOP restart).
   void evaluate_batch(std::span<const double> points, std::span<EvaluationResult> out,
-                      EvaluationWorkspace& ws) const override {
-    own_->evaluate_batch(points, out, ws);
-  }
+                      EvaluationWorkspace& ws) const override;
 
   /// Takes the seat now rather than at the first evaluate(): the others wait for this run
   /// from here on (a caller that knows its runs start together makes their batches full).
