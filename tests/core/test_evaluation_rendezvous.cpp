@@ -68,6 +68,18 @@ void run_in_lock_step(EvaluationRendezvous& rendezvous, const std::vector<std::s
   for (std::size_t r = 0; r < counts.size(); ++r) CHECK(wrong[r] == 0);
 }
 
+/// Two runs, a and b, each with its own contained problem, seated at the table "k".
+struct TwoSeats {
+  LanedProblem problem{0.5};
+  EvaluationRendezvous rendezvous;
+  ContainedProblem own_a{problem, 1e3}, own_b{problem, 1e3};
+  RendezvousProblem a{rendezvous, "k", own_a, 1}, b{rendezvous, "k", own_b, 1};
+  TwoSeats() {
+    a.join();
+    b.join();
+  }
+};
+
 }  // namespace
 
 TEST_CASE("rendezvous: the runs' points are evaluated together, each result as alone") {
@@ -93,80 +105,67 @@ TEST_CASE("rendezvous: two keys never share a batch") {
 }
 
 TEST_CASE("rendezvous: a failing point is contained by its own run, the others keep theirs") {
-  const LanedProblem problem(0.5);
-  EvaluationRendezvous rendezvous;
-  const ContainedProblem failing(problem, 1e3), healthy(problem, 1e3);
-  const RendezvousProblem a(rendezvous, "k", failing, 1), b(rendezvous, "k", healthy, 1);
-  a.join();
-  b.join();
+  TwoSeats seats;
   EvaluationResult ra, rb;
   {
     std::jthread ta([&] {
-      auto ws = a.make_workspace();
-      ra = a.evaluate(std::vector<double>{-1, 2}, *ws);  // NaN: the batch fails
+      auto ws = seats.a.make_workspace();
+      ra = seats.a.evaluate(std::vector<double>{-1, 2}, *ws);  // NaN: the batch fails
     });
     std::jthread tb([&] {
-      auto ws = b.make_workspace();
-      rb = b.evaluate(std::vector<double>{0.3, 2}, *ws);
+      auto ws = seats.b.make_workspace();
+      rb = seats.b.evaluate(std::vector<double>{0.3, 2}, *ws);
     });
   }
   CHECK(ra == EvaluationResult{1e3, true});
   CHECK(rb == EvaluationResult{0.5 + std::sin(0.3) * 2, false});
-  CHECK(failing.failures() == 1);
-  CHECK(healthy.failures() == 0);
-  CHECK(rendezvous.batches() == 1);
+  CHECK(seats.own_a.failures() == 1);
+  CHECK(seats.own_b.failures() == 0);
+  CHECK(seats.rendezvous.batches() == 1);
 }
 
 TEST_CASE("rendezvous: a seat that leaves no longer holds up the others") {
-  const LanedProblem problem(0.5);
-  EvaluationRendezvous rendezvous;
-  const ContainedProblem pa(problem, 1e3), pb(problem, 1e3);
-  const RendezvousProblem idle(rendezvous, "k", pa, 1), busy(rendezvous, "k", pb, 1);
-  idle.join();
+  TwoSeats seats;  // a stays idle
   EvaluationResult r;
   std::jthread t([&] {
-    auto ws = busy.make_workspace();
-    r = busy.evaluate(std::vector<double>{0.2, 1}, *ws);  // waits for `idle` until it leaves
+    auto ws = seats.b.make_workspace();
+    r = seats.b.evaluate(std::vector<double>{0.2, 1}, *ws);  // waits for a until it leaves
   });
-  // Only once `busy` waits: a leave() that did not wake it would leave it waiting (a hang, which
+  // Only once b waits: a leave() that did not wake it would leave it waiting (a hang, which
   // ctest's timeout reports).
-  while (rendezvous.waiting("k") == 0) std::this_thread::yield();
-  idle.leave();
+  while (seats.rendezvous.waiting("k") == 0) std::this_thread::yield();
+  seats.a.leave();
   t.join();
   CHECK(r == EvaluationResult{0.5 + std::sin(0.2), false});
-  idle.leave();  // idempotent
+  seats.a.leave();  // idempotent
 }
 
 TEST_CASE("rendezvous: a run's own batch gives up its seat; a second caller evaluates alone") {
-  const LanedProblem problem(0.5);
-  EvaluationRendezvous rendezvous;
-  const ContainedProblem pa(problem, 1e3), pb(problem, 1e3);
-  const RendezvousProblem restarting(rendezvous, "k", pa, 1), other(rendezvous, "k", pb, 1);
-  restarting.join();
-  other.join();
-  // `restarting` evaluates a batch of its own (as an IPOP restart does): `other` must not wait
-  // for it meanwhile, so its evaluate returns even though `restarting` never asks for a point.
-  auto ws = restarting.make_workspace();
-  const std::vector<double> four = {0.1, 1, 0.2, 1, 0.3, 1, 0.4, 1};
-  std::vector<EvaluationResult> out(4);
-  restarting.evaluate_batch(four, out, *ws);
-  CHECK(out[2] == EvaluationResult{0.5 + std::sin(0.3), false});
-  auto other_ws = other.make_workspace();
-  CHECK(other.evaluate(std::vector<double>{0.2, 1}, *other_ws) ==
-        EvaluationResult{0.5 + std::sin(0.2), false});
+  {
+    TwoSeats seats;
+    // a evaluates a batch of its own (as an IPOP restart does): b must not wait for it
+    // meanwhile, so its evaluate returns (on this thread) though a never asks for a point.
+    auto ws = seats.a.make_workspace();
+    const std::vector<double> four = {0.1, 1, 0.2, 1, 0.3, 1, 0.4, 1};
+    std::vector<EvaluationResult> out(4);
+    seats.a.evaluate_batch(four, out, *ws);
+    CHECK(out[2] == EvaluationResult{0.5 + std::sin(0.3), false});
+    auto b_ws = seats.b.make_workspace();
+    CHECK(seats.b.evaluate(std::vector<double>{0.2, 1}, *b_ws) ==
+          EvaluationResult{0.5 + std::sin(0.2), false});
+  }
   // A second evaluate while the first one waits at the table goes to the own problem directly.
-  const RendezvousProblem held(rendezvous, "h", pa, 1), holder(rendezvous, "h", pb, 1);
-  holder.join();  // never asks: `held`'s first evaluate waits until it leaves
+  TwoSeats seats;  // b never asks: a's first evaluate waits until b leaves
   EvaluationResult first;
   std::jthread t([&] {
-    auto tws = held.make_workspace();
-    first = held.evaluate(std::vector<double>{0.6, 1}, *tws);
+    auto ws = seats.a.make_workspace();
+    first = seats.a.evaluate(std::vector<double>{0.6, 1}, *ws);
   });
-  while (rendezvous.waiting("h") == 0) std::this_thread::yield();
-  auto second_ws = held.make_workspace();
-  CHECK(held.evaluate(std::vector<double>{0.7, 2}, *second_ws) ==
+  while (seats.rendezvous.waiting("k") == 0) std::this_thread::yield();
+  auto second_ws = seats.a.make_workspace();
+  CHECK(seats.a.evaluate(std::vector<double>{0.7, 2}, *second_ws) ==
         EvaluationResult{0.5 + std::sin(0.7) * 2, false});
-  holder.leave();
+  seats.b.leave();
   t.join();
   CHECK(first == EvaluationResult{0.5 + std::sin(0.6), false});
 }
