@@ -25,6 +25,12 @@ std::size_t EvaluationRendezvous::batches() const {
   return batches_;
 }
 
+std::size_t EvaluationRendezvous::waiting(std::string_view key) const {
+  const std::lock_guard lock(mutex_);
+  const auto table = tables_.find(key);
+  return table == tables_.end() ? 0 : table->second.waiting.size();
+}
+
 RendezvousProblem::RendezvousProblem(EvaluationRendezvous& rendezvous, std::string key,
                                      const ContainedProblem& own, std::size_t threads)
     : rendezvous_(&rendezvous),
@@ -36,11 +42,18 @@ RendezvousProblem::~RendezvousProblem() {
   leave();
 }
 
+EvaluationRendezvous::Table& RendezvousProblem::sit() const {
+  EvaluationRendezvous::Table& table = rendezvous_->tables_[key_];
+  if (!seated_) {
+    ++table.seated;
+    seated_ = true;
+  }
+  return table;
+}
+
 void RendezvousProblem::join() const {
   const std::lock_guard lock(rendezvous_->mutex_);
-  if (seated_) return;
-  ++rendezvous_->tables_[key_].seated;
-  seated_ = true;
+  (void)sit();
 }
 
 void RendezvousProblem::leave() const {
@@ -71,11 +84,7 @@ EvaluationResult RendezvousProblem::evaluate(std::span<const double> x,
   request.x = x;
   {
     std::unique_lock lock(rendezvous_->mutex_);
-    EvaluationRendezvous::Table& table = rendezvous_->tables_[key_];
-    if (!seated_) {
-      ++table.seated;
-      seated_ = true;
-    }
+    EvaluationRendezvous::Table& table = sit();
     table.waiting.push_back(&request);
     while (request.state == State::Waiting || request.state == State::Evaluating) {
       if (request.state == State::Waiting && !table.evaluating &&
@@ -113,12 +122,6 @@ void RendezvousProblem::evaluate_batch(std::span<const double> points,
                                        EvaluationWorkspace& ws) const {
   leave();  // a batch of the run's own (an IPOP restart): the others need not wait for it
   own_->evaluate_batch(points, out, ws);
-}
-
-std::size_t EvaluationRendezvous::waiting(std::string_view key) const {
-  const std::lock_guard lock(mutex_);
-  const auto table = tables_.find(key);
-  return table == tables_.end() ? 0 : table->second.waiting.size();
 }
 
 RendezvousProblem::Outcome RendezvousProblem::lead() const {

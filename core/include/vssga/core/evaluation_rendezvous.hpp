@@ -32,7 +32,8 @@ class RendezvousProblem;
 ///
 /// The rule: the points waiting at a table are evaluated as soon as every run seated there is
 /// waiting, so no run waits for one that is busy elsewhere for long (a run takes its seat with
-/// its first single evaluation and leaves when its case ends). Points go to the problem in the
+/// its first single evaluation and gives it up when its case ends and while it evaluates a
+/// batch of its own). Points go to the problem in the
 /// order the runs asked, which changes nothing: each result depends on its point alone.
 class EvaluationRendezvous {
  public:
@@ -101,6 +102,8 @@ class RendezvousProblem final : public EvaluationProblem {
   void leave() const;
 
  private:
+  /// This run's table, its seat taken if it had none (the rendezvous's mutex held).
+  EvaluationRendezvous::Table& sit() const;
   /// What became of a batch: evaluated, or to be evaluated by each run on its own, or the
   /// error every run of it rethrows.
   struct Outcome {

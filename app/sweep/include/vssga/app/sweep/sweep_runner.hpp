@@ -31,8 +31,8 @@ struct SweepOptions {
   /// `--lockstep`: the pagmo runs in flight that ask for one point at a time (de, sade, sga,
   /// cmaes, xnes) and evaluate the same function (a case's evaluation_key) wait for each other
   /// and have their points evaluated together in SIMD lanes (core::EvaluationRendezvous). The
-  /// same bits as without; worth it with many jobs (--jobs 16 on two cores: a batch is the
-  /// points of the runs of one case).
+  /// same bits as without; worth it with many jobs (--jobs 32 --threads 2 on two cores: a
+  /// batch is the points of the runs of one case).
   bool lockstep = false;
 };
 
